@@ -1,0 +1,722 @@
+//! The arena: interning (hash-consing) and the canonicalizing constructors.
+//!
+//! Every constructor returns the canonical form of what it is asked to build:
+//! sums and products are flattened, sorted in the canonical order (`order.rs`),
+//! like terms and equal bases merged, numbers folded. Because the canonical form
+//! is unique, interning it makes structural equality an id comparison.
+
+use crate::node::{Func, Id, Node};
+use crate::rational::Rational;
+use crate::symbol::{derivative_suffix, SymId, Symbol, SymbolKind};
+use hashbrown::HashTable;
+use rustc_hash::{FxHashMap, FxHasher};
+use smallvec::SmallVec;
+use std::hash::{Hash, Hasher};
+
+type Small<T> = SmallVec<[T; 8]>;
+
+/// Memo tables of the expensive operations. Entries never go stale: nodes are
+/// immutable and never freed.
+#[derive(Default)]
+pub(crate) struct Caches {
+    pub(crate) diff: FxHashMap<(Id, SymId), Id>,
+    pub(crate) time_derivative: FxHashMap<Id, Id>,
+    pub(crate) expand: FxHashMap<Id, Id>,
+    pub(crate) trig_expand: FxHashMap<Id, Id>,
+    pub(crate) reduce_sin: FxHashMap<Id, Id>,
+    pub(crate) reduce_cos: FxHashMap<Id, Id>,
+}
+
+/// The expression arena: owns every node and symbol.
+///
+/// ```
+/// use sym::Context;
+/// let mut cx = Context::new();
+/// let x = cx.parameter("x");
+/// let two = cx.int(2);
+/// let a = cx.mul(&[two, x]);
+/// let b = cx.add(&[x, x]);
+/// assert_eq!(a, b); // 2*x and x + x are the same node
+/// assert_eq!(cx.to_plain(a), "2*x");
+/// ```
+pub struct Context {
+    nodes: Vec<Node>,
+    table: HashTable<Id>,
+    symbols: Vec<Symbol>,
+    symbol_by_name: FxHashMap<String, SymId>,
+    time: SymId,
+    pub(crate) caches: Caches,
+}
+
+fn hash_node(node: &Node) -> u64 {
+    let mut h = FxHasher::default();
+    node.hash(&mut h);
+    h.finish()
+}
+
+impl Default for Context {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Context {
+    /// A fresh context holding `0`, `1`, time `t` and the constant `pi`.
+    pub fn new() -> Context {
+        let mut cx = Context {
+            nodes: Vec::new(),
+            table: HashTable::new(),
+            symbols: Vec::new(),
+            symbol_by_name: FxHashMap::default(),
+            time: SymId(0),
+            caches: Caches::default(),
+        };
+        cx.time = cx.new_symbol("t", SymbolKind::Time);
+        cx.new_symbol("pi", SymbolKind::Constant(std::f64::consts::PI));
+        cx.num(Rational::ZERO);
+        cx.num(Rational::ONE);
+        cx
+    }
+
+    // ---- symbols ---------------------------------------------------------------
+
+    fn new_symbol(&mut self, name: &str, kind: SymbolKind) -> SymId {
+        let id = SymId(self.symbols.len() as u32);
+        self.symbols.push(Symbol {
+            name: name.to_string(),
+            kind,
+            latex: None,
+            time_derivative: None,
+        });
+        self.symbol_by_name.insert(name.to_string(), id);
+        id
+    }
+
+    fn symbol_of_kind(&mut self, name: &str, kind: SymbolKind) -> Id {
+        let s = match self.symbol_by_name.get(name) {
+            Some(&s) => s,
+            None => self.new_symbol(name, kind),
+        };
+        self.sym(s)
+    }
+
+    /// The parameter `name` (created on first use; an existing symbol of that name
+    /// is returned as it is).
+    pub fn parameter(&mut self, name: &str) -> Id {
+        self.symbol_of_kind(name, SymbolKind::Parameter)
+    }
+
+    /// The generalized coordinate `name`, with its velocity `name_dot` and
+    /// acceleration `name_ddot` created alongside.
+    ///
+    /// ```
+    /// let mut cx = sym::Context::new();
+    /// let x = cx.coordinate("X");
+    /// let v = cx.time_derivative(x);
+    /// assert_eq!(cx.to_plain(v), "X_dot");
+    /// ```
+    pub fn coordinate(&mut self, name: &str) -> Id {
+        let q = self.symbol_of_kind(name, SymbolKind::Coordinate);
+        let s = self.as_symbol(q).expect("a symbol");
+        let v = self.derivative_symbol(s);
+        self.derivative_symbol(v);
+        q
+    }
+
+    /// The input `name`, a function of time given at run time; its derivative is `name_dot`.
+    pub fn input(&mut self, name: &str) -> Id {
+        self.symbol_of_kind(name, SymbolKind::Input)
+    }
+
+    /// Time `t`.
+    pub fn time(&self) -> SymId {
+        self.time
+    }
+
+    /// Time `t` as an expression.
+    pub fn t(&mut self) -> Id {
+        self.sym(self.time)
+    }
+
+    /// The symbol named `name`, if any.
+    pub fn lookup(&self, name: &str) -> Option<SymId> {
+        self.symbol_by_name.get(name).copied()
+    }
+
+    /// The symbol behind a handle.
+    pub fn symbol(&self, s: SymId) -> &Symbol {
+        &self.symbols[s.index()]
+    }
+
+    /// Every symbol, in creation order.
+    pub fn symbols(&self) -> impl Iterator<Item = (SymId, &Symbol)> {
+        self.symbols
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (SymId(i as u32), s))
+    }
+
+    /// Number of symbols (for dense value tables indexed by [`SymId::index`]).
+    pub fn symbol_count(&self) -> usize {
+        self.symbols.len()
+    }
+
+    /// Sets the LaTeX rendering of a symbol (for example `\mu_{s}`).
+    pub fn set_latex(&mut self, s: SymId, latex: impl Into<String>) {
+        self.symbols[s.index()].latex = Some(latex.into());
+    }
+
+    /// The symbol whose time derivative is `s`'s, created on first use;
+    /// `None` for parameters, constants and time.
+    pub fn derivative_symbol_of(&mut self, s: SymId) -> Option<SymId> {
+        match self.symbols[s.index()].kind {
+            SymbolKind::Parameter | SymbolKind::Constant(_) | SymbolKind::Time => None,
+            _ => Some(self.derivative_symbol(s)),
+        }
+    }
+
+    fn derivative_symbol(&mut self, s: SymId) -> SymId {
+        if let Some(d) = self.symbols[s.index()].time_derivative {
+            return d;
+        }
+        let (root, order) = match self.symbols[s.index()].kind {
+            SymbolKind::Derivative { of, order } => (of, order + 1),
+            _ => (s, 1),
+        };
+        let name = format!(
+            "{}{}",
+            self.symbols[root.index()].name,
+            derivative_suffix(order)
+        );
+        let d = match self.symbol_by_name.get(&name) {
+            Some(&d) => d,
+            None => self.new_symbol(&name, SymbolKind::Derivative { of: root, order }),
+        };
+        self.symbols[s.index()].time_derivative = Some(d);
+        d
+    }
+
+    // ---- interning ---------------------------------------------------------------
+
+    fn intern(&mut self, node: Node) -> Id {
+        let hash = hash_node(&node);
+        let nodes = &self.nodes;
+        if let Some(&id) = self.table.find(hash, |&id| nodes[id.index()] == node) {
+            return id;
+        }
+        let id = Id(self.nodes.len() as u32);
+        self.nodes.push(node);
+        let nodes = &self.nodes;
+        self.table
+            .insert_unique(hash, id, |&id| hash_node(&nodes[id.index()]));
+        id
+    }
+
+    /// The node behind a handle.
+    pub fn node(&self, e: Id) -> &Node {
+        &self.nodes[e.index()]
+    }
+
+    /// Number of distinct nodes ever built in this context.
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// The symbol if `e` is a bare symbol.
+    pub fn as_symbol(&self, e: Id) -> Option<SymId> {
+        match self.node(e) {
+            Node::Sym(s) => Some(*s),
+            _ => None,
+        }
+    }
+
+    /// The number if `e` is a bare number.
+    pub fn as_number(&self, e: Id) -> Option<&Rational> {
+        match self.node(e) {
+            Node::Num(q) => Some(q),
+            _ => None,
+        }
+    }
+
+    // ---- leaves ------------------------------------------------------------------
+
+    /// An exact number.
+    pub fn num(&mut self, q: Rational) -> Id {
+        self.intern(Node::Num(q))
+    }
+
+    /// An integer.
+    pub fn int(&mut self, n: i64) -> Id {
+        self.num(Rational::int(n))
+    }
+
+    /// The fraction `n/d` (`d ≠ 0`).
+    pub fn frac(&mut self, n: i64, d: i64) -> Id {
+        self.num(Rational::new(n, d))
+    }
+
+    /// `0`.
+    pub fn zero(&mut self) -> Id {
+        self.num(Rational::ZERO)
+    }
+
+    /// `1`.
+    pub fn one(&mut self) -> Id {
+        self.num(Rational::ONE)
+    }
+
+    /// The undefined value (result of dividing by zero).
+    pub fn undefined(&mut self) -> Id {
+        self.intern(Node::Undefined)
+    }
+
+    /// A symbol as an expression.
+    pub fn sym(&mut self, s: SymId) -> Id {
+        self.intern(Node::Sym(s))
+    }
+
+    /// Does `e` contain an undefined subexpression?
+    pub fn is_undefined(&self, e: Id) -> bool {
+        self.any_node(e, &mut |n| matches!(n, Node::Undefined))
+    }
+
+    fn any_node(&self, e: Id, pred: &mut dyn FnMut(&Node) -> bool) -> bool {
+        let mut stack = vec![e];
+        let mut seen = rustc_hash::FxHashSet::default();
+        while let Some(x) = stack.pop() {
+            if !seen.insert(x) {
+                continue;
+            }
+            let n = self.node(x);
+            if pred(n) {
+                return true;
+            }
+            stack.extend(self.children(x));
+        }
+        false
+    }
+
+    /// The direct subexpressions of `e`.
+    pub fn children(&self, e: Id) -> Small<Id> {
+        match self.node(e) {
+            Node::Num(_) | Node::Sym(_) | Node::Undefined => Small::new(),
+            Node::Add(ts) | Node::Mul(ts) => ts.iter().copied().collect(),
+            Node::Pow(b, _) => smallvec::smallvec![*b],
+            Node::Fun(_, a) => smallvec::smallvec![*a],
+        }
+    }
+
+    // ---- sums ----------------------------------------------------------------------
+
+    /// Splits a term into its numeric coefficient and the rest (`3*x*y` → (3, `x*y`)).
+    pub fn split_coefficient(&mut self, e: Id) -> (Rational, Id) {
+        match self.node(e) {
+            Node::Num(q) => (q.clone(), self.one()),
+            Node::Mul(fs) => match self.node(fs[0]) {
+                Node::Num(q) => {
+                    let q = q.clone();
+                    let rest: Small<Id> = fs[1..].iter().copied().collect();
+                    let rest = if rest.len() == 1 {
+                        rest[0]
+                    } else {
+                        self.intern(Node::Mul(rest.into_iter().collect()))
+                    };
+                    (q, rest)
+                }
+                _ => (Rational::ONE, e),
+            },
+            _ => (Rational::ONE, e),
+        }
+    }
+
+    /// `c * mono` where `mono` is a coefficient-free term (no re-sorting needed).
+    fn scale_monomial(&mut self, c: Rational, mono: Id) -> Id {
+        if c.is_one() {
+            return mono;
+        }
+        if c.is_zero() {
+            return self.zero();
+        }
+        let cn = self.num(c);
+        if let Node::Num(q) = self.node(mono) {
+            let q = q.mul(self.as_number(cn).expect("number"));
+            return self.num(q);
+        }
+        let mut fs: Small<Id> = Small::new();
+        fs.push(cn);
+        match self.node(mono) {
+            Node::Mul(m) => fs.extend(m.iter().copied()),
+            Node::Add(_) => return self.mul(&[cn, mono]),
+            _ => fs.push(mono),
+        }
+        self.intern(Node::Mul(fs.into_iter().collect()))
+    }
+
+    /// The canonical sum of `terms`.
+    pub fn add(&mut self, terms: &[Id]) -> Id {
+        let mut constant = Rational::ZERO;
+        let mut parts: Small<(Id, Rational)> = Small::new();
+        let mut stack: Small<Id> = terms.iter().rev().copied().collect();
+        while let Some(t) = stack.pop() {
+            match self.node(t) {
+                Node::Num(q) => constant = constant.add(q),
+                Node::Undefined => return self.undefined(),
+                Node::Add(ts) => stack.extend(ts.iter().rev().copied()),
+                _ => {
+                    let (c, mono) = self.split_coefficient(t);
+                    parts.push((mono, c));
+                }
+            }
+        }
+        if parts.is_empty() {
+            return self.num(constant);
+        }
+        if parts.len() > 1 {
+            parts.sort_by(|a, b| self.cmp_expr(a.0, b.0));
+        }
+        let mut out: Small<Id> = Small::new();
+        let mut i = 0;
+        while i < parts.len() {
+            let mono = parts[i].0;
+            let mut c = parts[i].1.clone();
+            let mut j = i + 1;
+            while j < parts.len() && parts[j].0 == mono {
+                c = c.add(&parts[j].1);
+                j += 1;
+            }
+            if !c.is_zero() {
+                out.push(self.scale_monomial(c, mono));
+            }
+            i = j;
+        }
+        if !constant.is_zero() {
+            out.push(self.num(constant));
+        }
+        match out.len() {
+            0 => self.zero(),
+            1 => out[0],
+            _ => self.intern(Node::Add(out.into_iter().collect())),
+        }
+    }
+
+    /// `a + b`.
+    pub fn add2(&mut self, a: Id, b: Id) -> Id {
+        self.add(&[a, b])
+    }
+
+    /// `a - b`.
+    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+        let nb = self.neg(b);
+        self.add(&[a, nb])
+    }
+
+    /// `-a`.
+    pub fn neg(&mut self, a: Id) -> Id {
+        let m1 = self.num(Rational::MINUS_ONE);
+        self.mul(&[m1, a])
+    }
+
+    /// `-a` with the sign distributed over a sum (`-(x - y)` → `y - x`), so that a
+    /// leading minus sign can be pulled out of odd functions.
+    fn negated(&mut self, a: Id) -> Id {
+        match self.node(a) {
+            Node::Add(ts) => {
+                let ts: Small<Id> = ts.iter().copied().collect();
+                let ns: Small<Id> = ts.iter().map(|&t| self.neg(t)).collect();
+                self.add(&ns)
+            }
+            Node::Mul(fs) if fs.len() == 2 && matches!(self.node(fs[1]), Node::Add(_)) => {
+                // c*(sum): -c*(sum) with c < 0 flips to |c|*(sum)
+                let (c, sum) = (fs[0], fs[1]);
+                let nc = self.neg(c);
+                self.mul(&[nc, sum])
+            }
+            _ => self.neg(a),
+        }
+    }
+
+    // ---- products ------------------------------------------------------------------
+
+    /// The canonical product of `factors`.
+    pub fn mul(&mut self, factors: &[Id]) -> Id {
+        let mut coeff = Rational::ONE;
+        let mut parts: Small<(Id, Rational)> = Small::new();
+        let mut stack: Small<Id> = factors.iter().rev().copied().collect();
+        while let Some(f) = stack.pop() {
+            match self.node(f) {
+                Node::Num(q) => coeff = coeff.mul(q),
+                Node::Undefined => return self.undefined(),
+                Node::Mul(fs) => stack.extend(fs.iter().rev().copied()),
+                Node::Pow(b, e) => parts.push((*b, e.clone())),
+                _ => parts.push((f, Rational::ONE)),
+            }
+        }
+        if coeff.is_zero() {
+            return self.zero();
+        }
+        if parts.len() > 1 {
+            parts.sort_by(|a, b| self.cmp_base(a.0, b.0));
+        }
+        let mut out: Small<Id> = Small::new();
+        let mut refold = false;
+        let mut i = 0;
+        while i < parts.len() {
+            let base = parts[i].0;
+            let mut e = parts[i].1.clone();
+            let mut j = i + 1;
+            while j < parts.len() && parts[j].0 == base {
+                e = e.add(&parts[j].1);
+                j += 1;
+            }
+            i = j;
+            if e.is_zero() {
+                continue;
+            }
+            let p = self.pow(base, e.clone());
+            match self.node(p) {
+                Node::Num(q) => coeff = coeff.mul(q),
+                Node::Pow(b, pe) if *b == base && *pe == e => out.push(p),
+                _ if e.is_one() && p == base => out.push(p),
+                Node::Undefined => return p,
+                _ => {
+                    // the power simplified into something else (a product, another base):
+                    // its factors must be merged again
+                    refold = true;
+                    out.push(p);
+                }
+            }
+        }
+        if coeff.is_zero() {
+            return self.zero();
+        }
+        if refold {
+            let c = self.num(coeff);
+            out.push(c);
+            return self.mul(&out);
+        }
+        if out.is_empty() {
+            return self.num(coeff);
+        }
+        // c*(a + b) stays a product: distributing it here but not in c*(a + b)*d would
+        // give two forms of one product; `expand` distributes when asked
+        if out.len() == 1 && coeff.is_one() {
+            return out[0];
+        }
+        if !coeff.is_one() {
+            let c = self.num(coeff);
+            out.insert(0, c);
+        }
+        self.intern(Node::Mul(out.into_iter().collect()))
+    }
+
+    /// `a * b`.
+    pub fn mul2(&mut self, a: Id, b: Id) -> Id {
+        self.mul(&[a, b])
+    }
+
+    /// `a / b` (undefined when `b` is 0).
+    pub fn div(&mut self, a: Id, b: Id) -> Id {
+        let rb = self.pow(b, Rational::MINUS_ONE);
+        self.mul(&[a, rb])
+    }
+
+    /// `q * e` for a rational `q`.
+    pub fn scale(&mut self, q: Rational, e: Id) -> Id {
+        let c = self.num(q);
+        self.mul(&[c, e])
+    }
+
+    // ---- powers --------------------------------------------------------------------
+
+    /// `base ^ e` in canonical form.
+    pub fn pow(&mut self, base: Id, e: Rational) -> Id {
+        if e.is_zero() {
+            return self.one();
+        }
+        if e.is_one() {
+            return base;
+        }
+        match self.node(base).clone() {
+            Node::Undefined => self.undefined(),
+            Node::Num(q) => self.pow_number(q, e),
+            Node::Pow(b, e2) => {
+                if e.is_integer() {
+                    self.pow(b, e2.mul(&e))
+                } else if e2.is_integer() && e2.to_i64().is_some_and(|k| k % 2 == 0) {
+                    // (x^2)^(1/2) = |x| for real x
+                    let a = self.fun(Func::Abs, b);
+                    self.pow(a, e2.mul(&e))
+                } else {
+                    self.intern(Node::Pow(base, e))
+                }
+            }
+            Node::Mul(fs) if e.is_integer() => {
+                let ps: Small<Id> = fs.iter().map(|&f| self.pow(f, e.clone())).collect();
+                self.mul(&ps)
+            }
+            Node::Fun(Func::Abs, x) if e.to_i64().is_some_and(|k| k % 2 == 0) => self.pow(x, e),
+            _ => self.intern(Node::Pow(base, e)),
+        }
+    }
+
+    fn pow_number(&mut self, q: Rational, e: Rational) -> Id {
+        if let Some(k) = e.to_i64() {
+            return match q.pow(k) {
+                Some(v) => self.num(v),
+                None if q.is_zero() => self.undefined(),
+                None => {
+                    let b = self.num(q);
+                    self.intern(Node::Pow(b, e))
+                }
+            };
+        }
+        if q.is_zero() {
+            return if e.is_negative() {
+                self.undefined()
+            } else {
+                self.zero()
+            };
+        }
+        if q.is_one() {
+            return self.one();
+        }
+        let (p, r) = e.numer_denom();
+        if let (Some(p), Some(r)) = (
+            num_traits::ToPrimitive::to_i64(&p),
+            num_traits::ToPrimitive::to_u32(&r),
+        ) {
+            if let Some(root) = q.exact_root(r) {
+                let root = self.num(root);
+                return self.pow(root, Rational::int(p));
+            }
+            if !q.is_negative() && p.unsigned_abs() > r as u64 {
+                // 2^(3/2) -> 2 * 2^(1/2): integer part of the exponent folded out
+                let whole = p.div_euclid(r as i64);
+                let frac = Rational::new(p.rem_euclid(r as i64), r as i64);
+                let a = self.pow_number(q.clone(), Rational::int(whole));
+                let b = self.num(q);
+                let b = self.intern(Node::Pow(b, frac));
+                return self.mul(&[a, b]);
+            }
+        }
+        let b = self.num(q);
+        self.intern(Node::Pow(b, e))
+    }
+
+    /// `sqrt(x) = x^(1/2)`.
+    pub fn sqrt(&mut self, x: Id) -> Id {
+        self.pow(x, Rational::new(1, 2))
+    }
+
+    /// `x^n` for an integer `n`.
+    pub fn powi(&mut self, x: Id, n: i64) -> Id {
+        self.pow(x, Rational::int(n))
+    }
+
+    // ---- functions -----------------------------------------------------------------
+
+    /// Is `e` written with a leading minus sign (`-x`, `-2*x*y`, `-a + b`)?
+    /// Used to pull signs out of odd functions so that `sin(-x)` and `-sin(x)` coincide.
+    pub fn has_negative_sign(&self, e: Id) -> bool {
+        match self.node(e) {
+            Node::Num(q) => q.is_negative(),
+            Node::Mul(fs) => matches!(self.node(fs[0]), Node::Num(q) if q.is_negative()),
+            Node::Add(ts) => self.has_negative_sign(ts[0]),
+            _ => false,
+        }
+    }
+
+    /// `f(x)` in canonical form (`sin(0) = 0`, `cos(-x) = cos(x)`, `abs(-2) = 2`, …).
+    pub fn fun(&mut self, f: Func, x: Id) -> Id {
+        if matches!(self.node(x), Node::Undefined) {
+            return x;
+        }
+        let neg = self.has_negative_sign(x);
+        let num = self.as_number(x).cloned();
+        match f {
+            Func::Sin | Func::Tan => {
+                if num.as_ref().is_some_and(Rational::is_zero) {
+                    return self.zero();
+                }
+                if neg {
+                    let nx = self.negated(x);
+                    let v = self.fun(f, nx);
+                    return self.neg(v);
+                }
+            }
+            Func::Cos => {
+                if num.as_ref().is_some_and(Rational::is_zero) {
+                    return self.one();
+                }
+                if neg {
+                    let nx = self.negated(x);
+                    return self.fun(f, nx);
+                }
+            }
+            Func::Exp => {
+                if num.as_ref().is_some_and(Rational::is_zero) {
+                    return self.one();
+                }
+                if let Node::Fun(Func::Ln, y) = self.node(x) {
+                    return *y;
+                }
+            }
+            Func::Ln => {
+                if let Some(q) = &num {
+                    if q.is_one() {
+                        return self.zero();
+                    }
+                    if q.is_zero() {
+                        return self.undefined();
+                    }
+                }
+                if let Node::Fun(Func::Exp, y) = self.node(x) {
+                    return *y;
+                }
+            }
+            Func::Abs => {
+                if let Some(q) = num {
+                    return self.num(q.abs());
+                }
+                if neg {
+                    let nx = self.negated(x);
+                    return self.fun(f, nx);
+                }
+                if let Node::Fun(Func::Abs | Func::Exp, _) = self.node(x) {
+                    return x;
+                }
+            }
+            Func::Sign => {
+                if let Some(q) = num {
+                    let s = if q.is_zero() {
+                        0
+                    } else if q.is_negative() {
+                        -1
+                    } else {
+                        1
+                    };
+                    return self.int(s);
+                }
+                if neg {
+                    let nx = self.negated(x);
+                    let v = self.fun(f, nx);
+                    return self.neg(v);
+                }
+                if let Node::Fun(Func::Exp, _) = self.node(x) {
+                    return self.one();
+                }
+            }
+        }
+        self.intern(Node::Fun(f, x))
+    }
+
+    /// `sin(x)`.
+    pub fn sin(&mut self, x: Id) -> Id {
+        self.fun(Func::Sin, x)
+    }
+
+    /// `cos(x)`.
+    pub fn cos(&mut self, x: Id) -> Id {
+        self.fun(Func::Cos, x)
+    }
+}

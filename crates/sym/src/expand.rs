@@ -1,0 +1,96 @@
+//! Distribution of products over sums and of positive integer powers of sums.
+
+use crate::context::Context;
+use crate::node::{Id, Node};
+use smallvec::SmallVec;
+
+/// Largest positive integer power of a sum that [`Context::expand`] multiplies out;
+/// larger powers stay as they are (a guard against accidental blow-up).
+pub const MAX_EXPANDED_POWER: i64 = 64;
+
+impl Context {
+    /// Fully expanded form: products distributed over sums, `(a + b)^n` multiplied
+    /// out for positive integer `n`. Arguments of functions and bases of other
+    /// powers are expanded inside. Memoized.
+    ///
+    /// ```
+    /// let mut cx = sym::Context::new();
+    /// let e = cx.parse("(a + b)^2 - a*(a + 2*b)").unwrap();
+    /// let x = cx.expand(e);
+    /// assert_eq!(cx.to_plain(x), "b^2");
+    /// ```
+    pub fn expand(&mut self, e: Id) -> Id {
+        if let Some(&r) = self.caches.expand.get(&e) {
+            return r;
+        }
+        let r = match self.node(e).clone() {
+            Node::Num(_) | Node::Sym(_) | Node::Undefined => e,
+            Node::Add(ts) => {
+                let xs: SmallVec<[Id; 8]> = ts.iter().map(|&t| self.expand(t)).collect();
+                self.add(&xs)
+            }
+            Node::Mul(fs) => {
+                let xs: SmallVec<[Id; 8]> = fs.iter().map(|&f| self.expand(f)).collect();
+                self.distribute(&xs)
+            }
+            Node::Pow(b, q) => {
+                let b = self.expand(b);
+                match (self.node(b), q.to_i64()) {
+                    (Node::Add(_), Some(n)) if (2..=MAX_EXPANDED_POWER).contains(&n) => {
+                        let xs: SmallVec<[Id; 8]> = std::iter::repeat_n(b, n as usize).collect();
+                        self.distribute(&xs)
+                    }
+                    _ => {
+                        let p = self.pow(b, q);
+                        // the power may have split into a product of sums
+                        if matches!(self.node(p), Node::Mul(_)) && p != e {
+                            self.expand(p)
+                        } else {
+                            p
+                        }
+                    }
+                }
+            }
+            Node::Fun(f, x) => {
+                let x = self.expand(x);
+                self.fun(f, x)
+            }
+        };
+        self.caches.expand.insert(e, r);
+        self.caches.expand.insert(r, r);
+        r
+    }
+
+    /// Product of already expanded factors, distributed over the sums among them.
+    fn distribute(&mut self, factors: &[Id]) -> Id {
+        let mut plain: SmallVec<[Id; 8]> = SmallVec::new();
+        let mut sums: SmallVec<[Id; 4]> = SmallVec::new();
+        for &f in factors {
+            if matches!(self.node(f), Node::Add(_)) {
+                sums.push(f);
+            } else {
+                plain.push(f);
+            }
+        }
+        let head = self.mul(&plain);
+        let mut terms: Vec<Id> = vec![head];
+        for s in sums {
+            let Node::Add(ts) = self.node(s).clone() else {
+                unreachable!("filtered to sums above")
+            };
+            let mut next = Vec::with_capacity(terms.len() * ts.len());
+            for &a in &terms {
+                for &b in ts.iter() {
+                    next.push(self.mul2(a, b));
+                }
+            }
+            // merge like terms as we go so intermediate lists stay small
+            let merged = self.add(&next);
+            terms = match self.node(merged) {
+                Node::Add(ts) => ts.to_vec(),
+                _ => vec![merged],
+            };
+        }
+        self.add(&terms)
+    }
+}

@@ -1,0 +1,179 @@
+//! How symbol names are rendered: Greek letters from their names, subscripts from
+//! trailing digits and `_`, dots for time derivatives.
+
+use crate::symbol::split_derivative_name;
+
+const GREEK: &[(&str, &str, &str)] = &[
+    ("alpha", "α", "\\alpha"),
+    ("beta", "β", "\\beta"),
+    ("gamma", "γ", "\\gamma"),
+    ("delta", "δ", "\\delta"),
+    ("epsilon", "ε", "\\epsilon"),
+    ("varepsilon", "ε", "\\varepsilon"),
+    ("zeta", "ζ", "\\zeta"),
+    ("eta", "η", "\\eta"),
+    ("theta", "θ", "\\theta"),
+    ("vartheta", "ϑ", "\\vartheta"),
+    ("iota", "ι", "\\iota"),
+    ("kappa", "κ", "\\kappa"),
+    ("lambda", "λ", "\\lambda"),
+    ("mu", "μ", "\\mu"),
+    ("nu", "ν", "\\nu"),
+    ("xi", "ξ", "\\xi"),
+    ("pi", "π", "\\pi"),
+    ("rho", "ρ", "\\rho"),
+    ("sigma", "σ", "\\sigma"),
+    ("tau", "τ", "\\tau"),
+    ("upsilon", "υ", "\\upsilon"),
+    ("phi", "φ", "\\phi"),
+    ("varphi", "φ", "\\varphi"),
+    ("chi", "χ", "\\chi"),
+    ("psi", "ψ", "\\psi"),
+    ("omega", "ω", "\\omega"),
+    ("Gamma", "Γ", "\\Gamma"),
+    ("Delta", "Δ", "\\Delta"),
+    ("Theta", "Θ", "\\Theta"),
+    ("Lambda", "Λ", "\\Lambda"),
+    ("Xi", "Ξ", "\\Xi"),
+    ("Pi", "Π", "\\Pi"),
+    ("Sigma", "Σ", "\\Sigma"),
+    ("Upsilon", "Υ", "\\Upsilon"),
+    ("Phi", "Φ", "\\Phi"),
+    ("Psi", "Ψ", "\\Psi"),
+    ("Omega", "Ω", "\\Omega"),
+];
+
+fn greek(name: &str) -> Option<(&'static str, &'static str)> {
+    GREEK
+        .iter()
+        .find(|(n, _, _)| *n == name)
+        .map(|&(_, u, l)| (u, l))
+}
+
+/// `theta12` → (`theta`, `12`); `x` → (`x`, ``).
+fn split_trailing_digits(name: &str) -> (&str, &str) {
+    let cut = name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+    if cut == 0 {
+        (name, "")
+    } else {
+        name.split_at(cut)
+    }
+}
+
+fn subscript_digits(d: &str) -> String {
+    d.chars()
+        .map(|c| char::from_u32(0x2080 + c.to_digit(10).unwrap_or(0)).unwrap_or(c))
+        .collect()
+}
+
+/// Unicode rendering of a name: `theta_dot` → `θ̇`, `theta2` → `θ₂`, `C_d` → `C_d`.
+///
+/// ```
+/// assert_eq!(sym::unicode_name("theta_ddot"), "θ\u{308}");
+/// assert_eq!(sym::unicode_name("phi1"), "φ₁");
+/// ```
+pub fn unicode_name(name: &str) -> String {
+    if let Some((base, order)) = split_derivative_name(name) {
+        let mark = match order {
+            1 => "\u{307}",
+            2 => "\u{308}",
+            3 => "\u{20db}",
+            _ => return format!("{}^({order})", unicode_name(base)),
+        };
+        return format!("{}{mark}", unicode_name(base));
+    }
+    let (head, sub) = match name.split_once('_') {
+        Some((h, s)) if !h.is_empty() => (h, Some(s)),
+        _ => (name, None),
+    };
+    let (stem, digits) = split_trailing_digits(head);
+    let mut out = greek(stem).map_or_else(|| stem.to_string(), |(u, _)| u.to_string());
+    out.push_str(&subscript_digits(digits));
+    if let Some(s) = sub {
+        out.push('_');
+        out.push_str(&greek(s).map_or_else(|| s.to_string(), |(u, _)| u.to_string()));
+    }
+    out
+}
+
+/// LaTeX rendering of a name: `theta_dot` → `\dot{\theta}`, `C_d` → `C_{d}`,
+/// `F0` → `F_{0}`, `omega_n` → `\omega_{n}`, `mass` → `\mathrm{mass}`.
+///
+/// ```
+/// assert_eq!(sym::latex_name("X_ddot"), "\\ddot{X}");
+/// assert_eq!(sym::latex_name("C_d"), "C_{d}");
+/// ```
+pub fn latex_name(name: &str) -> String {
+    if let Some((base, order)) = split_derivative_name(name) {
+        let b = latex_name(base);
+        return match order {
+            1 => format!("\\dot{{{b}}}"),
+            2 => format!("\\ddot{{{b}}}"),
+            3 => format!("\\dddot{{{b}}}"),
+            n => format!("{b}^{{({n})}}"),
+        };
+    }
+    let (head, sub) = match name.split_once('_') {
+        Some((h, s)) if !h.is_empty() => (h, Some(s)),
+        _ => (name, None),
+    };
+    let (stem, digits) = split_trailing_digits(head);
+    let stem_tex = latex_word(stem);
+    let mut subs: Vec<String> = Vec::new();
+    if !digits.is_empty() {
+        subs.push(digits.to_string());
+    }
+    if let Some(s) = sub {
+        subs.push(
+            s.split('_')
+                .map(|p| greek(p).map_or_else(|| escape(p), |(_, l)| l.to_string()))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+    }
+    if subs.is_empty() {
+        stem_tex
+    } else {
+        format!("{stem_tex}_{{{}}}", subs.join(","))
+    }
+}
+
+fn latex_word(w: &str) -> String {
+    if let Some((_, l)) = greek(w) {
+        return l.to_string();
+    }
+    if w.chars().count() == 1 {
+        w.to_string()
+    } else {
+        format!("\\mathrm{{{}}}", escape(w))
+    }
+}
+
+fn escape(s: &str) -> String {
+    s.replace('_', "\\_")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn latex_names() {
+        assert_eq!(latex_name("theta"), "\\theta");
+        assert_eq!(latex_name("theta_dot"), "\\dot{\\theta}");
+        assert_eq!(latex_name("theta2_ddot"), "\\ddot{\\theta_{2}}");
+        assert_eq!(latex_name("mu"), "\\mu");
+        assert_eq!(latex_name("C_d"), "C_{d}");
+        assert_eq!(latex_name("F0"), "F_{0}");
+        assert_eq!(latex_name("k_theta"), "k_{\\theta}");
+        assert_eq!(latex_name("mass"), "\\mathrm{mass}");
+    }
+
+    #[test]
+    fn unicode_names() {
+        assert_eq!(unicode_name("theta_dot"), "θ\u{307}");
+        assert_eq!(unicode_name("X_dot"), "X\u{307}");
+        assert_eq!(unicode_name("theta12"), "θ₁₂");
+        assert_eq!(unicode_name("C_d"), "C_d");
+    }
+}
