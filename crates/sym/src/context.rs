@@ -489,6 +489,9 @@ impl Context {
         if coeff.is_zero() {
             return self.zero();
         }
+        if !refold {
+            refold = self.absorb_abs(&mut out);
+        }
         if refold {
             let c = self.num(coeff);
             out.push(c);
@@ -507,6 +510,36 @@ impl Context {
             out.insert(0, c);
         }
         self.intern(Node::Mul(out.into_iter().collect()))
+    }
+
+    /// x^a · |x|^b with a ≥ 1 and b < 0 (integers) becomes x^(a−1) · sign(x) · |x|^(b+1),
+    /// since x = sign(x)·|x|: so that `x/abs(x)` and `sign(x)` are one node.
+    /// Returns whether `factors` changed.
+    fn absorb_abs(&mut self, factors: &mut Small<Id>) -> bool {
+        let mut changed = false;
+        for i in 0..factors.len() {
+            let (ab, be) = self.base_exp(factors[i]);
+            let Node::Fun(Func::Abs, x) = *self.node(ab) else {
+                continue;
+            };
+            if !(be.is_integer() && be.is_negative()) {
+                continue;
+            }
+            let Some(j) = factors.iter().position(|&f| {
+                let (b, e) = self.base_exp(f);
+                b == x && e.is_integer() && !e.is_negative()
+            }) else {
+                continue;
+            };
+            let (_, xe) = self.base_exp(factors[j]);
+            factors[j] = self.pow(x, xe.sub(&Rational::ONE));
+            factors[i] = self.pow(ab, be.add(&Rational::ONE));
+            let s = self.fun(Func::Sign, x);
+            factors.push(s);
+            changed = true;
+            break;
+        }
+        changed
     }
 
     /// `a * b`.
@@ -718,5 +751,14 @@ impl Context {
     /// `cos(x)`.
     pub fn cos(&mut self, x: Id) -> Id {
         self.fun(Func::Cos, x)
+    }
+}
+
+impl std::fmt::Debug for Context {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Context")
+            .field("nodes", &self.nodes.len())
+            .field("symbols", &self.symbols.len())
+            .finish()
     }
 }

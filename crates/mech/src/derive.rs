@@ -1,0 +1,259 @@
+//! The Lagrange derivation: T, V, L, every Lagrange term, generalized forces by
+//! virtual work, the equations and their mass-matrix form, joint reactions and
+//! Coulomb joint friction in its sliding modes.
+
+use crate::error::DeriveError;
+use crate::friction::{friction_modes, FrictionMode};
+use crate::kinematics::{body_kinematics, dot, sub, BodyKinematics};
+use crate::linsolve;
+use crate::loads::{body_forces, nonconservative_loads, ScalarLoad};
+use crate::model::{Model, SpringKind, Vec2};
+use crate::reactions::joint_reactions;
+use sym::{Id, SymId};
+
+/// The three Lagrange terms of one coordinate.
+#[derive(Clone, Debug)]
+pub struct LagrangeTerms {
+    /// ∂L/∂q̇ᵢ
+    pub momentum: Id,
+    /// d/dt ∂L/∂q̇ᵢ
+    pub momentum_rate: Id,
+    /// ∂L/∂qᵢ
+    pub coordinate_derivative: Id,
+}
+
+/// The reaction at a joint: the force its parent exerts on its child.
+#[derive(Clone, Debug)]
+pub struct Reaction {
+    /// Index into the model's joints.
+    pub joint: usize,
+    /// In (q, q̇, q̈, t).
+    pub force: Vec2,
+    /// In (q, q̇, t) after eliminating q̈ with the equations of motion; present for
+    /// systems of at most [`linsolve::MAX_SYMBOLIC_SOLVE`] coordinates.
+    pub eliminated: Option<Vec2>,
+}
+
+/// Everything the derivation produced, in the order a textbook shows it.
+#[derive(Clone, Debug)]
+pub struct Derivation {
+    /// Positions, velocities and accelerations of every body.
+    pub kinematics: Vec<BodyKinematics>,
+    /// Kinetic energy of each body.
+    pub body_kinetic_energies: Vec<Id>,
+    /// T.
+    pub kinetic_energy: Id,
+    /// V.
+    pub potential_energy: Id,
+    /// L = T − V.
+    pub lagrangian: Id,
+    /// Lagrange terms per coordinate.
+    pub terms: Vec<LagrangeTerms>,
+    /// Qᵢ per coordinate (friction included; may contain q̈ through a reaction).
+    pub generalized_forces: Vec<Id>,
+    /// Eᵢ = d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ − Qᵢ; the equations of motion are Eᵢ = 0.
+    pub equations: Vec<Id>,
+    /// M(q) in M q̈ = f.
+    pub mass_matrix: Vec<Vec<Id>>,
+    /// f(q, q̇, t).
+    pub forcing: Vec<Id>,
+    /// Reactions at every joint.
+    pub reactions: Vec<Reaction>,
+    /// Coulomb friction at joints, in sliding modes, with the sticking condition.
+    pub frictions: Vec<FrictionMode>,
+    /// Is M symmetric (it is without friction)?
+    pub symmetric: bool,
+}
+
+/// Generalized forces Qᵢ = Σ W ∂s/∂qᵢ of scalar loads.
+pub fn virtual_work(model: &mut Model, loads: &[ScalarLoad]) -> Vec<Id> {
+    let coords: Vec<SymId> = model.coordinates.iter().map(|c| c.symbol).collect();
+    coords
+        .iter()
+        .map(|&q| {
+            let terms: Vec<Id> = loads
+                .iter()
+                .map(|l| {
+                    let d = model.cx.diff(l.measure, q);
+                    model.cx.mul2(l.value, d)
+                })
+                .collect();
+            let s = model.cx.add(&terms);
+            model.cx.simplify(s)
+        })
+        .collect()
+}
+
+/// V: gravity, springs and extra potentials, simplified.
+pub fn potential_energy(model: &mut Model) -> Id {
+    let mut terms = Vec::new();
+    if let Some(g) = model.gravity.clone() {
+        for b in 0..model.bodies.len() {
+            // V = −m g (u · r_G)
+            let r = model.bodies[b].position;
+            let h = dot(model, g.direction, r);
+            let mg = model.cx.mul2(model.bodies[b].mass, g.g);
+            let v = model.cx.mul2(mg, h);
+            terms.push(model.cx.neg(v));
+        }
+    }
+    let half = model.cx.frac(1, 2);
+    for i in 0..model.springs.len() {
+        let s = model.springs[i].clone();
+        let stretch2 = match s.kind {
+            SpringKind::On(e) => {
+                let d = model.cx.sub(e, s.free_length);
+                model.cx.powi(d, 2)
+            }
+            SpringKind::Between(p1, p2) => {
+                let d = sub(model, model.points[p2].position, model.points[p1].position);
+                let dd = dot(model, d, d);
+                if model.cx.is_zero(s.free_length) {
+                    dd
+                } else {
+                    let len = model.cx.sqrt(dd);
+                    let e = model.cx.sub(len, s.free_length);
+                    model.cx.powi(e, 2)
+                }
+            }
+        };
+        terms.push(model.cx.mul(&[half, s.stiffness, stretch2]));
+    }
+    terms.extend(model.potentials.iter().copied());
+    let v = model.cx.add(&terms);
+    model.cx.simplify(v)
+}
+
+/// Kinetic energy of each body: ½ m |ṙ_G|² + ½ I ω².
+pub fn kinetic_energies(model: &mut Model, kin: &[BodyKinematics]) -> Vec<Id> {
+    let half = model.cx.frac(1, 2);
+    (0..model.bodies.len())
+        .map(|b| {
+            let v2 = dot(model, kin[b].velocity, kin[b].velocity);
+            let t = model.cx.mul(&[half, model.bodies[b].mass, v2]);
+            let w2 = model.cx.powi(kin[b].angular_velocity, 2);
+            let r = model.cx.mul(&[half, model.bodies[b].inertia, w2]);
+            let s = model.cx.add2(t, r);
+            model.cx.simplify(s)
+        })
+        .collect()
+}
+
+/// Splits equations Eᵢ = 0 into M q̈ = f.
+pub fn mass_matrix_form(
+    model: &mut Model,
+    equations: &[Id],
+) -> Result<(Vec<Vec<Id>>, Vec<Id>), DeriveError> {
+    let acc = model.accelerations();
+    let mut mass = Vec::with_capacity(equations.len());
+    let mut forcing = Vec::with_capacity(equations.len());
+    for (i, &e) in equations.iter().enumerate() {
+        let lf = model.cx.linear_coefficients(e, &acc).map_err(|err| {
+            DeriveError::NotLinearInAccelerations {
+                coordinate: model.cx.symbol(model.coordinates[i].symbol).name.clone(),
+                detail: err.to_string(),
+            }
+        })?;
+        mass.push(lf.coefficients);
+        let f = model.cx.neg(lf.rest);
+        forcing.push(model.cx.simplify(f));
+    }
+    Ok((mass, forcing))
+}
+
+/// Derives the equations of motion of `model` with Lagrange's equations.
+pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
+    crate::validate::validate(model)?;
+    let kin = body_kinematics(model);
+    let body_kinetic_energies = kinetic_energies(model, &kin);
+    let t = model.cx.add(&body_kinetic_energies);
+    let kinetic_energy = model.cx.simplify(t);
+    let potential_energy = potential_energy(model);
+    let l = model.cx.sub(kinetic_energy, potential_energy);
+    let lagrangian = model.cx.simplify(l);
+
+    let mut terms = Vec::with_capacity(model.coordinates.len());
+    for i in 0..model.coordinates.len() {
+        let c = model.coordinates[i].clone();
+        let p = model.cx.diff(lagrangian, c.velocity);
+        let momentum = model.cx.simplify(p);
+        let dp = model.cx.time_derivative(momentum);
+        let momentum_rate = model.cx.simplify(dp);
+        let dq = model.cx.diff(lagrangian, c.symbol);
+        let coordinate_derivative = model.cx.simplify(dq);
+        terms.push(LagrangeTerms {
+            momentum,
+            momentum_rate,
+            coordinate_derivative,
+        });
+    }
+
+    let forces = body_forces(model, true);
+    let reaction_forces = joint_reactions(model, &kin, &forces);
+    let loads = nonconservative_loads(model);
+    let mut generalized_forces = virtual_work(model, &loads);
+    let frictions = friction_modes(model, &reaction_forces);
+    for f in &frictions {
+        for (q, &fq) in generalized_forces.iter_mut().zip(&f.generalized_force) {
+            let s = model.cx.add2(*q, fq);
+            *q = model.cx.simplify(s);
+        }
+    }
+
+    let equations: Vec<Id> = terms
+        .iter()
+        .zip(&generalized_forces)
+        .map(|(t, &q)| {
+            let lhs = model.cx.sub(t.momentum_rate, t.coordinate_derivative);
+            let e = model.cx.sub(lhs, q);
+            model.cx.simplify(e)
+        })
+        .collect();
+    let (mass_matrix, forcing) = mass_matrix_form(model, &equations)?;
+    let n = mass_matrix.len();
+    let pairs: Vec<(Id, Id)> = (0..n)
+        .flat_map(|i| ((i + 1)..n).map(move |j| (i, j)))
+        .map(|(i, j)| (mass_matrix[i][j], mass_matrix[j][i]))
+        .collect();
+    let symmetric = pairs.into_iter().all(|(a, b)| model.cx.equivalent(a, b));
+
+    let qdd = linsolve::solve(&mut model.cx, &mass_matrix, &forcing);
+    let reactions = reaction_forces
+        .iter()
+        .enumerate()
+        .map(|(j, &force)| {
+            let eliminated = qdd.as_ref().map(|x| {
+                let map: Vec<(SymId, Id)> = model
+                    .accelerations()
+                    .into_iter()
+                    .zip(x.iter().copied())
+                    .collect();
+                let fx = model.cx.substitute(force[0], &map);
+                let fy = model.cx.substitute(force[1], &map);
+                [model.cx.simplify(fx), model.cx.simplify(fy)]
+            });
+            Reaction {
+                joint: j,
+                force,
+                eliminated,
+            }
+        })
+        .collect();
+    let frictions = crate::friction::with_holding(model, frictions, &equations);
+
+    Ok(Derivation {
+        kinematics: kin,
+        body_kinetic_energies,
+        kinetic_energy,
+        potential_energy,
+        lagrangian,
+        terms,
+        generalized_forces,
+        equations,
+        mass_matrix,
+        forcing,
+        reactions,
+        frictions,
+        symmetric,
+    })
+}
