@@ -50,6 +50,7 @@ mod rational;
 mod simplify;
 mod subs;
 mod symbol;
+mod together;
 mod trig;
 
 pub use code::{float_literal, sign_helper, Lang};

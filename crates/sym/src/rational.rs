@@ -81,6 +81,11 @@ impl Rational {
         }
     }
 
+    /// `n / d` from big integers (`d ≠ 0`).
+    pub fn from_bigs(n: BigInt, d: BigInt) -> Rational {
+        Self::from_big(BigRational::new(n, d))
+    }
+
     /// Sum.
     pub fn add(&self, o: &Rational) -> Rational {
         if let (Rational::Small(a, b), Rational::Small(c, d)) = (self, o) {

@@ -37,19 +37,30 @@ impl Context {
 
     /// The form to show a reader: simplified, with whichever of sin² or cos² elimination
     /// gives the smaller expression, and products of sines and cosines of two angles
-    /// recombined into sin/cos of their sum or difference where both terms are present.
-    /// Deterministic; equal in value to `e`.
+    /// recombined into sin/cos of their sum or difference where both terms are present;
+    /// sums of fractions over one common denominator. Deterministic; equal in value to `e`.
     pub fn display_form(&mut self, e: Id) -> Id {
+        let (n, d) = self.together(e);
+        // one choice of sin² or cos² elimination for numerator and denominator alike
+        let forms: Vec<(Id, Id)> = [Eliminate::Sin, Eliminate::Cos]
+            .into_iter()
+            .map(|w| (self.reduced(n, w), self.reduced(d, w)))
+            .collect();
+        let size = |cx: &Self, (a, b): (Id, Id)| cx.tree_size(a) + cx.tree_size(b);
+        let (n, d) = if size(self, forms[1]) < size(self, forms[0]) {
+            forms[1]
+        } else {
+            forms[0]
+        };
+        let n = self.combine_trig(n);
+        let d = self.combine_trig(d);
+        self.div(n, d)
+    }
+
+    fn reduced(&mut self, e: Id, which: Eliminate) -> Id {
         let t = self.expand_trig(e);
         let x = self.expand(t);
-        let by_sin = self.reduce_trig(x, Eliminate::Sin);
-        let by_cos = self.reduce_trig(x, Eliminate::Cos);
-        let pick = if self.tree_size(by_cos) < self.tree_size(by_sin) {
-            by_cos
-        } else {
-            by_sin
-        };
-        self.combine_trig(pick)
+        self.reduce_trig(x, which)
     }
 
     /// Number of nodes of `e` counted as a tree (shared subexpressions counted each time).

@@ -1,0 +1,87 @@
+//! `lagrange`: derive, check and simulate the equations of motion of planar
+//! mechanical systems described in model files.
+//!
+//! Exit codes: 0 success; 1 `check` found a disagreement; 2 bad input (a model
+//! file error, an unknown option value).
+
+mod check;
+mod derive;
+mod load;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "lagrange",
+    version,
+    about = "Equations of motion by Lagrange's equations: derived, checked, simulated"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum FormatArg {
+    Text,
+    Latex,
+    Markdown,
+    Json,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Derive the equations of motion step by step.
+    Derive {
+        /// The model file (`.lag`; the extension may be left out).
+        model: String,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: FormatArg,
+        /// Write to this file instead of standard output.
+        #[arg(long, short)]
+        out: Option<String>,
+    },
+    /// Derive the equations a second, independent way (Newton–Euler) and compare.
+    Check {
+        /// The model file.
+        model: String,
+        /// Random states at which M is tested for positive definiteness.
+        #[arg(long, default_value_t = 32)]
+        samples: usize,
+        /// Replace a body's inertia in the Newton–Euler path only (`BODY=EXPR`), to
+        /// see the checker catch a wrong model.
+        #[arg(long, hide = true)]
+        perturb_inertia: Option<String>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Derive { model, format, out } => {
+            derive::run(&model, format.into(), out.as_deref())
+        }
+        Command::Check {
+            model,
+            samples,
+            perturb_inertia,
+        } => check::run(&model, samples, perturb_inertia.as_deref()),
+    };
+    match result {
+        Ok(code) => code,
+        Err(failure) => failure.report(),
+    }
+}
+
+impl From<FormatArg> for report::Format {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Text => report::Format::Text,
+            FormatArg::Latex => report::Format::Latex,
+            FormatArg::Markdown => report::Format::Markdown,
+            FormatArg::Json => report::Format::Json,
+        }
+    }
+}

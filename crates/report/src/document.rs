@@ -1,0 +1,318 @@
+//! The derivation as a document: sections of equations in the lecture's order,
+//! independent of the output format.
+
+use mech::{Attachment, Derivation, Model, NormalForce};
+use sym::{latex_name, unicode_name, Id, SymId};
+
+/// The left-hand side of a displayed equation, in each notation.
+#[derive(Clone, Debug)]
+pub struct Label {
+    /// Unicode, for terminals and Markdown prose.
+    pub text: String,
+    /// LaTeX math.
+    pub latex: String,
+}
+
+impl Label {
+    fn new(text: impl Into<String>, latex: impl Into<String>) -> Label {
+        Label {
+            text: text.into(),
+            latex: latex.into(),
+        }
+    }
+}
+
+/// One displayed item.
+#[derive(Clone, Debug)]
+pub enum Item {
+    /// `label = expression`.
+    Scalar(Label, Id),
+    /// `label = (x, y)`.
+    Vector(Label, [Id; 2]),
+    /// `lhs = rhs`, both expressions.
+    Relation(Id, Id),
+    /// A sentence of explanation.
+    Note(String),
+    /// `M q̈ = f`.
+    MatrixForm {
+        /// Rows of M.
+        mass: Vec<Vec<Id>>,
+        /// q̈ symbols.
+        accelerations: Vec<SymId>,
+        /// f.
+        forcing: Vec<Id>,
+    },
+}
+
+/// A titled group of items.
+#[derive(Clone, Debug)]
+pub struct Section {
+    /// Heading.
+    pub title: String,
+    /// Contents.
+    pub items: Vec<Item>,
+}
+
+/// The whole derivation.
+#[derive(Clone, Debug)]
+pub struct Document {
+    /// Title (the model's name).
+    pub title: String,
+    /// Sections in order.
+    pub sections: Vec<Section>,
+}
+
+fn name(model: &Model, s: SymId) -> String {
+    model.cx.symbol(s).name.clone()
+}
+
+fn body_label(prefix_text: &str, prefix_latex: &str, body: &str) -> Label {
+    Label::new(
+        format!("{prefix_text}_{body}"),
+        format!(
+            "{prefix_latex}_{{\\mathrm{{{}}}}}",
+            body.replace('_', "\\_")
+        ),
+    )
+}
+
+fn sym_latex(model: &Model, s: SymId) -> String {
+    let sym = model.cx.symbol(s);
+    sym.latex.clone().unwrap_or_else(|| latex_name(&sym.name))
+}
+
+fn sym_text(model: &Model, s: SymId) -> String {
+    unicode_name(&model.cx.symbol(s).name)
+}
+
+/// Builds the document of a derivation. Every expression is put in display form.
+pub fn build(model: &mut Model, d: &Derivation) -> Document {
+    fn show(model: &mut Model, e: Id) -> Id {
+        model.cx.display_form(e)
+    }
+    let mut sections = Vec::new();
+
+    let coords = model.coordinates.clone();
+    let mut items = vec![Item::Note(format!(
+        "Generalized coordinates: {}.",
+        coords
+            .iter()
+            .map(|c| sym_text(model, c.symbol))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))];
+    for (b, k) in d.kinematics.iter().enumerate() {
+        let bname = model.bodies[b].name.clone();
+        let p = [show(model, k.position[0]), show(model, k.position[1])];
+        items.push(Item::Vector(body_label("r", "\\mathbf{r}", &bname), p));
+        if !model.bodies[b].is_particle {
+            let a = show(model, k.angle);
+            items.push(Item::Scalar(body_label("φ", "\\varphi", &bname), a));
+        }
+    }
+    sections.push(Section {
+        title: "Positions".into(),
+        items,
+    });
+
+    let mut items = Vec::new();
+    for (b, k) in d.kinematics.iter().enumerate() {
+        let bname = model.bodies[b].name.clone();
+        let v = [show(model, k.velocity[0]), show(model, k.velocity[1])];
+        items.push(Item::Vector(body_label("v", "\\mathbf{v}", &bname), v));
+        if !model.bodies[b].is_particle {
+            let w = show(model, k.angular_velocity);
+            items.push(Item::Scalar(body_label("ω", "\\omega", &bname), w));
+        }
+    }
+    sections.push(Section {
+        title: "Velocities".into(),
+        items,
+    });
+
+    let mut items = vec![Item::Note(
+        "T = Σ ½ m |v_G|² + ½ I_G ω² over the bodies.".into(),
+    )];
+    for (b, &t) in d.body_kinetic_energies.iter().enumerate() {
+        let bname = model.bodies[b].name.clone();
+        let t = show(model, t);
+        items.push(Item::Scalar(body_label("T", "T", &bname), t));
+    }
+    let t = show(model, d.kinetic_energy);
+    items.push(Item::Scalar(Label::new("T", "T"), t));
+    sections.push(Section {
+        title: "Kinetic energy".into(),
+        items,
+    });
+
+    let v = show(model, d.potential_energy);
+    let l = show(model, d.lagrangian);
+    sections.push(Section {
+        title: "Potential energy and Lagrangian".into(),
+        items: vec![
+            Item::Scalar(Label::new("V", "V"), v),
+            Item::Scalar(Label::new("L = T − V", "L = T - V"), l),
+        ],
+    });
+
+    for (i, c) in coords.iter().enumerate() {
+        let (qt, qdt) = (sym_text(model, c.symbol), sym_text(model, c.velocity));
+        let (ql, qdl) = (sym_latex(model, c.symbol), sym_latex(model, c.velocity));
+        let terms = &d.terms[i];
+        let p = show(model, terms.momentum);
+        let dp = show(model, terms.momentum_rate);
+        let dq = show(model, terms.coordinate_derivative);
+        sections.push(Section {
+            title: format!("Lagrange terms for {}", name(model, c.symbol)),
+            items: vec![
+                Item::Scalar(
+                    Label::new(format!("∂L/∂{qdt}"), format!("\\frac{{\\partial L}}{{\\partial {qdl}}}")),
+                    p,
+                ),
+                Item::Scalar(
+                    Label::new(
+                        format!("d/dt(∂L/∂{qdt})"),
+                        format!("\\frac{{d}}{{dt}}\\left(\\frac{{\\partial L}}{{\\partial {qdl}}}\\right)"),
+                    ),
+                    dp,
+                ),
+                Item::Scalar(
+                    Label::new(format!("∂L/∂{qt}"), format!("\\frac{{\\partial L}}{{\\partial {ql}}}")),
+                    dq,
+                ),
+            ],
+        });
+    }
+
+    let mut items = vec![Item::Note(
+        "Qᵢ = Σ F·∂r/∂qᵢ + Σ M·∂φ/∂qᵢ, by virtual work of the nonconservative forces and moments."
+            .into(),
+    )];
+    for (i, c) in coords.iter().enumerate() {
+        let q = show(model, d.generalized_forces[i]);
+        items.push(Item::Scalar(
+            Label::new(
+                format!("Q_{}", sym_text(model, c.symbol)),
+                format!("Q_{{{}}}", sym_latex(model, c.symbol)),
+            ),
+            q,
+        ));
+    }
+    sections.push(Section {
+        title: "Generalized forces".into(),
+        items,
+    });
+
+    let mut items = vec![Item::Note(
+        "d/dt(∂L/∂q̇ᵢ) − ∂L/∂qᵢ = Qᵢ for each coordinate:".into(),
+    )];
+    for i in 0..coords.len() {
+        let lhs = model
+            .cx
+            .sub(d.terms[i].momentum_rate, d.terms[i].coordinate_derivative);
+        let lhs = show(model, lhs);
+        let rhs = show(model, d.generalized_forces[i]);
+        items.push(Item::Relation(lhs, rhs));
+    }
+    sections.push(Section {
+        title: "Equations of motion".into(),
+        items,
+    });
+
+    let mass: Vec<Vec<Id>> = d
+        .mass_matrix
+        .iter()
+        .map(|row| row.iter().map(|&e| show(model, e)).collect())
+        .collect();
+    let forcing: Vec<Id> = d.forcing.iter().map(|&e| show(model, e)).collect();
+    let mut items = vec![Item::MatrixForm {
+        mass,
+        accelerations: model.accelerations(),
+        forcing,
+    }];
+    items.push(Item::Note(if d.symmetric {
+        "M is symmetric.".into()
+    } else {
+        "M is not symmetric: joint friction couples the accelerations through the reaction.".into()
+    }));
+    sections.push(Section {
+        title: "Mass-matrix form".into(),
+        items,
+    });
+
+    if !d.reactions.is_empty() {
+        let mut items = vec![Item::Note(
+            "R: the force the parent exerts on the child at each joint, from Newton's law on the subtree beyond it."
+                .into(),
+        )];
+        for r in &d.reactions {
+            let j = model.joints[r.joint].clone();
+            let parent = match j.parent {
+                Attachment::Ground => "ground".to_string(),
+                Attachment::Body(b) => model.bodies[b].name.clone(),
+            };
+            items.push(Item::Note(format!(
+                "Joint {}: {} on {}.",
+                j.name, parent, model.bodies[j.child].name
+            )));
+            let f = [show(model, r.force[0]), show(model, r.force[1])];
+            items.push(Item::Vector(body_label("R", "\\mathbf{R}", &j.name), f));
+            if let Some(e) = r.eliminated {
+                let f = [show(model, e[0]), show(model, e[1])];
+                items.push(Item::Note("With the accelerations eliminated:".into()));
+                items.push(Item::Vector(body_label("R", "\\mathbf{R}", &j.name), f));
+            }
+        }
+        sections.push(Section {
+            title: "Reactions".into(),
+            items,
+        });
+    }
+
+    for f in &d.frictions {
+        let fr = model.frictions[f.friction].clone();
+        let jname = model.joints[f.joint].name.clone();
+        let s = sym_text(model, f.direction);
+        let mut items = vec![Item::Note(match fr.normal {
+            NormalForce::Along(_) => format!(
+                "Coulomb friction in joint {jname}: moment of magnitude μ e |N| opposing the relative rotation, N the reaction's component along the given direction. Sliding with {s} = sgn ω_rel (N > 0):"
+            ),
+            NormalForce::Resultant => format!(
+                "Coulomb friction in joint {jname} (journal bearing): moment of magnitude μ e |R| opposing the relative rotation. Sliding with {s} = sgn ω_rel:"
+            ),
+        })];
+        let n = show(model, f.normal);
+        items.push(Item::Scalar(body_label("N", "N", &jname), n));
+        let m = show(model, f.moment);
+        items.push(Item::Scalar(body_label("M_friction", "M^{f}", &jname), m));
+        let w = show(model, f.relative_rate);
+        items.push(Item::Scalar(
+            body_label("ω_rel", "\\omega^{rel}", &jname),
+            w,
+        ));
+        match &f.holding {
+            Some(h) => {
+                items.push(Item::Note(
+                    "Stuck (ω_rel = 0): the joint holds the moment τ below, and stays stuck while |τ| ≤ μ e |N|; it slips in the direction of τ."
+                    .into(),
+                ));
+                let tau = show(model, h.moment);
+                items.push(Item::Scalar(body_label("τ", "\\tau", &jname), tau));
+                let n = show(model, h.normal);
+                items.push(Item::Scalar(body_label("N_stuck", "N^{stuck}", &jname), n));
+            }
+            None => items.push(Item::Note(
+                "Stuck (ω_rel = 0): the holding moment is found numerically from the locked equations.".into(),
+            )),
+        }
+        sections.push(Section {
+            title: format!("Coulomb friction at {jname}"),
+            items,
+        });
+    }
+
+    Document {
+        title: model.name.clone(),
+        sections,
+    }
+}

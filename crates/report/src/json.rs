@@ -1,0 +1,170 @@
+//! The machine-readable derivation (schema in `docs/json-schema.md`). Every
+//! expression is a string in the model's expression syntax, in display form.
+
+use mech::{Attachment, Derivation, Model, NormalForce};
+use serde_json::{json, Map, Value};
+use sym::Id;
+
+/// Version tag of the schema; bumped on incompatible changes.
+pub const SCHEMA: &str = "lagrange-derivation/1";
+
+fn e(model: &mut Model, x: Id) -> Value {
+    let d = model.cx.display_form(x);
+    Value::String(model.cx.to_plain(d))
+}
+
+fn v2(model: &mut Model, v: [Id; 2]) -> Value {
+    json!([e(model, v[0]), e(model, v[1])])
+}
+
+fn name(model: &Model, s: sym::SymId) -> String {
+    model.cx.symbol(s).name.clone()
+}
+
+fn attachment(model: &Model, a: Attachment) -> String {
+    match a {
+        Attachment::Ground => "ground".into(),
+        Attachment::Body(b) => model.bodies[b].name.clone(),
+    }
+}
+
+/// The derivation as a JSON value.
+pub fn to_json(model: &mut Model, d: &Derivation) -> Value {
+    let coords = model.coordinates.clone();
+    let coordinates: Vec<Value> = coords
+        .iter()
+        .map(|c| {
+            json!({
+                "name": name(model, c.symbol),
+                "velocity": name(model, c.velocity),
+                "acceleration": name(model, c.acceleration),
+                "initial": c.initial.map(|x| e(model, x)),
+                "initial_rate": c.initial_rate.map(|x| e(model, x)),
+            })
+        })
+        .collect();
+    let parameters: Vec<Value> = model
+        .parameters
+        .clone()
+        .iter()
+        .map(|p| {
+            json!({
+                "name": name(model, p.symbol),
+                "value": p.value.map(|x| e(model, x)),
+                "unit": p.unit,
+            })
+        })
+        .collect();
+    let definitions: Vec<Value> = model
+        .definitions
+        .clone()
+        .iter()
+        .map(|df| json!({"name": name(model, df.symbol), "value": e(model, df.value)}))
+        .collect();
+    let inputs: Vec<Value> = model
+        .inputs
+        .clone()
+        .iter()
+        .map(|i| json!({"name": name(model, i.symbol), "definition": i.definition.map(|x| e(model, x))}))
+        .collect();
+    let bodies: Vec<Value> = (0..model.bodies.len())
+        .map(|b| {
+            let k = d.kinematics[b].clone();
+            json!({
+                "name": model.bodies[b].name,
+                "kind": if model.bodies[b].is_particle { "particle" } else { "rigid" },
+                "mass": e(model, model.bodies[b].mass),
+                "inertia": e(model, model.bodies[b].inertia),
+                "position": v2(model, k.position),
+                "velocity": v2(model, k.velocity),
+                "acceleration": v2(model, k.acceleration),
+                "angle": e(model, k.angle),
+                "angular_velocity": e(model, k.angular_velocity),
+                "kinetic_energy": e(model, d.body_kinetic_energies[b]),
+            })
+        })
+        .collect();
+    let mut terms = Map::new();
+    let mut gforces = Map::new();
+    let mut equations = Vec::new();
+    for (i, c) in coords.iter().enumerate() {
+        let t = d.terms[i].clone();
+        terms.insert(
+            name(model, c.symbol),
+            json!({
+                "dL_dqdot": e(model, t.momentum),
+                "ddt_dL_dqdot": e(model, t.momentum_rate),
+                "dL_dq": e(model, t.coordinate_derivative),
+            }),
+        );
+        gforces.insert(name(model, c.symbol), e(model, d.generalized_forces[i]));
+        let lhs = model.cx.sub(t.momentum_rate, t.coordinate_derivative);
+        equations.push(json!({
+            "coordinate": name(model, c.symbol),
+            "lhs": e(model, lhs),
+            "rhs": e(model, d.generalized_forces[i]),
+            "residual": e(model, d.equations[i]),
+        }));
+    }
+    let mass_matrix: Vec<Value> = d
+        .mass_matrix
+        .iter()
+        .map(|row| Value::Array(row.iter().map(|&x| e(model, x)).collect()))
+        .collect();
+    let forcing: Vec<Value> = d.forcing.iter().map(|&x| e(model, x)).collect();
+    let reactions: Vec<Value> = d
+        .reactions
+        .iter()
+        .map(|r| {
+            let j = model.joints[r.joint].clone();
+            json!({
+                "joint": j.name,
+                "parent": attachment(model, j.parent),
+                "child": model.bodies[j.child].name,
+                "force": v2(model, r.force),
+                "force_eliminated": r.eliminated.map(|f| v2(model, f)),
+            })
+        })
+        .collect();
+    let frictions: Vec<Value> = d
+        .frictions
+        .iter()
+        .map(|f| {
+            let fr = model.frictions[f.friction].clone();
+            json!({
+                "joint": model.joints[f.joint].name,
+                "model": match fr.normal { NormalForce::Along(_) => "along", NormalForce::Resultant => "resultant" },
+                "coefficient": e(model, fr.coefficient),
+                "radius": e(model, fr.radius),
+                "direction": name(model, f.direction),
+                "normal": e(model, f.normal),
+                "normal_symbol": f.normal_symbol.map(|s| name(model, s)),
+                "relative_rate": e(model, f.relative_rate),
+                "moment": e(model, f.moment),
+                "holding_moment": f.holding.as_ref().map(|h| e(model, h.moment)),
+                "holding_normal": f.holding.as_ref().map(|h| e(model, h.normal)),
+            })
+        })
+        .collect();
+    json!({
+        "schema": SCHEMA,
+        "model": model.name,
+        "time": "t",
+        "coordinates": coordinates,
+        "parameters": parameters,
+        "definitions": definitions,
+        "inputs": inputs,
+        "bodies": bodies,
+        "kinetic_energy": e(model, d.kinetic_energy),
+        "potential_energy": e(model, d.potential_energy),
+        "lagrangian": e(model, d.lagrangian),
+        "lagrange_terms": terms,
+        "generalized_forces": gforces,
+        "equations": equations,
+        "mass_matrix": mass_matrix,
+        "forcing": forcing,
+        "mass_matrix_symmetric": d.symmetric,
+        "reactions": reactions,
+        "frictions": frictions,
+    })
+}

@@ -1,0 +1,52 @@
+//! # report — the derivation shown step by step
+//!
+//! [`render`] gives the derivation of a model in the lecture's order (positions,
+//! velocities, T, V, L, the Lagrange terms, Q, the equations, the mass-matrix
+//! form, reactions, friction) as Unicode text, LaTeX, Markdown or JSON.
+//!
+//! ```
+//! let mut f = model::read_model("p.lag", "coordinate x\nparticle p mass m at (x, 0)\nparameter m").unwrap();
+//! let d = mech::derive(&mut f.model).unwrap();
+//! let text = report::render(&mut f.model, &d, report::Format::Text);
+//! assert!(text.contains("T = m·x\u{307}²/2")); // ẋ: x with a combining dot
+//! ```
+
+mod document;
+mod json;
+mod render;
+
+pub use document::{build as build_document, Document, Item, Label, Section};
+pub use json::{to_json, SCHEMA};
+
+/// Output formats of [`render`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Unicode text for a terminal.
+    Text,
+    /// A LaTeX document.
+    Latex,
+    /// Markdown with `$$` math.
+    Markdown,
+    /// JSON (`docs/json-schema.md`).
+    Json,
+}
+
+/// The derivation in the chosen format.
+pub fn render(model: &mut mech::Model, d: &mech::Derivation, format: Format) -> String {
+    match format {
+        Format::Json => {
+            let v = to_json(model, d);
+            let mut s = serde_json::to_string_pretty(&v).unwrap_or_default();
+            s.push('\n');
+            s
+        }
+        _ => {
+            let doc = document::build(model, d);
+            match format {
+                Format::Text => render::text(&model.cx, &doc),
+                Format::Latex => render::latex(&model.cx, &doc),
+                _ => render::markdown(&model.cx, &doc),
+            }
+        }
+    }
+}

@@ -1,0 +1,233 @@
+//! Renders a [`Document`] as terminal text, LaTeX or Markdown.
+
+use crate::document::{Document, Item};
+use sym::{latex_name, unicode_name, Context, SymId};
+
+fn acc_text(cx: &Context, s: SymId) -> String {
+    unicode_name(&cx.symbol(s).name)
+}
+
+fn acc_latex(cx: &Context, s: SymId) -> String {
+    let sym = cx.symbol(s);
+    sym.latex.clone().unwrap_or_else(|| latex_name(&sym.name))
+}
+
+/// Unicode text for a terminal.
+pub fn text(cx: &Context, doc: &Document) -> String {
+    let mut out = String::new();
+    out.push_str(&format!(
+        "Equations of motion of `{}` by Lagrange's equations\n",
+        doc.title
+    ));
+    for s in &doc.sections {
+        out.push('\n');
+        out.push_str(&s.title);
+        out.push('\n');
+        out.push_str(&"─".repeat(s.title.chars().count()));
+        out.push('\n');
+        for item in &s.items {
+            match item {
+                Item::Note(n) => out.push_str(&format!("{n}\n")),
+                Item::Scalar(l, e) => {
+                    out.push_str(&format!("  {} = {}\n", l.text, cx.to_unicode(*e)))
+                }
+                Item::Vector(l, v) => out.push_str(&format!(
+                    "  {} = ({}, {})\n",
+                    l.text,
+                    cx.to_unicode(v[0]),
+                    cx.to_unicode(v[1])
+                )),
+                Item::Relation(a, b) => out.push_str(&format!(
+                    "  {} = {}\n",
+                    cx.to_unicode(*a),
+                    cx.to_unicode(*b)
+                )),
+                Item::MatrixForm {
+                    mass,
+                    accelerations,
+                    forcing,
+                } => {
+                    out.push_str("  M(q) q̈ = f(q, q̇, t) with\n");
+                    let qdd: Vec<String> = accelerations.iter().map(|&s| acc_text(cx, s)).collect();
+                    out.push_str(&format!("  q̈ = ({})\n", qdd.join(", ")));
+                    out.push_str("  M =\n");
+                    for row in mass {
+                        let r: Vec<String> = row.iter().map(|&e| cx.to_unicode(e)).collect();
+                        out.push_str(&format!("    [ {} ]\n", r.join(",  ")));
+                    }
+                    out.push_str("  f =\n");
+                    for &e in forcing {
+                        out.push_str(&format!("    [ {} ]\n", cx.to_unicode(e)));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+fn latex_escape_text(s: &str) -> String {
+    let mut out = String::new();
+    for c in s.chars() {
+        match c {
+            '_' => out.push_str("\\_"),
+            '&' => out.push_str("\\&"),
+            '%' => out.push_str("\\%"),
+            '#' => out.push_str("\\#"),
+            '$' => out.push_str("\\$"),
+            '{' => out.push_str("\\{"),
+            '}' => out.push_str("\\}"),
+            '^' => out.push_str("\\^{}"),
+            '~' => out.push_str("\\~{}"),
+            '\\' => out.push_str("\\textbackslash{}"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// Prose in LaTeX: Unicode math symbols of the notes mapped to commands.
+fn latex_prose(s: &str) -> String {
+    let mut out = String::new();
+    for c in latex_escape_text(s).chars() {
+        match c {
+            'Σ' => out.push_str("$\\Sigma$"),
+            '½' => out.push_str("$\\frac12$"),
+            '²' => out.push_str("$^2$"),
+            'ω' => out.push_str("$\\omega$"),
+            'φ' => out.push_str("$\\varphi$"),
+            'μ' => out.push_str("$\\mu$"),
+            'τ' => out.push_str("$\\tau$"),
+            '∂' => out.push_str("$\\partial$"),
+            '≤' => out.push_str("$\\le$"),
+            '−' => out.push('-'),
+            '·' => out.push_str("$\\cdot$"),
+            '|' => out.push_str("$|$"),
+            'ᵢ' => out.push_str("$_i$"),
+            '̇' => out.push_str("$^{\\cdot}$"),
+            '̈' => out.push_str("$^{\\cdot\\cdot}$"),
+            '–' => out.push_str("--"),
+            c if c.is_ascii() => out.push(c),
+            _ => out.push('?'),
+        }
+    }
+    out
+}
+
+fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
+    let mut in_align = false;
+    let open = |out: &mut String, in_align: &mut bool| {
+        if !*in_align {
+            out.push_str(if markdown {
+                "$$\n\\begin{aligned}\n"
+            } else {
+                "\\begin{align*}\n"
+            });
+            *in_align = true;
+        }
+    };
+    let close = |out: &mut String, in_align: &mut bool| {
+        if *in_align {
+            out.push_str(if markdown {
+                "\\end{aligned}\n$$\n\n"
+            } else {
+                "\\end{align*}\n"
+            });
+            *in_align = false;
+        }
+    };
+    for item in items {
+        match item {
+            Item::Note(n) => {
+                close(out, &mut in_align);
+                if markdown {
+                    out.push_str(&format!("{n}\n\n"));
+                } else {
+                    out.push_str(&format!("{}\n\n", latex_prose(n)));
+                }
+            }
+            Item::Scalar(l, e) => {
+                open(out, &mut in_align);
+                out.push_str(&format!("{} &= {} \\\\\n", l.latex, cx.to_latex(*e)));
+            }
+            Item::Vector(l, v) => {
+                open(out, &mut in_align);
+                out.push_str(&format!(
+                    "{} &= \\left({},\\; {}\\right) \\\\\n",
+                    l.latex,
+                    cx.to_latex(v[0]),
+                    cx.to_latex(v[1])
+                ));
+            }
+            Item::Relation(a, b) => {
+                open(out, &mut in_align);
+                out.push_str(&format!(
+                    "{} &= {} \\\\\n",
+                    cx.to_latex(*a),
+                    cx.to_latex(*b)
+                ));
+            }
+            Item::MatrixForm {
+                mass,
+                accelerations,
+                forcing,
+            } => {
+                close(out, &mut in_align);
+                let rows: Vec<String> = mass
+                    .iter()
+                    .map(|row| {
+                        row.iter()
+                            .map(|&e| cx.to_latex(e))
+                            .collect::<Vec<_>>()
+                            .join(" & ")
+                    })
+                    .collect();
+                let qdd: Vec<String> = accelerations.iter().map(|&s| acc_latex(cx, s)).collect();
+                let f: Vec<String> = forcing.iter().map(|&e| cx.to_latex(e)).collect();
+                let body = format!(
+                    "\\begin{{bmatrix}} {} \\end{{bmatrix}}\n\\begin{{bmatrix}} {} \\end{{bmatrix}}\n=\n\\begin{{bmatrix}} {} \\end{{bmatrix}}\n",
+                    rows.join(" \\\\ "),
+                    qdd.join(" \\\\ "),
+                    f.join(" \\\\ ")
+                );
+                if markdown {
+                    out.push_str(&format!("$$\n{body}$$\n\n"));
+                } else {
+                    out.push_str(&format!("\\begin{{equation*}}\n{body}\\end{{equation*}}\n"));
+                }
+            }
+        }
+    }
+    close(out, &mut in_align);
+}
+
+/// A complete LaTeX document (article class, amsmath only) that compiles with a
+/// stock `pdflatex`.
+pub fn latex(cx: &Context, doc: &Document) -> String {
+    let mut out = String::new();
+    out.push_str("\\documentclass[10pt]{article}\n");
+    out.push_str("\\usepackage{amsmath}\n");
+    out.push_str("\\allowdisplaybreaks\n");
+    out.push_str("\\setlength{\\textwidth}{6.5in}\\setlength{\\oddsidemargin}{0in}\n");
+    out.push_str(&format!(
+        "\\title{{Equations of motion of \\texttt{{{}}}}}\n\\date{{}}\n",
+        latex_escape_text(&doc.title)
+    ));
+    out.push_str("\\begin{document}\n\\maketitle\n");
+    for s in &doc.sections {
+        out.push_str(&format!("\\section*{{{}}}\n", latex_escape_text(&s.title)));
+        latex_lines(cx, &s.items, &mut out, false);
+    }
+    out.push_str("\\end{document}\n");
+    out
+}
+
+/// Markdown with `$$…$$` display math (GitHub, Pandoc, Jupyter).
+pub fn markdown(cx: &Context, doc: &Document) -> String {
+    let mut out = format!("# Equations of motion of `{}`\n\n", doc.title);
+    for s in &doc.sections {
+        out.push_str(&format!("## {}\n\n", s.title));
+        latex_lines(cx, &s.items, &mut out, true);
+    }
+    out
+}
