@@ -362,6 +362,18 @@ impl Context {
                 Node::Num(q) => constant = constant.add(q),
                 Node::Undefined => return self.undefined(),
                 Node::Add(ts) => stack.extend(ts.iter().rev().copied()),
+                Node::Mul(fs) if fs.len() == 2 && matches!(self.node(fs[1]), Node::Add(_)) => {
+                    // c*(a + b) inside a sum merges into it: x - (y + z) = x - y - z
+                    let (c, inner) = (fs[0], fs[1]);
+                    let ts: Small<Id> = match self.node(inner) {
+                        Node::Add(ts) => ts.iter().copied().collect(),
+                        _ => unreachable!("matched a sum"),
+                    };
+                    for &t in ts.iter().rev() {
+                        let scaled = self.mul2(c, t);
+                        stack.push(scaled);
+                    }
+                }
                 _ => {
                     let (c, mono) = self.split_coefficient(t);
                     parts.push((mono, c));
@@ -588,7 +600,49 @@ impl Context {
                 self.mul(&ps)
             }
             Node::Fun(Func::Abs, x) if e.to_i64().is_some_and(|k| k % 2 == 0) => self.pow(x, e),
+            Node::Add(ts) if e.is_negative() || !e.is_integer() => {
+                // (4x + 4y)^-1 = (1/4)(x + y)^-1 and (-x + y)^-1 = -(x - y)^-1: denominators
+                // and roots of sums are kept primitive with a positive leading term
+                let mut c = self.numeric_content(&ts);
+                if e.is_integer() && self.has_negative_sign(ts[0]) {
+                    c = c.neg();
+                }
+                if c.is_one() {
+                    return self.intern(Node::Pow(base, e));
+                }
+                let inv = c.recip().expect("content of a sum is nonzero");
+                let scaled: Small<Id> = ts.iter().map(|&t| self.scale(inv.clone(), t)).collect();
+                let primitive = self.add(&scaled);
+                let cpow = self.pow_number(c, e.clone());
+                let ppow = self.pow(primitive, e);
+                self.mul(&[cpow, ppow])
+            }
             _ => self.intern(Node::Pow(base, e)),
+        }
+    }
+
+    /// The positive rational gcd of the numeric coefficients of `terms`.
+    fn numeric_content(&self, terms: &[Id]) -> Rational {
+        use num_integer::Integer;
+        let mut g: Option<(num_bigint::BigInt, num_bigint::BigInt)> = None;
+        for &t in terms {
+            let c = match self.node(t) {
+                Node::Num(q) => q.clone(),
+                Node::Mul(fs) => match self.node(fs[0]) {
+                    Node::Num(q) => q.clone(),
+                    _ => Rational::ONE,
+                },
+                _ => Rational::ONE,
+            };
+            let (p, q) = c.numer_denom();
+            g = Some(match g {
+                None => (num_traits::Signed::abs(&p), q),
+                Some((gp, gq)) => (gp.gcd(&p), gq.lcm(&q)),
+            });
+        }
+        match g {
+            Some((p, q)) => Rational::from_bigs(p, q),
+            None => Rational::ONE,
         }
     }
 

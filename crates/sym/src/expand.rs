@@ -61,6 +61,21 @@ impl Context {
         r
     }
 
+    /// A product of expanded factors can still hold a sum when powers merged
+    /// (`sqrt(s)*sqrt(s) = s`): expand such a product once more.
+    fn reexpand(&mut self, t: Id) -> Id {
+        let has_sum = match self.node(t) {
+            Node::Add(_) => true,
+            Node::Mul(fs) => fs.iter().any(|&f| matches!(self.node(f), Node::Add(_))),
+            _ => false,
+        };
+        if has_sum {
+            self.expand(t)
+        } else {
+            t
+        }
+    }
+
     /// Product of already expanded factors, distributed over the sums among them.
     fn distribute(&mut self, factors: &[Id]) -> Id {
         let mut plain: SmallVec<[Id; 8]> = SmallVec::new();
@@ -73,6 +88,7 @@ impl Context {
             }
         }
         let head = self.mul(&plain);
+        let head = self.reexpand(head);
         let mut terms: Vec<Id> = vec![head];
         for s in sums {
             let Node::Add(ts) = self.node(s).clone() else {
@@ -81,7 +97,8 @@ impl Context {
             let mut next = Vec::with_capacity(terms.len() * ts.len());
             for &a in &terms {
                 for &b in ts.iter() {
-                    next.push(self.mul2(a, b));
+                    let p = self.mul2(a, b);
+                    next.push(self.reexpand(p));
                 }
             }
             // merge like terms as we go so intermediate lists stay small

@@ -23,10 +23,15 @@ impl Context {
         self.reduce_trig(x, Eliminate::Sin)
     }
 
-    /// Does `e` simplify to 0?
+    /// Does `e` simplify to 0? Sums of fractions are brought over a common
+    /// denominator first, so `a/(m + M) - a/(2*m + 2*M)*2` is recognised as 0.
     pub fn is_zero(&mut self, e: Id) -> bool {
         let s = self.simplify(e);
-        matches!(self.node(s), Node::Num(q) if q.is_zero())
+        if matches!(self.node(s), Node::Num(q) if q.is_zero()) {
+            return true;
+        }
+        let (n, _) = self.together(s);
+        matches!(self.node(n), Node::Num(q) if q.is_zero())
     }
 
     /// Are `a` and `b` equal after simplification?

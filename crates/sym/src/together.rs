@@ -21,6 +21,13 @@ impl Context {
         for f in factors {
             match self.node(f).clone() {
                 Node::Pow(b, e) if e.is_negative() && e.is_integer() => {
+                    // a fraction inside a denominator: 1/(n/d)^k = d^k/n^k
+                    let (b, inner_den) = if matches!(self.node(b), Node::Add(_)) {
+                        self.together(b)
+                    } else {
+                        (b, self.one())
+                    };
+                    num.push(self.pow(inner_den, e.neg()));
                     // 1/(4x + 4y)^k = 4^-k / (x + y)^k: primitive denominators match up
                     let (c, p) = if matches!(self.node(b), Node::Add(_)) {
                         self.content(b)
@@ -85,6 +92,10 @@ impl Context {
         }
         let n = self.add(&numerators);
         let n = self.simplify(n);
+        if matches!(self.node(n), Node::Num(q) if q.is_zero()) {
+            let one = self.one();
+            return (n, one);
+        }
         let dfs: Vec<Id> = lcm.iter().map(|(b, k)| self.pow(*b, k.clone())).collect();
         let d = self.mul(&dfs);
         let d = self.simplify(d);
@@ -112,6 +123,9 @@ impl Context {
     /// Content and primitive part of a sum: the largest monomial (rational
     /// coefficient times powers of atoms) dividing every term, and the quotient.
     pub fn content(&mut self, e: Id) -> (Id, Id) {
+        if matches!(self.node(e), Node::Num(q) if q.is_zero()) {
+            return (self.one(), e);
+        }
         let terms: Vec<Id> = match self.node(e) {
             Node::Add(ts) => ts.to_vec(),
             _ => vec![e],

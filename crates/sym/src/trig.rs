@@ -49,8 +49,11 @@ impl Context {
                 self.pow(b, q)
             }
             Node::Fun(f @ (Func::Sin | Func::Cos), x) => {
+                // the argument in canonical form before it is split, so that the
+                // split does not change when the result is simplified again
                 let x = self.expand_trig(x);
                 let x = self.expand(x);
+                let x = self.reduce_trig(x, Eliminate::Sin);
                 let (s, c) = self.sin_cos_of_sum(x);
                 if f == Func::Sin {
                     s

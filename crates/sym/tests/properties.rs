@@ -170,6 +170,20 @@ proptest! {
     }
 
     #[test]
+    fn together_preserves_value_and_display_is_equivalent(g in gen(), p in point()) {
+        let mut cx = Context::new();
+        let e = build(&mut cx, &g);
+        let (n, d) = cx.together(e);
+        let q = cx.div(n, d);
+        let (a, b) = (eval_at(&cx, e, p), eval_at(&cx, q, p));
+        prop_assert!(close(a, b, 1e-8, 1e-8), "{} = {} but {} / {} = {}",
+            cx.to_plain(e), a, cx.to_plain(n), cx.to_plain(d), b);
+        let shown = cx.display_form(e);
+        prop_assert!(cx.equivalent(e, shown), "{} not recognised equal to its display form {}",
+            cx.to_plain(e), cx.to_plain(shown));
+    }
+
+    #[test]
     fn print_then_parse_gives_the_same_node(g in gen()) {
         let mut cx = Context::new();
         let e = build(&mut cx, &g);
