@@ -494,6 +494,10 @@ impl Reader<'_> {
                 None
             })
             .collect();
+        let is_call = open > 0 && toks[open - 1].word().is_some();
+        if is_call {
+            return Err(not_vector(self, ""));
+        }
         if commas.len() != 1 {
             let extra = if commas.is_empty() {
                 ": found one component".to_string()

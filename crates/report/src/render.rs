@@ -114,6 +114,40 @@ fn latex_prose(s: &str) -> String {
     out
 }
 
+/// Terms per line when a long sum is broken across lines of an `align*`.
+const TERMS_PER_LINE: usize = 3;
+
+/// LaTeX of `e`, a long sum broken after every few terms (`\\ &\quad`), so that
+/// long equations stay on the page.
+fn latex_broken(cx: &Context, e: sym::Id) -> String {
+    let sym::Node::Add(ts) = cx.node(e) else {
+        return cx.to_latex(e);
+    };
+    if ts.len() <= TERMS_PER_LINE + 1 {
+        return cx.to_latex(e);
+    }
+    let mut out = String::new();
+    for (i, &t) in ts.iter().enumerate() {
+        let s = cx.to_latex(t);
+        if i > 0 {
+            if i % TERMS_PER_LINE == 0 {
+                out.push_str(" \\\\\n&\\quad ");
+            } else {
+                out.push(' ');
+            }
+            if !s.starts_with('-') {
+                out.push_str("+ ");
+            } else {
+                out.push_str("- ");
+                out.push_str(&s[1..]);
+                continue;
+            }
+        }
+        out.push_str(&s);
+    }
+    out
+}
+
 fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
     let mut in_align = false;
     let open = |out: &mut String, in_align: &mut bool| {
@@ -148,12 +182,12 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
             }
             Item::Scalar(l, e) => {
                 open(out, &mut in_align);
-                out.push_str(&format!("{} &= {} \\\\\n", l.latex, cx.to_latex(*e)));
+                out.push_str(&format!("{} &= {} \\\\\n", l.latex, latex_broken(cx, *e)));
             }
             Item::Vector(l, v) => {
                 open(out, &mut in_align);
                 out.push_str(&format!(
-                    "{} &= \\left({},\\; {}\\right) \\\\\n",
+                    "{} &= \\begin{{pmatrix}} {} \\\\ {} \\end{{pmatrix}} \\\\\n",
                     l.latex,
                     cx.to_latex(v[0]),
                     cx.to_latex(v[1])
@@ -163,8 +197,8 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
                 open(out, &mut in_align);
                 out.push_str(&format!(
                     "{} &= {} \\\\\n",
-                    cx.to_latex(*a),
-                    cx.to_latex(*b)
+                    latex_broken(cx, *a),
+                    latex_broken(cx, *b)
                 ));
             }
             Item::MatrixForm {

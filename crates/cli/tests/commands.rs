@@ -1,0 +1,214 @@
+//! `lagrange check`, the output formats, determinism and exit codes.
+
+use std::process::{Command, Output};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+
+fn lagrange(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lagrange"))
+        .args(args)
+        .current_dir(ROOT)
+        .output()
+        .expect("the lagrange binary runs")
+}
+
+fn examples() -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(format!("{ROOT}/examples"))
+        .expect("examples/ exists")
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "lag"))
+        .map(|p| format!("examples/{}", p.file_name().unwrap().to_string_lossy()))
+        .collect();
+    v.sort();
+    assert!(v.len() >= 7, "the seed cases and three more");
+    v
+}
+
+#[test]
+fn check_passes_on_every_example() {
+    for ex in examples() {
+        let out = lagrange(&["check", &ex]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "{ex}:\n{text}");
+        assert!(text.contains("all checks passed"), "{ex}:\n{text}");
+        assert!(!text.contains("DIFFERS"), "{ex}:\n{text}");
+    }
+}
+
+#[test]
+fn check_reports_a_wrong_inertia_and_exits_1() {
+    // Newton–Euler given I = m l²/3 instead of m l²/12: its θ equation gains
+    // (m l²/3 − m l²/12) θ̈ = (m l²/4) θ̈, so Lagrange − Newton–Euler = −(m l²/4) θ̈.
+    let out = lagrange(&[
+        "check",
+        "examples/cart_pendulum",
+        "--perturb-inertia",
+        "rod=m*l^2/3",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    assert!(text.contains("equation of X          agrees"), "{text}");
+    assert!(text.contains("equation of theta      DIFFERS"), "{text}");
+    assert!(text.contains("as text: -l^2*m*theta_ddot/4"), "{text}");
+    assert!(text.contains("check FAILED"), "{text}");
+}
+
+fn balanced(s: &str, open: &str, close: &str) -> bool {
+    s.matches(open).count() == s.matches(close).count()
+}
+
+fn braces_balance(s: &str) -> bool {
+    let mut depth = 0i64;
+    let mut prev = ' ';
+    for c in s.chars() {
+        if prev != '\\' {
+            match c {
+                '{' => depth += 1,
+                '}' => depth -= 1,
+                _ => {}
+            }
+        }
+        if depth < 0 {
+            return false;
+        }
+        prev = if prev == '\\' && c == '\\' { ' ' } else { c };
+    }
+    depth == 0
+}
+
+#[test]
+fn latex_is_a_complete_balanced_document() {
+    for ex in examples() {
+        let out = lagrange(&["derive", &ex, "--format", "latex"]);
+        assert!(out.status.success());
+        let tex = String::from_utf8(out.stdout).unwrap();
+        assert!(tex.starts_with("\\documentclass"), "{ex}");
+        assert!(tex.trim_end().ends_with("\\end{document}"), "{ex}");
+        assert!(tex.contains("\\usepackage{amsmath}"));
+        for env in ["align*", "bmatrix", "equation*", "pmatrix", "document"] {
+            assert!(
+                balanced(
+                    &tex,
+                    &format!("\\begin{{{env}}}"),
+                    &format!("\\end{{{env}}}")
+                ),
+                "{ex}: unbalanced {env}"
+            );
+        }
+        assert!(balanced(&tex, "\\left", "\\right"), "{ex}: \\left/\\right");
+        assert!(braces_balance(&tex), "{ex}: braces");
+        assert!(
+            tex.contains("\\dot{\\theta}")
+                || tex.contains("\\dot{r}")
+                || tex.contains("\\dot{\\theta_{1}}"),
+            "{ex}"
+        );
+        assert!(
+            !tex.contains('θ') && !tex.contains('·'),
+            "{ex}: Unicode math leaked into LaTeX"
+        );
+    }
+}
+
+/// Compiles the LaTeX of every example when `pdflatex` is installed (CI installs
+/// nothing for this; the structural test above always runs).
+#[test]
+fn latex_compiles_with_pdflatex_when_available() {
+    if Command::new("pdflatex").arg("--version").output().is_err() {
+        eprintln!("pdflatex not installed: compile test skipped");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("lagrange-tex-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for ex in examples() {
+        let out = lagrange(&["derive", &ex, "--format", "latex"]);
+        let name = std::path::Path::new(&ex)
+            .file_stem()
+            .unwrap()
+            .to_string_lossy()
+            .to_string();
+        std::fs::write(dir.join(format!("{name}.tex")), &out.stdout).unwrap();
+        let run = Command::new("pdflatex")
+            .args([
+                "-interaction=nonstopmode",
+                "-halt-on-error",
+                &format!("{name}.tex"),
+            ])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{ex} does not compile:\n{}",
+            String::from_utf8_lossy(&run.stdout)
+        );
+        assert!(dir.join(format!("{name}.pdf")).exists());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn markdown_and_text_formats() {
+    let out = lagrange(&["derive", "examples/cart_pendulum", "--format", "markdown"]);
+    let md = String::from_utf8(out.stdout).unwrap();
+    assert!(md.starts_with("# Equations of motion of `cart_pendulum`"));
+    assert_eq!(md.matches("$$").count() % 2, 0);
+    assert!(md.contains("## Mass-matrix form"));
+    let out = lagrange(&["derive", "examples/cart_pendulum"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    // the steps in the lecture's order
+    let order = [
+        "Positions",
+        "Velocities",
+        "Kinetic energy",
+        "Potential energy and Lagrangian",
+        "Lagrange terms for X",
+        "Lagrange terms for theta",
+        "Generalized forces",
+        "Equations of motion",
+        "Mass-matrix form",
+        "Reactions",
+    ];
+    let mut at = 0;
+    for o in order {
+        let i = text[at..]
+            .find(o)
+            .unwrap_or_else(|| panic!("`{o}` missing or out of order"));
+        at += i;
+    }
+    assert!(text.contains("  T = l²·m·θ\u{307}²/6"), "{text}");
+}
+
+#[test]
+fn output_is_byte_identical_across_runs() {
+    for ex in examples() {
+        for format in ["text", "latex", "markdown", "json"] {
+            let a = lagrange(&["derive", &ex, "--format", format]).stdout;
+            let b = lagrange(&["derive", &ex, "--format", format]).stdout;
+            assert_eq!(a, b, "{ex} --format {format}");
+        }
+    }
+}
+
+#[test]
+fn model_errors_exit_2_with_file_line_and_column() {
+    let dir = std::env::temp_dir().join(format!("lagrange-err-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("typo.lag");
+    std::fs::write(
+        &path,
+        "parameter m = 1\ncoordinate theta = 0.1\nparticle bob mass m at (sin(thta), -cos(theta))\n",
+    )
+    .unwrap();
+    let out = lagrange(&["derive", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("unknown symbol `thta`"), "{err}");
+    assert!(err.contains("typo.lag:3:29"), "{err}");
+    assert!(err.contains("did you mean `theta`?"), "{err}");
+    let out = lagrange(&["check", dir.join("missing.lag").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
