@@ -2,11 +2,14 @@
 //! mechanical systems described in model files.
 //!
 //! Exit codes: 0 success; 1 `check` found a disagreement; 2 bad input (a model
-//! file error, an unknown option value).
+//! file error, an unknown option value, a missing parameter value); 3 the
+//! simulation failed (the rows computed so far are kept).
 
 mod check;
 mod derive;
 mod load;
+mod plot;
+mod simulate;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::process::ExitCode;
@@ -55,6 +58,41 @@ enum Command {
         #[arg(long, hide = true)]
         perturb_inertia: Option<String>,
     },
+    /// Integrate the equations of motion; write CSV rows and plots.
+    Simulate {
+        /// The model file.
+        model: String,
+        /// End time.
+        #[arg(long)]
+        t_end: f64,
+        /// Sample spacing of the output.
+        #[arg(long, default_value_t = 0.01)]
+        dt_out: f64,
+        /// Relative tolerance.
+        #[arg(long, default_value_t = 1e-8)]
+        rtol: f64,
+        /// Absolute tolerance.
+        #[arg(long, default_value_t = 1e-10)]
+        atol: f64,
+        /// Integration method: dopri5 (default), dop853 (tight tolerances), ros2 (stiff).
+        #[arg(long, default_value = "dopri5")]
+        method: String,
+        /// Override a parameter's value, e.g. `--set k=60` (repeatable).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// Initial value of a coordinate or rate, e.g. `--init theta=0.6` (repeatable).
+        #[arg(long, value_name = "NAME=VALUE")]
+        init: Vec<String>,
+        /// Define an input as a function of t, e.g. `--input 'f1=2*sin(3*t)'` (repeatable).
+        #[arg(long, value_name = "NAME=EXPR")]
+        input: Vec<String>,
+        /// CSV file (default: standard output).
+        #[arg(long, short)]
+        out: Option<String>,
+        /// Plot file, .png or .svg (repeatable).
+        #[arg(long)]
+        plot: Vec<String>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -68,6 +106,31 @@ fn main() -> ExitCode {
             samples,
             perturb_inertia,
         } => check::run(&model, samples, perturb_inertia.as_deref()),
+        Command::Simulate {
+            model,
+            t_end,
+            dt_out,
+            rtol,
+            atol,
+            method,
+            set,
+            init,
+            input,
+            out,
+            plot,
+        } => simulate::run(simulate::Args {
+            model,
+            t_end,
+            dt_out,
+            rtol,
+            atol,
+            method,
+            set,
+            init,
+            input,
+            out,
+            plot,
+        }),
     };
     match result {
         Ok(code) => code,

@@ -293,7 +293,7 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
         match &f.holding {
             Some(h) => {
                 items.push(Item::Note(
-                    "Stuck (ω_rel = 0): the joint holds the moment τ below, and stays stuck while |τ| ≤ μ e |N|; it slips in the direction of τ."
+                    "Stuck (ω_rel = 0): the joint holds the moment τ below, and stays stuck while |τ| ≤ μ e |N|; once it cannot, it slips opposite to τ."
                     .into(),
                 ));
                 let tau = show(model, h.moment);

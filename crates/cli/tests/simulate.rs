@@ -1,0 +1,275 @@
+//! `lagrange simulate`: CSV streaming and failure, plots, errors, overrides.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+
+fn lagrange(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lagrange"))
+        .args(args)
+        .current_dir(ROOT)
+        .output()
+        .expect("the lagrange binary runs")
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lagrange-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn read_csv(path: &PathBuf) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).expect("CSV written");
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse::<f64>().expect("numeric cell"))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn csv_has_the_documented_columns_and_samples() {
+    let out = temp("a.csv");
+    let o = lagrange(&[
+        "simulate",
+        "examples/cart_pendulum_coulomb",
+        "--t-end",
+        "2",
+        "--dt-out",
+        "0.1",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (header, rows) = read_csv(&out);
+    assert_eq!(
+        header,
+        [
+            "t",
+            "X",
+            "theta",
+            "X_dot",
+            "theta_dot",
+            "T",
+            "V",
+            "E",
+            "W_nc",
+            "R_pivot_x",
+            "R_pivot_y",
+            "mode_pivot",
+            "N_pivot"
+        ]
+    );
+    // every 0.1 s from 0 to 2, plus one row per friction event
+    let grid = rows
+        .iter()
+        .filter(|r| ((r[0] * 10.0).round() - r[0] * 10.0).abs() < 1e-9)
+        .count();
+    assert_eq!(grid, 21);
+    assert_eq!(rows[0][1..5], [0.1, 0.6, 0.0, 0.0]);
+    assert!(
+        rows.windows(2).all(|w| w[1][0] >= w[0][0]),
+        "time increases"
+    );
+    let summary = String::from_utf8_lossy(&o.stderr);
+    assert!(summary.contains("right-hand-side evaluations"), "{summary}");
+    assert!(summary.contains("max |E − E(0) − W_nc|"), "{summary}");
+}
+
+#[test]
+fn a_failing_run_keeps_every_row_written_before_it() {
+    // the force √(1 − t) becomes NaN after t = 1: the run must stop there, say
+    // when, and leave the rows up to that time in the file
+    let model = temp("fails.lag");
+    std::fs::write(&model, "parameter k = 4\ncoordinate x = 1\nparticle p mass 1 at (x, 0)\nspring stiffness k on x\npotential sqrt(1 - t)*x\n").unwrap();
+    let out = temp("fails.csv");
+    let o = lagrange(&[
+        "simulate",
+        model.to_str().unwrap(),
+        "--t-end",
+        "3",
+        "--dt-out",
+        "0.01",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("is not finite at t = 0.99") || err.contains("is not finite at t = 1"),
+        "{err}"
+    );
+    assert!(
+        err.contains("rows computed before the failure are in"),
+        "{err}"
+    );
+    let (header, rows) = read_csv(&out);
+    assert_eq!(header[..3], ["t", "x", "x_dot"]);
+    assert!(rows.len() >= 100, "{} rows", rows.len());
+    let last = rows.last().unwrap()[0];
+    assert!(last <= 1.0 && last > 0.98, "last row at t = {last}");
+    for (i, r) in rows.iter().enumerate() {
+        assert!(
+            (r[0] - i as f64 * 0.01).abs() < 1e-9,
+            "row {i} at t = {}",
+            r[0]
+        );
+        assert!(r.iter().all(|v| v.is_finite()));
+    }
+}
+
+fn decode_png(path: &PathBuf) -> (u32, u32, usize) {
+    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut reader = decoder.read_info().expect("a PNG");
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).expect("decodes");
+    let distinct: std::collections::HashSet<&[u8]> = buf[..info.buffer_size()].chunks(3).collect();
+    (info.width, info.height, distinct.len())
+}
+
+#[test]
+fn plots_of_every_seed_case_are_drawn() {
+    for case in [
+        "cart_pendulum",
+        "cart_pendulum_forced",
+        "cart_pendulum_damped",
+        "cart_pendulum_coulomb",
+    ] {
+        let png_path = temp(&format!("{case}.png"));
+        let svg_path = temp(&format!("{case}.svg"));
+        let o = lagrange(&[
+            "simulate",
+            &format!("examples/{case}"),
+            "--t-end",
+            "3",
+            "-o",
+            temp(&format!("{case}.csv")).to_str().unwrap(),
+            "--plot",
+            png_path.to_str().unwrap(),
+            "--plot",
+            svg_path.to_str().unwrap(),
+        ]);
+        assert!(
+            o.status.success(),
+            "{case}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let (w, h, colours) = decode_png(&png_path);
+        assert!(w >= 800 && h >= 600, "{case}: {w}×{h}");
+        assert!(colours > 20, "{case}: only {colours} colours: blank plot?");
+        let svg = std::fs::read_to_string(&svg_path).unwrap();
+        let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        let lines = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("polyline") || n.has_tag_name("path"))
+            .count();
+        let texts: String = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("text"))
+            .filter_map(|n| n.text())
+            .collect();
+        assert!(lines > 10, "{case}: {lines} line elements");
+        assert!(
+            texts.contains("energy balance") && texts.contains("phase portrait of theta"),
+            "{case}"
+        );
+    }
+}
+
+#[test]
+fn missing_values_and_bad_options_are_input_errors() {
+    let model = temp("novalue.lag");
+    std::fs::write(&model, "parameter m\nparameter k = 1\ncoordinate x = 1\nparticle p mass m at (x, 0)\nspring stiffness k on x\ninput f\nforce (f, 0) on p at (x, 0)\n").unwrap();
+    let o = lagrange(&["simulate", model.to_str().unwrap(), "--t-end", "1"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("`m` has no value"), "{err}");
+    assert!(err.contains("--set m="), "{err}");
+    let o = lagrange(&[
+        "simulate",
+        model.to_str().unwrap(),
+        "--t-end",
+        "1",
+        "--set",
+        "m=2",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("input `f` has no definition"), "{err}");
+    let o = lagrange(&[
+        "simulate",
+        model.to_str().unwrap(),
+        "--t-end",
+        "1",
+        "--set",
+        "m=2",
+        "--input",
+        "f=sin(t)",
+        "-o",
+        temp("ok.csv").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = lagrange(&[
+        "simulate",
+        "examples/cart_pendulum",
+        "--t-end",
+        "1",
+        "--set",
+        "kk=3",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("did you mean `k`?"));
+    let o = lagrange(&[
+        "simulate",
+        "examples/cart_pendulum",
+        "--t-end",
+        "1",
+        "--method",
+        "euler",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn set_and_init_override_the_model() {
+    let out = temp("override.csv");
+    let o = lagrange(&[
+        "simulate",
+        "examples/cart_pendulum",
+        "--t-end",
+        "0.5",
+        "--set",
+        "k=60",
+        "--init",
+        "theta=0.3",
+        "--init",
+        "X_dot=1",
+        "-o",
+        out.to_str().unwrap(),
+        "--method",
+        "dop853",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (_, rows) = read_csv(&out);
+    assert_eq!(rows[0][1..5], [0.1, 0.3, 1.0, 0.0]);
+    // V(0) = k X²/2 − m g (l/2) cos θ with k = 60
+    let v0 = 60.0 * 0.01 / 2.0 - 9.81 * 0.4 * 0.3f64.cos();
+    assert!((rows[0][6] - v0).abs() < 1e-12, "{} vs {v0}", rows[0][6]);
+}

@@ -1,0 +1,21 @@
+//! # sim — compiled equations of motion, integrated
+//!
+//! [`System::compile`] turns a [`mech::Derivation`] into flat register
+//! [`Program`]s for M, f and the outputs (energies, power of nonconservative
+//! forces, reactions, friction normals); [`simulate`] integrates them with an
+//! adaptive method, locating stick–slip events of joint friction, and streams
+//! samples to a [`Sink`].
+
+mod error;
+mod integrate;
+mod linalg;
+mod program;
+mod simulate;
+mod system;
+
+pub use error::{SetupError, SimError};
+pub use integrate::{Method, OdeRhs, Stats, Stepper};
+pub use linalg::{cholesky_solve, lu_solve, Singular};
+pub use program::{Binding, CompileError, Program};
+pub use simulate::{simulate, Event, EventKind, Failure, Options, Sink, Summary, VecSink};
+pub use system::{FrictionJoint, Mode, Settings, System};

@@ -1,0 +1,160 @@
+//! Dense factorizations in caller-provided storage (no allocation): Cholesky for
+//! the symmetric positive definite mass matrix, LU with partial pivoting for the
+//! non-symmetric ones (joint friction, locked joints). Written here rather than
+//! taken from nalgebra/faer because the systems are small (n ≲ 50), the hot loop
+//! must not allocate, and each routine is a dozen lines.
+
+/// The matrix is singular (or not positive definite, for Cholesky) at this pivot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Singular {
+    /// Row of the failing pivot.
+    pub row: usize,
+}
+
+/// Solves A x = b in place (b becomes x) for symmetric positive definite A,
+/// row-major n×n; A is overwritten by its Cholesky factor.
+pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), Singular> {
+    let scale = a.iter().take(n * n).fold(0.0f64, |m, v| m.max(v.abs()));
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= a[j * n + k] * a[j * n + k];
+        }
+        if d.is_nan() || d <= 1e-14 * scale {
+            return Err(Singular { row: j });
+        }
+        let d = d.sqrt();
+        a[j * n + j] = d;
+        for i in (j + 1)..n {
+            let mut s = a[i * n + j];
+            for k in 0..j {
+                s -= a[i * n + k] * a[j * n + k];
+            }
+            a[i * n + j] = s / d;
+        }
+    }
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i * n + k] * b[k];
+        }
+        b[i] = s / a[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..n {
+            s -= a[k * n + i] * b[k];
+        }
+        b[i] = s / a[i * n + i];
+    }
+    Ok(())
+}
+
+/// Solves A x = b in place by LU with partial pivoting; `perm` is scratch of n.
+pub fn lu_solve(
+    a: &mut [f64],
+    n: usize,
+    b: &mut [f64],
+    perm: &mut [usize],
+) -> Result<(), Singular> {
+    let scale = a.iter().take(n * n).fold(0.0f64, |m, v| m.max(v.abs()));
+    for (i, p) in perm.iter_mut().enumerate().take(n) {
+        *p = i;
+    }
+    for k in 0..n {
+        let mut p = k;
+        let mut best = a[k * n + k].abs();
+        for i in (k + 1)..n {
+            let v = a[i * n + k].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best.is_nan() || best <= 1e-14 * scale {
+            return Err(Singular { row: k });
+        }
+        if p != k {
+            for j in 0..n {
+                a.swap(k * n + j, p * n + j);
+            }
+            b.swap(k, p);
+            perm.swap(k, p);
+        }
+        let pivot = a[k * n + k];
+        for i in (k + 1)..n {
+            let f = a[i * n + k] / pivot;
+            a[i * n + k] = f;
+            for j in (k + 1)..n {
+                a[i * n + j] -= f * a[k * n + j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for j in (i + 1)..n {
+            s -= a[i * n + j] * b[j];
+        }
+        b[i] = s / a[i * n + i];
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Seeded random matrices at several sizes: the residual ‖A x − b‖ is tiny.
+    #[test]
+    fn residuals_are_small() {
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in [1, 2, 3, 5, 8, 20] {
+            let g: Vec<f64> = (0..n * n).map(|_| rnd()).collect();
+            // A = G Gᵀ + n I is SPD; B = G + n I is a general nonsingular matrix
+            let mut spd = vec![0.0; n * n];
+            for i in 0..n {
+                for j in 0..n {
+                    spd[i * n + j] = (0..n).map(|k| g[i * n + k] * g[j * n + k]).sum::<f64>()
+                        + if i == j { n as f64 } else { 0.0 };
+                }
+            }
+            let general: Vec<f64> = (0..n * n)
+                .map(|k| g[k] + if k % (n + 1) == 0 { 0.5 } else { 0.0 })
+                .collect();
+            let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
+            for (a0, chol) in [(spd.clone(), true), (general.clone(), false)] {
+                let mut a = a0.clone();
+                let mut x = b.clone();
+                let mut perm = vec![0; n];
+                if chol {
+                    cholesky_solve(&mut a, n, &mut x).unwrap();
+                } else {
+                    lu_solve(&mut a, n, &mut x, &mut perm).unwrap();
+                }
+                for i in 0..n {
+                    let r: f64 = (0..n).map(|j| a0[i * n + j] * x[j]).sum::<f64>() - b[i];
+                    assert!(r.abs() < 1e-12, "n={n} chol={chol} residual {r}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn singular_matrices_are_reported() {
+        let mut a = vec![1.0, 2.0, 2.0, 4.0];
+        let mut b = vec![1.0, 1.0];
+        assert_eq!(
+            lu_solve(&mut a, 2, &mut b, &mut [0, 0]),
+            Err(Singular { row: 1 })
+        );
+        let mut a = vec![1.0, 0.0, 0.0, -1.0];
+        assert_eq!(cholesky_solve(&mut a, 2, &mut b), Err(Singular { row: 1 }));
+    }
+}

@@ -1,0 +1,456 @@
+//! The integration driver: adaptive steps, evenly spaced samples from dense
+//! output, located friction events with exact mode switches, and the bookkeeping
+//! (W_nc, energy balance, statistics). Samples are handed to a [`Sink`] as they
+//! are computed, so a failed run keeps everything before the failure.
+
+use crate::error::SimError;
+use crate::integrate::{Method, OdeRhs, Stats, Stepper};
+use crate::system::{Mode, System};
+use std::time::{Duration, Instant};
+
+/// Options of a run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Start time.
+    pub t_start: f64,
+    /// End time.
+    pub t_end: f64,
+    /// Sample spacing of the output.
+    pub dt_out: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Integration method.
+    pub method: Method,
+    /// Smallest step size before giving up, relative to max(1, |t|).
+    pub h_min: f64,
+    /// Most friction events before giving up.
+    pub max_events: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            t_start: 0.0,
+            t_end: 10.0,
+            dt_out: 0.01,
+            rtol: 1e-8,
+            atol: 1e-10,
+            method: Method::Dopri5,
+            h_min: 1e-13,
+            max_events: 100_000,
+        }
+    }
+}
+
+/// Receives the output rows.
+pub trait Sink {
+    /// The column names, once, before any row.
+    fn header(&mut self, columns: &[String]) -> Result<(), String>;
+    /// One row of values (same order as the header).
+    fn row(&mut self, values: &[f64]) -> Result<(), String>;
+}
+
+/// A sink that keeps every row in memory.
+#[derive(Clone, Debug, Default)]
+pub struct VecSink {
+    /// Column names.
+    pub columns: Vec<String>,
+    /// Rows.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Sink for VecSink {
+    fn header(&mut self, columns: &[String]) -> Result<(), String> {
+        self.columns = columns.to_vec();
+        Ok(())
+    }
+
+    fn row(&mut self, values: &[f64]) -> Result<(), String> {
+        self.rows.push(values.to_vec());
+        Ok(())
+    }
+}
+
+impl VecSink {
+    /// The column named `name`.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+}
+
+/// What happened at a friction joint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventKind {
+    /// Sliding stopped and the joint locked.
+    Stick,
+    /// A locked joint broke loose.
+    Slip,
+    /// Sliding stopped and immediately reversed.
+    Reverse,
+}
+
+/// A located event.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Event {
+    /// Time.
+    pub t: f64,
+    /// Joint.
+    pub joint: String,
+    /// What happened.
+    pub kind: EventKind,
+}
+
+/// The record of a run.
+#[derive(Clone, Debug, Default)]
+pub struct Summary {
+    /// Steps, rejections, evaluations.
+    pub stats: Stats,
+    /// Friction events, in time order.
+    pub events: Vec<Event>,
+    /// Output rows written.
+    pub rows: usize,
+    /// max |E(t) − E(0) − W_nc(t)| over the samples.
+    pub max_energy_balance_error: f64,
+    /// E(0).
+    pub initial_energy: f64,
+    /// Time reached.
+    pub t_reached: f64,
+    /// Wall-clock time.
+    pub wall: Duration,
+}
+
+/// A run that stopped early: the error, and what was done before it.
+#[derive(Clone, Debug)]
+pub struct Failure {
+    /// Why it stopped.
+    pub error: SimError,
+    /// The record up to the failure.
+    pub summary: Summary,
+}
+
+struct Rhs<'a> {
+    sys: &'a mut System,
+}
+
+impl OdeRhs for Rhs<'_> {
+    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError> {
+        self.sys.rhs(t, y, dy)
+    }
+}
+
+/// The column names of the output.
+pub fn columns(sys: &System) -> Vec<String> {
+    let mut c = vec!["t".to_string()];
+    c.extend(sys.coordinates.iter().cloned());
+    c.extend(sys.coordinates.iter().map(|q| format!("{q}_dot")));
+    c.extend(["T", "V", "E", "W_nc"].map(String::from));
+    for j in &sys.joints {
+        c.push(format!("R_{j}_x"));
+        c.push(format!("R_{j}_y"));
+    }
+    for f in &sys.frictions {
+        c.push(format!("mode_{}", f.joint));
+        c.push(format!("N_{}", f.joint));
+    }
+    c
+}
+
+struct Run<'a> {
+    sys: &'a mut System,
+    sink: &'a mut dyn Sink,
+    summary: Summary,
+    row: Vec<f64>,
+    reactions: Vec<f64>,
+}
+
+impl Run<'_> {
+    /// Writes the sample at (t, y).
+    fn sample(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
+        let n = self.sys.n;
+        self.sys.accelerations(t, y)?;
+        let (tk, v) = self.sys.energies(t, y);
+        let w = y[2 * n];
+        self.row.clear();
+        self.row.push(t);
+        self.row.extend_from_slice(&y[..2 * n]);
+        self.row.extend_from_slice(&[tk, v, tk + v, w]);
+        let mut r = std::mem::take(&mut self.reactions);
+        self.sys.reaction_forces(t, y, &mut r);
+        self.row.extend_from_slice(&r);
+        self.reactions = r;
+        for j in 0..self.sys.frictions.len() {
+            self.row.push(self.sys.frictions[j].mode.value());
+            self.row.push(self.sys.normal_force(j));
+        }
+        let balance = (tk + v - self.summary.initial_energy - w).abs();
+        self.summary.max_energy_balance_error = self.summary.max_energy_balance_error.max(balance);
+        self.summary.rows += 1;
+        self.sink.row(&self.row).map_err(SimError::Output)
+    }
+}
+
+/// Guard of friction joint `j` in its current mode: positive while the mode
+/// holds — s·ω_rel while sliding, μ e |N| − |τ| while stuck.
+fn guard(sys: &mut System, t: f64, y: &[f64], j: usize) -> Result<f64, SimError> {
+    match sys.frictions[j].mode {
+        Mode::Slide(s) => Ok(s as f64 * sys.relative_rate(t, y, j)),
+        Mode::Stick => {
+            let (tau, cap) = sys.holding_check(t, y, j)?;
+            Ok(cap - tau.abs())
+        }
+    }
+}
+
+/// The mode a joint enters at (t, y) when its relative rotation is zero: stuck if
+/// friction can hold it, otherwise sliding opposite to the holding moment.
+fn mode_at_rest(sys: &mut System, t: f64, y: &[f64], j: usize) -> Result<Mode, SimError> {
+    let (tau, cap) = sys.holding_check(t, y, j)?;
+    Ok(if tau.abs() <= cap {
+        Mode::Stick
+    } else {
+        Mode::Slide(if tau > 0.0 { -1 } else { 1 })
+    })
+}
+
+/// Integrates `sys` from its initial state over `[t_start, t_end]`.
+pub fn simulate(
+    sys: &mut System,
+    opts: &Options,
+    sink: &mut dyn Sink,
+) -> Result<Summary, Box<Failure>> {
+    let started = Instant::now();
+    let n = sys.n;
+    let mut y = sys.initial.clone();
+    y.push(0.0);
+    let reactions = vec![0.0; 2 * sys.joints.len()];
+    let mut run = Run {
+        sys,
+        sink,
+        summary: Summary::default(),
+        row: Vec::new(),
+        reactions,
+    };
+    let result = drive(&mut run, opts, &mut y);
+    run.summary.wall = started.elapsed();
+    let _ = n;
+    match result {
+        Ok(()) => Ok(run.summary),
+        Err(error) => Err(Box::new(Failure {
+            error,
+            summary: run.summary,
+        })),
+    }
+}
+
+fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
+    let n = run.sys.n;
+    let mut t = opts.t_start;
+    run.summary.t_reached = t;
+    // initial modes of friction joints
+    for j in 0..run.sys.frictions.len() {
+        let w = run.sys.relative_rate(t, y, j);
+        run.sys.frictions[j].mode = if w != 0.0 {
+            Mode::Slide(if w > 0.0 { 1 } else { -1 })
+        } else {
+            mode_at_rest(run.sys, t, y, j)?
+        };
+    }
+    let (t0, v0) = run.sys.energies(t, y);
+    run.summary.initial_energy = t0 + v0;
+    let cols = columns(run.sys);
+    run.sink.header(&cols).map_err(SimError::Output)?;
+    run.sample(t, y)?;
+    if opts.t_end <= t {
+        return Ok(());
+    }
+    let dim = 2 * n + 1;
+    let mut stepper = Stepper::new(opts.method, dim, opts.rtol, opts.atol);
+    let span = opts.t_end - t;
+    let mut h = {
+        let mut f = Rhs { sys: run.sys };
+        stepper.initial_step(&mut f, t, y, span)?
+    };
+    let mut k_out = 1u64;
+    let next_out = |k: u64| opts.t_start + k as f64 * opts.dt_out;
+    let mut ye = vec![0.0; dim];
+    let frictions = run.sys.frictions.len();
+    let mut g_start = vec![0.0; frictions];
+    loop {
+        let remaining = opts.t_end - t;
+        if remaining <= 1e-14 * t.abs().max(1.0) {
+            break;
+        }
+        h = h.min(remaining);
+        if h < opts.h_min * t.abs().max(1.0) {
+            return Err(SimError::StepSizeTooSmall {
+                t,
+                h,
+                state: run.sys.describe_state(y),
+            });
+        }
+        let err = {
+            let mut f = Rhs { sys: run.sys };
+            stepper.attempt(&mut f, t, y, h)
+        };
+        let err = match err {
+            Ok(e) if e.is_finite() => e,
+            // a failed evaluation inside a trial step: retry smaller; a genuine
+            // failure persists down to the step-size floor and is reported there
+            Ok(_) | Err(SimError::NotFinite { .. }) | Err(SimError::SingularMassMatrix { .. })
+                if h > 1e3 * opts.h_min * t.abs().max(1.0) =>
+            {
+                stepper.stats.rejected += 1;
+                h *= 0.25;
+                continue;
+            }
+            Ok(_) => {
+                return Err(SimError::NotFinite {
+                    what: "the error estimate".into(),
+                    t,
+                    state: run.sys.describe_state(y),
+                })
+            }
+            Err(e) => return Err(e),
+        };
+        if err > 1.0 {
+            stepper.stats.rejected += 1;
+            h = stepper.next_step(h, err);
+            continue;
+        }
+        {
+            let mut f = Rhs { sys: run.sys };
+            stepper.accept(&mut f, t, y, h)?;
+        }
+        let t1 = t + h;
+        // the earliest guard that changes sign inside (t, t1]
+        for (j, g) in g_start.iter_mut().enumerate() {
+            *g = guard(run.sys, t, y, j)?;
+        }
+        let mut first: Option<(f64, usize)> = None;
+        for (j, &g0) in g_start.iter().enumerate() {
+            let g1 = guard(run.sys, t1, &stepper.y_new, j)?;
+            if g1 < 0.0 {
+                let te = locate(run.sys, &stepper, t, t1, j, g0.max(0.0), g1)?;
+                if first.is_none_or(|(tf, _)| te < tf) {
+                    first = Some((te, j));
+                }
+            }
+        }
+        let t_stop = first.map_or(t1, |(te, _)| te);
+        while next_out(k_out) <= t_stop + 1e-12 * t_stop.abs().max(1.0)
+            && next_out(k_out) <= opts.t_end
+        {
+            let ts = next_out(k_out).min(opts.t_end);
+            stepper.interpolate(ts, &mut ye);
+            run.sample(ts, &ye)?;
+            k_out += 1;
+        }
+        match first {
+            None => {
+                t = t1;
+                y.copy_from_slice(&stepper.y_new);
+            }
+            Some((te, j)) => {
+                stepper.interpolate(te, &mut ye);
+                let old = run.sys.frictions[j].mode;
+                let kind = match old {
+                    Mode::Slide(s) => {
+                        let new = mode_at_rest(run.sys, te, &ye, j)?;
+                        run.sys.frictions[j].mode = new;
+                        match new {
+                            Mode::Stick => {
+                                run.sys.lock_relative_rate(te, &mut ye, j);
+                                EventKind::Stick
+                            }
+                            Mode::Slide(s2) if s2 != s => EventKind::Reverse,
+                            Mode::Slide(_) => EventKind::Reverse,
+                        }
+                    }
+                    Mode::Stick => {
+                        let (tau, _) = run.sys.holding_check(te, &ye, j)?;
+                        run.sys.frictions[j].mode = Mode::Slide(if tau > 0.0 { -1 } else { 1 });
+                        EventKind::Slip
+                    }
+                };
+                run.summary.events.push(crate::simulate::Event {
+                    t: te,
+                    joint: run.sys.frictions[j].joint.clone(),
+                    kind,
+                });
+                if run.summary.events.len() > opts.max_events {
+                    return Err(SimError::TooManyEvents {
+                        t: te,
+                        limit: opts.max_events,
+                    });
+                }
+                run.sample(te, &ye)?;
+                t = te;
+                y.copy_from_slice(&ye);
+                stepper.reset();
+            }
+        }
+        run.summary.t_reached = t;
+        run.summary.stats = stepper.stats;
+        run.summary.stats.evaluations = run.sys.evaluations;
+        h = stepper.next_step(h, err);
+    }
+    // the end point, when the sample grid did not land on it
+    let last_sample = next_out(k_out - 1);
+    if (last_sample - opts.t_end).abs() > 1e-12 * opts.t_end.abs().max(1.0) {
+        run.sample(opts.t_end, y)?;
+    }
+    run.summary.t_reached = t;
+    run.summary.stats = stepper.stats;
+    run.summary.stats.evaluations = run.sys.evaluations;
+    Ok(())
+}
+
+/// The time in (t0, t1] where guard `j` crosses zero, from the dense output,
+/// by the Illinois variant of regula falsi (to 1e-13 relative in t).
+fn locate(
+    sys: &mut System,
+    stepper: &Stepper,
+    t0: f64,
+    t1: f64,
+    j: usize,
+    g0: f64,
+    g1: f64,
+) -> Result<f64, SimError> {
+    let mut y = vec![0.0; stepper.y_new.len()];
+    let (mut a, mut fa, mut b, mut fb) = (t0, g0, t1, g1);
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if (b - a).abs() <= 1e-13 * b.abs().max(1.0) {
+            break;
+        }
+        let mut c = if fa != fb {
+            (a * fb - b * fa) / (fb - fa)
+        } else {
+            0.5 * (a + b)
+        };
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        stepper.interpolate(c, &mut y);
+        let fc = guard(sys, c, &y, j)?;
+        if fc < 0.0 {
+            b = c;
+            fb = fc;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = c;
+            fa = fc;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    Ok(b)
+}

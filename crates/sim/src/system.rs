@@ -1,0 +1,644 @@
+//! A derivation compiled for numbers: the programs for M and f, the outputs along
+//! the trajectory, and the hybrid (stick–slip) dynamics of joint friction.
+//!
+//! Input slots of every program: `[t, q…, q̇…, q̈…, s…, N…]`, with `s` the sliding
+//! directions and `N` the journal-bearing normal magnitudes of the friction joints.
+//! Parameters are folded in as constants.
+
+use crate::error::{SetupError, SimError};
+use crate::linalg::{cholesky_solve, lu_solve};
+use crate::program::{Binding, Program};
+use mech::{Derivation, Model, NormalForce};
+use std::collections::HashMap;
+use sym::{Id, SymId, SymbolKind};
+
+/// Values chosen at run time.
+#[derive(Clone, Debug, Default)]
+pub struct Settings {
+    /// Parameter values replacing the model's (`--set k=60`).
+    pub parameters: Vec<(String, f64)>,
+    /// Input definitions replacing the model's, as expressions in the model's context.
+    pub inputs: Vec<(String, Id)>,
+    /// Initial values of coordinates (`theta`) or rates (`theta_dot`) (`--init`).
+    pub initial: Vec<(String, f64)>,
+}
+
+/// Friction mode of one joint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Sliding with sgn ω_rel = +1 or −1.
+    Slide(i8),
+    /// Locked: ω_rel = 0.
+    Stick,
+}
+
+impl Mode {
+    /// +1, −1, or 0 when stuck (the CSV's `mode_<joint>` column).
+    pub fn value(self) -> f64 {
+        match self {
+            Mode::Slide(s) => s as f64,
+            Mode::Stick => 0.0,
+        }
+    }
+}
+
+/// One friction joint, compiled.
+#[derive(Clone, Debug)]
+pub struct FrictionJoint {
+    /// Joint name.
+    pub joint: String,
+    /// μ e.
+    pub capacity: f64,
+    /// Journal-bearing model (N = |R|, solved by fixed point).
+    pub resultant: bool,
+    /// Current mode.
+    pub mode: Mode,
+    /// Assumed sign of N in the sliding equations (lecture model).
+    pub sigma: f64,
+    /// Latest normal magnitude (journal bearing) or value.
+    pub normal: f64,
+}
+
+/// The compiled system.
+pub struct System {
+    /// Number of coordinates.
+    pub n: usize,
+    /// Coordinate names.
+    pub coordinates: Vec<String>,
+    /// Joint names (two reaction columns each).
+    pub joints: Vec<String>,
+    /// Friction joints.
+    pub frictions: Vec<FrictionJoint>,
+    /// Initial state (q, q̇).
+    pub initial: Vec<f64>,
+    /// Is M symmetric positive definite when no friction slides or sticks?
+    symmetric: bool,
+    main: Program,
+    normals: Program,
+    power: Program,
+    energy: Program,
+    reactions: Program,
+    locks: Program,
+    // scratch, sized once
+    pub(crate) inputs: Vec<f64>,
+    regs: Vec<f64>,
+    mf: Vec<f64>,
+    aug: Vec<f64>,
+    rhs: Vec<f64>,
+    perm: Vec<usize>,
+    lock_out: Vec<f64>,
+    normal_out: Vec<f64>,
+    /// q̈ of the last evaluation.
+    pub qdd: Vec<f64>,
+    /// Holding moments τ of stuck joints at the last evaluation.
+    pub holding: Vec<f64>,
+    /// Right-hand-side evaluations so far.
+    pub evaluations: u64,
+}
+
+fn unknown(name: &str, what: &'static str, candidates: &[String]) -> SetupError {
+    let best = candidates
+        .iter()
+        .min_by_key(|c| edit(name, c))
+        .filter(|c| edit(name, c) <= 2)
+        .map(|c| format!("; did you mean `{c}`?"))
+        .unwrap_or_default();
+    SetupError::UnknownName {
+        name: name.to_string(),
+        what,
+        hint: best,
+    }
+}
+
+fn edit(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, &cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+impl System {
+    /// Compiles `d` (derived from `model`) with the given run-time settings.
+    pub fn compile(
+        model: &mut Model,
+        d: &Derivation,
+        settings: &Settings,
+    ) -> Result<System, SetupError> {
+        let n = model.coordinates.len();
+        let k = d.frictions.len();
+        // parameter values, in declaration order (later ones may use earlier ones)
+        let param_names: Vec<String> = model
+            .parameters
+            .iter()
+            .map(|p| model.cx.symbol(p.symbol).name.clone())
+            .collect();
+        for (name, _) in &settings.parameters {
+            if !param_names.contains(name) {
+                return Err(unknown(name, "parameter", &param_names));
+            }
+        }
+        let mut values: HashMap<SymId, f64> = HashMap::new();
+        for p in model.parameters.clone() {
+            let name = model.cx.symbol(p.symbol).name.clone();
+            if let Some(&(_, v)) = settings.parameters.iter().find(|(n, _)| *n == name) {
+                values.insert(p.symbol, v);
+                continue;
+            }
+            if let Some(v) = p.value {
+                let v = model.expand_definitions(v);
+                let x = model.cx.eval(v, &|s| values.get(&s).copied());
+                if !x.is_finite() {
+                    return Err(SetupError::MissingValue {
+                        name: first_unvalued(model, v, &values).unwrap_or(name),
+                    });
+                }
+                values.insert(p.symbol, x);
+            }
+        }
+        // inputs: their definitions, replaced where the settings say so
+        let input_names: Vec<String> = model
+            .inputs
+            .iter()
+            .map(|i| model.cx.symbol(i.symbol).name.clone())
+            .collect();
+        for (name, _) in &settings.inputs {
+            if !input_names.contains(name) {
+                return Err(unknown(name, "input", &input_names));
+            }
+        }
+        let mut input_map: Vec<(SymId, Id)> = Vec::new();
+        for i in model.inputs.clone() {
+            let name = model.cx.symbol(i.symbol).name.clone();
+            let def = settings
+                .inputs
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|&(_, e)| e)
+                .or(i.definition);
+            if let Some(def) = def {
+                input_map.push((i.symbol, def));
+                // the rate of an input, if used, is the rate of its definition
+                if let Some(ds) = model.cx.derivative_symbol_of(i.symbol) {
+                    let dd = model.cx.time_derivative(def);
+                    input_map.push((ds, dd));
+                }
+            }
+        }
+        let prepare = |model: &mut Model, e: Id| -> Id {
+            let e = model.expand_definitions(e);
+            model.cx.substitute(e, &input_map)
+        };
+
+        let mut slots: HashMap<SymId, usize> = HashMap::new();
+        slots.insert(model.cx.time(), 0);
+        for (i, c) in model.coordinates.iter().enumerate() {
+            slots.insert(c.symbol, 1 + i);
+            slots.insert(c.velocity, 1 + n + i);
+            slots.insert(c.acceleration, 1 + 2 * n + i);
+        }
+        for (j, f) in d.frictions.iter().enumerate() {
+            slots.insert(f.direction, 1 + 3 * n + j);
+            if let Some(s) = f.normal_symbol {
+                slots.insert(s, 1 + 3 * n + k + j);
+            }
+        }
+        let input_syms: Vec<SymId> = model.inputs.iter().map(|i| i.symbol).collect();
+        let compile =
+            |model: &mut Model, what: &str, exprs: Vec<Id>| -> Result<Program, SetupError> {
+                let exprs: Vec<Id> = exprs.into_iter().map(|e| prepare(model, e)).collect();
+                let cx = &model.cx;
+                Program::compile(cx, &exprs, &|s| {
+                    if let Some(&slot) = slots.get(&s) {
+                        return Some(Binding::Input(slot));
+                    }
+                    if let Some(&v) = values.get(&s) {
+                        return Some(Binding::Value(v));
+                    }
+                    if let SymbolKind::Constant(c) = cx.symbol(s).kind {
+                        return Some(Binding::Value(c));
+                    }
+                    None
+                })
+                .map_err(|e| match e {
+                    crate::program::CompileError::Unbound(name) => {
+                        let is_input = input_syms.iter().any(|&s| cx.symbol(s).name == name);
+                        if is_input {
+                            SetupError::MissingInput { name }
+                        } else {
+                            SetupError::MissingValue { name }
+                        }
+                    }
+                    other => SetupError::Compile {
+                        what: what.to_string(),
+                        message: other.to_string(),
+                    },
+                })
+            };
+
+        let mut mf: Vec<Id> = d.mass_matrix.iter().flatten().copied().collect();
+        mf.extend(d.forcing.iter().copied());
+        let main = compile(model, "the mass matrix and forcing", mf)?;
+        let normals = compile(
+            model,
+            "the friction normal forces",
+            d.frictions.iter().map(|f| f.normal).collect(),
+        )?;
+        let power: Id = {
+            let terms: Vec<Id> = d
+                .generalized_forces
+                .iter()
+                .zip(&model.coordinates)
+                .map(|(&q, c)| {
+                    let v = model.cx.sym(c.velocity);
+                    model.cx.mul2(q, v)
+                })
+                .collect();
+            model.cx.add(&terms)
+        };
+        let power = compile(model, "the power of nonconservative forces", vec![power])?;
+        let energy = compile(
+            model,
+            "the energies",
+            vec![d.kinetic_energy, d.potential_energy],
+        )?;
+        let reactions = compile(
+            model,
+            "the joint reactions",
+            d.reactions.iter().flat_map(|r| r.force).collect(),
+        )?;
+        // for each friction joint: J (∂φ_rel/∂q), φ̈_rel (affine in q̈), ω_rel
+        let mut lock_exprs = Vec::new();
+        for f in &d.frictions {
+            for c in model.coordinates.clone() {
+                let j = model.cx.diff(f.relative_angle, c.symbol);
+                lock_exprs.push(model.cx.simplify(j));
+            }
+            let acc = model.cx.time_derivative(f.relative_rate);
+            lock_exprs.push(model.cx.simplify(acc));
+            lock_exprs.push(f.relative_rate);
+        }
+        let locks = compile(model, "the friction joints' kinematics", lock_exprs)?;
+
+        let frictions: Vec<FrictionJoint> = d
+            .frictions
+            .iter()
+            .map(|f| {
+                let fr = model.frictions[f.friction].clone();
+                let cap = model.cx.mul2(fr.coefficient, fr.radius);
+                let cap = prepare(model, cap);
+                let capacity = model.cx.eval(cap, &|s| values.get(&s).copied());
+                FrictionJoint {
+                    joint: model.joints[f.joint].name.clone(),
+                    capacity,
+                    resultant: matches!(fr.normal, NormalForce::Resultant),
+                    mode: Mode::Stick,
+                    sigma: 1.0,
+                    normal: 0.0,
+                }
+            })
+            .collect();
+        if let Some(f) = frictions.iter().find(|f| !f.capacity.is_finite()) {
+            return Err(SetupError::NotFinite {
+                what: format!("the friction capacity μ·e at `{}`", f.joint),
+            });
+        }
+
+        // initial state
+        let coordinate_names: Vec<String> = model
+            .coordinates
+            .iter()
+            .map(|c| model.cx.symbol(c.symbol).name.clone())
+            .collect();
+        let mut initial = vec![0.0; 2 * n];
+        for (i, c) in model.coordinates.clone().iter().enumerate() {
+            for (slot, e) in [(i, c.initial), (n + i, c.initial_rate)] {
+                if let Some(e) = e {
+                    let e = prepare(model, e);
+                    let v = model.cx.eval(e, &|s| values.get(&s).copied());
+                    if !v.is_finite() {
+                        return Err(SetupError::NotFinite {
+                            what: format!("the initial value of `{}`", coordinate_names[i]),
+                        });
+                    }
+                    initial[slot] = v;
+                }
+            }
+        }
+        let state_names: Vec<String> = coordinate_names
+            .iter()
+            .cloned()
+            .chain(coordinate_names.iter().map(|c| format!("{c}_dot")))
+            .collect();
+        for (name, v) in &settings.initial {
+            let i = state_names
+                .iter()
+                .position(|s| s == name)
+                .ok_or_else(|| unknown(name, "coordinate or rate", &state_names))?;
+            initial[i] = *v;
+        }
+
+        let regs = [&main, &normals, &power, &energy, &reactions, &locks]
+            .iter()
+            .map(|p| p.register_count())
+            .max()
+            .unwrap_or(0);
+        let m = n + k;
+        let symmetric = d.frictions.is_empty() && d.symmetric;
+        Ok(System {
+            n,
+            coordinates: coordinate_names,
+            joints: d
+                .reactions
+                .iter()
+                .map(|r| model.joints[r.joint].name.clone())
+                .collect(),
+            frictions,
+            initial,
+            symmetric,
+            inputs: vec![0.0; 1 + 3 * n + 2 * k],
+            regs: vec![0.0; regs],
+            mf: vec![0.0; n * n + n],
+            aug: vec![0.0; m * m],
+            rhs: vec![0.0; m],
+            perm: vec![0; m],
+            lock_out: vec![0.0; k * (n + 2)],
+            normal_out: vec![0.0; k],
+            qdd: vec![0.0; n],
+            holding: vec![0.0; k],
+            main,
+            normals,
+            power,
+            energy,
+            reactions,
+            locks,
+            evaluations: 0,
+        })
+    }
+
+    /// Number of arithmetic operations of the M-and-f program.
+    pub fn operation_count(&self) -> usize {
+        self.main.operation_count()
+    }
+
+    /// Formats the state as `name = value` pairs, for error messages.
+    pub fn describe_state(&self, y: &[f64]) -> String {
+        let n = self.n;
+        let mut parts = Vec::with_capacity(2 * n);
+        for (c, v) in self.coordinates.iter().zip(&y[..n]) {
+            parts.push(format!("{c} = {v}"));
+        }
+        for (c, v) in self.coordinates.iter().zip(&y[n..2 * n]) {
+            parts.push(format!("{c}_dot = {v}"));
+        }
+        parts.join(", ")
+    }
+
+    fn load_state(&mut self, t: f64, y: &[f64]) {
+        let n = self.n;
+        self.inputs[0] = t;
+        self.inputs[1..1 + 2 * n].copy_from_slice(&y[..2 * n]);
+    }
+
+    /// Evaluates J, φ̈_rel(q̈ = 0) and ω_rel of every friction joint at the loaded state.
+    fn eval_locks(&mut self) {
+        let n = self.n;
+        for v in &mut self.inputs[1 + 2 * n..1 + 3 * n] {
+            *v = 0.0;
+        }
+        self.locks
+            .eval(&self.inputs, &mut self.regs, &mut self.lock_out);
+    }
+
+    /// ω_rel of friction joint `j` at (t, y).
+    pub fn relative_rate(&mut self, t: f64, y: &[f64], j: usize) -> f64 {
+        self.load_state(t, y);
+        self.eval_locks();
+        self.lock_out[j * (self.n + 2) + self.n + 1]
+    }
+
+    /// Sets ω_rel of friction joint `j` exactly to zero at a stick event, by
+    /// correcting the rate of the coordinate that ω_rel depends on most.
+    pub fn lock_relative_rate(&mut self, t: f64, y: &mut [f64], j: usize) {
+        let n = self.n;
+        self.load_state(t, y);
+        self.eval_locks();
+        let base = j * (n + 2);
+        let w = self.lock_out[base + n + 1];
+        let jac = &self.lock_out[base..base + n];
+        if let Some((i, &ji)) = jac
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        {
+            if ji != 0.0 {
+                y[n + i] -= w / ji;
+            }
+        }
+    }
+
+    /// Solves for q̈ (and the holding moments of stuck joints) at the loaded state
+    /// with the current modes and sign assumptions.
+    fn solve_accelerations(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
+        let n = self.n;
+        let k = self.frictions.len();
+        for (j, f) in self.frictions.iter().enumerate() {
+            self.inputs[1 + 3 * n + j] = match f.mode {
+                Mode::Slide(s) => s as f64 * f.sigma,
+                Mode::Stick => 0.0,
+            };
+            self.inputs[1 + 3 * n + k + j] = f.normal;
+        }
+        self.main.eval(&self.inputs, &mut self.regs, &mut self.mf);
+        let stuck: usize = self
+            .frictions
+            .iter()
+            .filter(|f| f.mode == Mode::Stick)
+            .count();
+        let singular = |s: &Self| SimError::SingularMassMatrix {
+            t,
+            state: s.describe_state(y),
+        };
+        if stuck == 0 {
+            self.qdd.copy_from_slice(&self.mf[n * n..]);
+            let (a, rest) = self.mf.split_at_mut(n * n);
+            let _ = rest;
+            let ok = if self.symmetric && k == 0 {
+                cholesky_solve(a, n, &mut self.qdd)
+            } else {
+                lu_solve(a, n, &mut self.qdd, &mut self.perm)
+            };
+            return ok.map_err(|_| singular(self));
+        }
+        // locked joints: [M −Jᵀ; J 0] [q̈; τ] = [f; −c]
+        self.eval_locks();
+        let m = n + stuck;
+        for v in self.aug[..m * m].iter_mut() {
+            *v = 0.0;
+        }
+        for i in 0..n {
+            for c in 0..n {
+                self.aug[i * m + c] = self.mf[i * n + c];
+            }
+            self.rhs[i] = self.mf[n * n + i];
+        }
+        let mut row = n;
+        for (j, f) in self.frictions.iter().enumerate() {
+            if f.mode != Mode::Stick {
+                continue;
+            }
+            let base = j * (n + 2);
+            for i in 0..n {
+                let jac = self.lock_out[base + i];
+                self.aug[i * m + row] = -jac;
+                self.aug[row * m + i] = jac;
+            }
+            self.rhs[row] = -self.lock_out[base + n];
+            row += 1;
+        }
+        lu_solve(
+            &mut self.aug[..m * m],
+            m,
+            &mut self.rhs[..m],
+            &mut self.perm[..m],
+        )
+        .map_err(|_| singular(self))?;
+        self.qdd.copy_from_slice(&self.rhs[..n]);
+        let mut row = n;
+        for (j, f) in self.frictions.iter().enumerate() {
+            if f.mode == Mode::Stick {
+                self.holding[j] = self.rhs[row];
+                row += 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// The normal forces N of the friction joints for the q̈ just solved.
+    fn eval_normals(&mut self) {
+        let n = self.n;
+        self.inputs[1 + 2 * n..1 + 3 * n].copy_from_slice(&self.qdd);
+        self.normals
+            .eval(&self.inputs, &mut self.regs, &mut self.normal_out);
+    }
+
+    /// Solves the dynamics at (t, y): q̈ consistent with the friction modes (the
+    /// sign of N for the lecture's model, |R| for the journal bearing).
+    pub fn accelerations(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
+        self.evaluations += 1;
+        self.load_state(t, y);
+        if self.frictions.is_empty() {
+            return self.solve_accelerations(t, y);
+        }
+        let k = self.frictions.len();
+        for _ in 0..60 {
+            self.solve_accelerations(t, y)?;
+            self.eval_normals();
+            let mut consistent = true;
+            for j in 0..k {
+                let nval = self.normal_out[j];
+                let f = &mut self.frictions[j];
+                if f.resultant {
+                    let new = nval.abs();
+                    if (new - f.normal).abs() > 1e-12 * (1.0 + new.abs()) {
+                        consistent = false;
+                    }
+                    f.normal = new;
+                } else {
+                    f.normal = nval;
+                    if matches!(f.mode, Mode::Slide(_)) && nval * f.sigma < 0.0 {
+                        f.sigma = -f.sigma;
+                        consistent = false;
+                    }
+                }
+            }
+            if consistent {
+                return Ok(());
+            }
+        }
+        let joint = self
+            .frictions
+            .first()
+            .map(|f| f.joint.clone())
+            .unwrap_or_default();
+        Err(SimError::InconsistentFriction { joint, t })
+    }
+
+    /// The ODE right-hand side: y = [q, q̇, W_nc], ẏ = [q̇, q̈, P_nc].
+    pub fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError> {
+        let n = self.n;
+        self.accelerations(t, y)?;
+        dy[..n].copy_from_slice(&y[n..2 * n]);
+        dy[n..2 * n].copy_from_slice(&self.qdd);
+        let mut p = [0.0];
+        self.inputs[1 + 2 * n..1 + 3 * n].copy_from_slice(&self.qdd);
+        self.power.eval(&self.inputs, &mut self.regs, &mut p);
+        dy[2 * n] = p[0];
+        if let Some(bad) = dy.iter().position(|v| !v.is_finite()) {
+            let what = if bad < n {
+                format!("the rate of `{}`", self.coordinates[bad])
+            } else if bad < 2 * n {
+                format!("the acceleration of `{}`", self.coordinates[bad - n])
+            } else {
+                "the power of the nonconservative forces".to_string()
+            };
+            return Err(SimError::NotFinite {
+                what,
+                t,
+                state: self.describe_state(y),
+            });
+        }
+        Ok(())
+    }
+
+    /// T and V at (t, y).
+    pub fn energies(&mut self, t: f64, y: &[f64]) -> (f64, f64) {
+        self.load_state(t, y);
+        let mut out = [0.0; 2];
+        self.energy.eval(&self.inputs, &mut self.regs, &mut out);
+        (out[0], out[1])
+    }
+
+    /// Joint reactions (x, y per joint) for the last solved q̈ at (t, y).
+    pub fn reaction_forces(&mut self, t: f64, y: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        self.load_state(t, y);
+        self.inputs[1 + 2 * n..1 + 3 * n].copy_from_slice(&self.qdd);
+        self.reactions.eval(&self.inputs, &mut self.regs, out);
+    }
+
+    /// Can friction joint `j` hold at (t, y) if locked? Returns (τ, μ e |N|).
+    pub fn holding_check(&mut self, t: f64, y: &[f64], j: usize) -> Result<(f64, f64), SimError> {
+        let saved = self.frictions[j].mode;
+        self.frictions[j].mode = Mode::Stick;
+        let r = self.accelerations(t, y);
+        self.frictions[j].mode = saved;
+        r?;
+        let f = &self.frictions[j];
+        let cap = f.capacity * self.normal_out[j].abs();
+        Ok((self.holding[j], cap))
+    }
+
+    /// The normal force of friction joint `j` at the last evaluation.
+    pub fn normal_force(&self, j: usize) -> f64 {
+        self.normal_out.get(j).copied().unwrap_or(0.0)
+    }
+}
+
+fn first_unvalued(model: &Model, e: Id, values: &HashMap<SymId, f64>) -> Option<String> {
+    model
+        .cx
+        .free_symbols(e)
+        .into_iter()
+        .find(|s| {
+            !values.contains_key(s) && !matches!(model.cx.symbol(*s).kind, SymbolKind::Constant(_))
+        })
+        .map(|s| model.cx.symbol(s).name.clone())
+}
