@@ -58,6 +58,17 @@ enum Command {
         #[arg(long, hide = true)]
         perturb_inertia: Option<String>,
     },
+    /// Write the model file of a generated example system.
+    Example {
+        /// Which family: `chain` (an N-link pendulum on a spring-mounted cart).
+        family: String,
+        /// Number of links of the chain.
+        #[arg(long, default_value_t = 1)]
+        links: usize,
+        /// Write to this file instead of standard output.
+        #[arg(long, short)]
+        out: Option<String>,
+    },
     /// Integrate the equations of motion; write CSV rows and plots.
     Simulate {
         /// The model file.
@@ -106,6 +117,16 @@ fn main() -> ExitCode {
             samples,
             perturb_inertia,
         } => check::run(&model, samples, perturb_inertia.as_deref()),
+        Command::Example { family, links, out } => match family.as_str() {
+            "chain" if links >= 1 => {
+                load::write_output(out.as_deref(), &model::generate::chain(links))
+                    .map(|_| ExitCode::SUCCESS)
+            }
+            "chain" => Err(load::Failure::Input("--links must be at least 1".into())),
+            other => Err(load::Failure::Input(format!(
+                "unknown example family `{other}`: the families are: chain"
+            ))),
+        },
         Command::Simulate {
             model,
             t_end,

@@ -26,6 +26,7 @@
 #![allow(clippy::result_large_err)]
 
 mod error;
+pub mod generate;
 mod reader;
 mod syntax;
 
