@@ -29,8 +29,9 @@ pub struct Reaction {
     pub joint: usize,
     /// In (q, q̇, q̈, t).
     pub force: Vec2,
-    /// In (q, q̇, t) after eliminating q̈ with the equations of motion; present for
-    /// systems of at most [`linsolve::MAX_SYMBOLIC_SOLVE`] coordinates.
+    /// In (q, q̇, t) after eliminating q̈ with the equations of motion; filled by
+    /// [`eliminate_accelerations`] for systems of at most
+    /// [`linsolve::MAX_SYMBOLIC_SOLVE`] coordinates.
     pub eliminated: Option<Vec2>,
 }
 
@@ -217,26 +218,13 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
         .collect();
     let symmetric = pairs.into_iter().all(|(a, b)| model.cx.equivalent(a, b));
 
-    let qdd = linsolve::solve(&mut model.cx, &mass_matrix, &forcing);
     let reactions = reaction_forces
         .iter()
         .enumerate()
-        .map(|(j, &force)| {
-            let eliminated = qdd.as_ref().map(|x| {
-                let map: Vec<(SymId, Id)> = model
-                    .accelerations()
-                    .into_iter()
-                    .zip(x.iter().copied())
-                    .collect();
-                let fx = model.cx.substitute(force[0], &map);
-                let fy = model.cx.substitute(force[1], &map);
-                [model.cx.simplify(fx), model.cx.simplify(fy)]
-            });
-            Reaction {
-                joint: j,
-                force,
-                eliminated,
-            }
+        .map(|(j, &force)| Reaction {
+            joint: j,
+            force,
+            eliminated: None,
         })
         .collect();
     let frictions = crate::friction::with_holding(model, frictions, &equations);
@@ -256,4 +244,24 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
         frictions,
         symmetric,
     })
+}
+
+/// Eliminates q̈ from the reactions with the equations of motion (Cramer's rule on
+/// M q̈ = f), for systems of at most [`linsolve::MAX_SYMBOLIC_SOLVE`] coordinates.
+/// Kept apart from [`derive`] because it is for display: the simulator uses the
+/// numeric q̈.
+pub fn eliminate_accelerations(model: &mut Model, d: &mut Derivation) {
+    let Some(qdd) = linsolve::solve(&mut model.cx, &d.mass_matrix, &d.forcing) else {
+        return;
+    };
+    let map: Vec<(SymId, Id)> = model
+        .accelerations()
+        .into_iter()
+        .zip(qdd.iter().copied())
+        .collect();
+    for r in &mut d.reactions {
+        let fx = model.cx.substitute(r.force[0], &map);
+        let fy = model.cx.substitute(r.force[1], &map);
+        r.eliminated = Some([model.cx.simplify(fx), model.cx.simplify(fy)]);
+    }
 }

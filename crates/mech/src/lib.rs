@@ -33,7 +33,7 @@ mod reactions;
 mod validate;
 
 pub use check::{check, parameter_values, CheckOptions, CheckReport, EquationCheck};
-pub use derive::{derive, Derivation, LagrangeTerms, Reaction};
+pub use derive::{derive, eliminate_accelerations, Derivation, LagrangeTerms, Reaction};
 pub use error::DeriveError;
 pub use friction::{FrictionMode, Holding};
 pub use kinematics::BodyKinematics;

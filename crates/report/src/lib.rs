@@ -31,8 +31,14 @@ pub enum Format {
     Json,
 }
 
-/// The derivation in the chosen format.
+/// The derivation in the chosen format (reactions are shown with q̈ eliminated
+/// too, for systems small enough to solve symbolically).
 pub fn render(model: &mut mech::Model, d: &mech::Derivation, format: Format) -> String {
+    let mut d = d.clone();
+    if d.reactions.iter().any(|r| r.eliminated.is_none()) {
+        mech::eliminate_accelerations(model, &mut d);
+    }
+    let d = &d;
     match format {
         Format::Json => {
             let v = to_json(model, d);

@@ -1,5 +1,6 @@
-//! Dense factorizations in caller-provided storage (no allocation): Cholesky for
-//! the symmetric positive definite mass matrix, LU with partial pivoting for the
+//! Dense factorizations in caller-provided storage (no allocation): Cholesky (in
+//! its square-root-free LDLᵀ form) for the symmetric positive definite mass
+//! matrix, LU with partial pivoting for the
 //! non-symmetric ones (joint friction, locked joints). Written here rather than
 //! taken from nalgebra/faer because the systems are small (n ≲ 50), the hot loop
 //! must not allocate, and each routine is a dozen lines.
@@ -12,40 +13,83 @@ pub struct Singular {
 }
 
 /// Solves A x = b in place (b becomes x) for symmetric positive definite A,
-/// row-major n×n; A is overwritten by its Cholesky factor.
+/// row-major n×n, by the LDLᵀ form of Cholesky (no square roots); A is
+/// overwritten by L (below the diagonal) and D (on it). A pivot that is not
+/// positive — A singular or not positive definite — is an error.
 pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), Singular> {
-    let scale = a.iter().take(n * n).fold(0.0f64, |m, v| m.max(v.abs()));
+    // the one- and two-coordinate systems are common enough for a closed form
+    if n == 1 {
+        let d = a[0];
+        if d.is_nan() || d <= 0.0 {
+            return Err(Singular { row: 0 });
+        }
+        b[0] /= d;
+        return Ok(());
+    }
+    if n == 2 {
+        let (a11, a12, a22) = (a[0], a[1], a[3]);
+        let scale = a11.abs().max(a22.abs());
+        let d2 = a22 - a12 * a12 / a11;
+        if a11.is_nan() || a11 <= 1e-14 * scale || d2.is_nan() || d2 <= 1e-14 * scale {
+            return Err(Singular {
+                row: if a11 <= 1e-14 * scale { 0 } else { 1 },
+            });
+        }
+        let det = a11 * a22 - a12 * a12;
+        let (b1, b2) = (b[0], b[1]);
+        b[0] = (a22 * b1 - a12 * b2) / det;
+        b[1] = (a11 * b2 - a12 * b1) / det;
+        return Ok(());
+    }
+    let mut scale = 0.0f64;
+    for i in 0..n {
+        scale = scale.max(a[i * n + i].abs());
+    }
+    // LDLᵀ, row by row: row j of L times D is kept in the upper triangle (row j,
+    // columns > j are free), so every inner product runs over contiguous memory
+    let a = &mut a[..n * n];
     for j in 0..n {
-        let mut d = a[j * n + j];
+        let (done, rest) = a.split_at_mut(j * n);
+        let row_j = &mut rest[..n];
+        // w_k = L_jk D_k for k < j, stored in row j's own columns 0..j after use
+        let mut d = row_j[j];
         for k in 0..j {
-            d -= a[j * n + k] * a[j * n + k];
+            let l_jk = row_j[k];
+            let d_k = done[k * n + k];
+            d -= l_jk * l_jk * d_k;
         }
         if d.is_nan() || d <= 1e-14 * scale {
             return Err(Singular { row: j });
         }
-        let d = d.sqrt();
-        a[j * n + j] = d;
+        row_j[j] = d;
+        // L_ij for i > j from the lower triangle, which is column j of later rows:
+        // read A_ij = A_ji (symmetric) from row j, write L_ij into row i
         for i in (j + 1)..n {
-            let mut s = a[i * n + j];
+            let (before, after) = rest.split_at_mut(i * n - j * n);
+            let row_j = &before[..n];
+            let row_i = &mut after[..n];
+            let mut s = row_i[j];
             for k in 0..j {
-                s -= a[i * n + k] * a[j * n + k];
+                s -= row_i[k] * row_j[k] * done[k * n + k];
             }
-            a[i * n + j] = s / d;
+            row_i[j] = s / d;
         }
     }
+    // forward: L z = b; scale: y = z / D; back: Lᵀ x = y
     for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= a[i * n + k] * b[k];
-        }
-        b[i] = s / a[i * n + i];
+        let row = &a[i * n..i * n + i];
+        let s: f64 = row.iter().zip(&b[..i]).map(|(l, x)| l * x).sum();
+        b[i] -= s;
+    }
+    for i in 0..n {
+        b[i] /= a[i * n + i];
     }
     for i in (0..n).rev() {
         let mut s = b[i];
         for k in (i + 1)..n {
             s -= a[k * n + i] * b[k];
         }
-        b[i] = s / a[i * n + i];
+        b[i] = s;
     }
     Ok(())
 }

@@ -2,15 +2,17 @@
 //! loop. One instruction per DAG node (hash-consing already shared every common
 //! subexpression), constants folded at compile time, no allocation, no hashing
 //! and no symbolic work per evaluation.
+//!
+//! Register file: `[inputs | constants | results]`. Inputs are copied in at each
+//! evaluation, constants are written once by [`Program::registers`], and each
+//! instruction writes the next result register.
 
 use std::collections::HashMap;
 use sym::{Context, Func, Id, Node, SymId};
 
-/// An operation of the program; operands are registers (earlier instructions).
+/// An operation; operands are register indices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Op {
-    Const(f64),
-    Input(u32),
     Add(u32, u32),
     Sub(u32, u32),
     Mul(u32, u32),
@@ -19,7 +21,13 @@ enum Op {
     Powi(u32, i32),
     Powf(u32, f64),
     Sqrt(u32),
-    Fun(Func, u32),
+    Sin(u32),
+    Cos(u32),
+    Tan(u32),
+    Exp(u32),
+    Ln(u32),
+    Abs(u32),
+    Sign(u32),
 }
 
 /// Why an expression could not be compiled.
@@ -41,63 +49,139 @@ pub enum Binding {
     Value(f64),
 }
 
+/// An operand during compilation, before registers are numbered.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Val {
+    Input(u32),
+    Const(f64),
+    Op(u32),
+}
+
 /// A compiled program: `eval(inputs) -> outputs`.
 #[derive(Clone, Debug)]
 pub struct Program {
+    n_inputs: usize,
+    constants: Vec<f64>,
     ops: Vec<Op>,
     outputs: Vec<u32>,
+    /// Instructions and outputs of the first stage (see [`Program::compile_staged`]).
+    stage1_ops: usize,
+    stage1_outputs: usize,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum RawOp {
+    Bin(u8, Val, Val),
+    Un(u8, Val),
+    Powi(Val, i32),
+    Powf(Val, f64),
 }
 
 struct Builder<'a> {
     cx: &'a Context,
     bind: &'a dyn Fn(SymId) -> Option<Binding>,
-    ops: Vec<Op>,
-    memo: HashMap<Id, u32>,
-    consts: HashMap<u64, u32>,
+    ops: Vec<RawOp>,
+    memo: HashMap<Id, Val>,
+    /// Value numbering of instructions: the same operation on the same operands
+    /// is computed once (shares partial products such as sin θ₁·cos θ₂ that the
+    /// flattened expression DAG does not hold as nodes).
+    numbering: HashMap<(u8, u64, u64, u64), Val>,
+    max_input: usize,
+}
+
+fn val_key(v: Val) -> u64 {
+    match v {
+        Val::Input(i) => i as u64,
+        Val::Op(i) => (1 << 62) | i as u64,
+        Val::Const(c) => c.to_bits() ^ (1 << 63),
+    }
+}
+
+const ADD: u8 = 0;
+const SUB: u8 = 1;
+const MUL: u8 = 2;
+const DIV: u8 = 3;
+const NEG: u8 = 10;
+const SQRT: u8 = 11;
+
+fn unary_code(f: Func) -> u8 {
+    match f {
+        Func::Sin => 20,
+        Func::Cos => 21,
+        Func::Tan => 22,
+        Func::Exp => 23,
+        Func::Ln => 24,
+        Func::Abs => 25,
+        Func::Sign => 26,
+    }
+}
+
+fn unary_apply(code: u8, x: f64) -> f64 {
+    match code {
+        NEG => -x,
+        SQRT => x.sqrt(),
+        20 => x.sin(),
+        21 => x.cos(),
+        22 => x.tan(),
+        23 => x.exp(),
+        24 => x.ln(),
+        25 => x.abs(),
+        _ => sym::sign(x),
+    }
 }
 
 impl Builder<'_> {
-    fn push(&mut self, op: Op) -> u32 {
+    fn push(&mut self, op: RawOp) -> Val {
         // fold operations on constants
-        let c = |r: u32, ops: &[Op]| match ops[r as usize] {
-            Op::Const(v) => Some(v),
-            _ => None,
-        };
         let folded = match op {
-            Op::Add(a, b) => c(a, &self.ops).zip(c(b, &self.ops)).map(|(x, y)| x + y),
-            Op::Sub(a, b) => c(a, &self.ops).zip(c(b, &self.ops)).map(|(x, y)| x - y),
-            Op::Mul(a, b) => c(a, &self.ops).zip(c(b, &self.ops)).map(|(x, y)| x * y),
-            Op::Div(a, b) => c(a, &self.ops).zip(c(b, &self.ops)).map(|(x, y)| x / y),
-            Op::Neg(a) => c(a, &self.ops).map(|x| -x),
-            Op::Powi(a, k) => c(a, &self.ops).map(|x| x.powi(k)),
-            Op::Powf(a, k) => c(a, &self.ops).map(|x| x.powf(k)),
-            Op::Sqrt(a) => c(a, &self.ops).map(f64::sqrt),
-            Op::Fun(f, a) => c(a, &self.ops).map(|x| sym::apply_function(f, x)),
+            RawOp::Bin(code, Val::Const(a), Val::Const(b)) => Some(match code {
+                ADD => a + b,
+                SUB => a - b,
+                MUL => a * b,
+                _ => a / b,
+            }),
+            RawOp::Un(code, Val::Const(a)) => Some(unary_apply(code, a)),
+            RawOp::Powi(Val::Const(a), k) => Some(a.powi(k)),
+            RawOp::Powf(Val::Const(a), k) => Some(a.powf(k)),
             _ => None,
         };
-        let op = match folded {
-            Some(v) => Op::Const(v),
-            None => op,
-        };
-        if let Op::Const(v) = op {
-            if let Some(&r) = self.consts.get(&v.to_bits()) {
-                return r;
+        if let Some(v) = folded {
+            return Val::Const(v);
+        }
+        let key = match op {
+            // commutative: one order of the operands
+            RawOp::Bin(code @ (ADD | MUL), a, b) => {
+                let (x, y) = (val_key(a), val_key(b));
+                (code, x.min(y), x.max(y), 0)
             }
-            self.consts.insert(v.to_bits(), self.ops.len() as u32);
+            RawOp::Bin(code, a, b) => (code, val_key(a), val_key(b), 0),
+            RawOp::Un(code, a) => (100 + code, val_key(a), 0, 0),
+            RawOp::Powi(a, k) => (200, val_key(a), k as u64, 0),
+            RawOp::Powf(a, k) => (201, val_key(a), k.to_bits(), 0),
+        };
+        if let Some(&v) = self.numbering.get(&key) {
+            return v;
         }
         self.ops.push(op);
-        (self.ops.len() - 1) as u32
+        let v = Val::Op((self.ops.len() - 1) as u32);
+        self.numbering.insert(key, v);
+        v
     }
 
-    fn constant(&mut self, v: f64) -> u32 {
-        self.push(Op::Const(v))
+    fn bin(&mut self, code: u8, a: Val, b: Val) -> Val {
+        // identities that keep instructions out of the loop
+        match (code, a, b) {
+            (MUL, Val::Const(c), x) | (MUL, x, Val::Const(c)) if c == 1.0 => x,
+            (MUL, Val::Const(c), x) | (MUL, x, Val::Const(c)) if c == -1.0 => {
+                self.push(RawOp::Un(NEG, x))
+            }
+            (ADD, Val::Const(c), x) | (ADD, x, Val::Const(c)) if c == 0.0 => x,
+            (SUB, x, Val::Const(0.0)) => x,
+            _ => self.push(RawOp::Bin(code, a, b)),
+        }
     }
 
-    fn is_const(&self, r: u32, v: f64) -> bool {
-        matches!(self.ops[r as usize], Op::Const(x) if x == v)
-    }
-
-    fn node(&mut self, e: Id) -> Result<u32, CompileError> {
+    fn node(&mut self, e: Id) -> Result<Val, CompileError> {
         if let Some(&r) = self.memo.get(&e) {
             return Ok(r);
         }
@@ -122,141 +206,125 @@ impl Builder<'_> {
         Ok(self.memo[&e])
     }
 
-    fn emit(&mut self, e: Id) -> Result<u32, CompileError> {
-        let get = |b: &Self, x: Id| b.memo[&x];
+    /// A term as (sign, magnitude): the numeric coefficient's sign is pulled out
+    /// so that sums subtract instead of negating.
+    fn term(&mut self, t: Id) -> Result<(bool, Val), CompileError> {
+        match self.cx.node(t) {
+            Node::Num(q) if q.is_negative() => Ok((true, Val::Const(-q.to_f64()))),
+            Node::Mul(fs) => {
+                let fs = fs.clone();
+                let (neg, v) = self.product(&fs)?;
+                Ok((neg, v))
+            }
+            _ => Ok((false, self.memo[&t])),
+        }
+    }
+
+    /// A product with its constant factors folded into one coefficient; returns
+    /// (negative, |product|).
+    fn product(&mut self, fs: &[Id]) -> Result<(bool, Val), CompileError> {
+        let mut coeff = 1.0;
+        let mut numer: Option<Val> = None;
+        let mut denom: Option<Val> = None;
+        for &f in fs {
+            let (base, inverse) = match self.cx.node(f) {
+                Node::Pow(b, k) if k.is_negative() => {
+                    let (b, k) = (*b, k.neg());
+                    let base = self.node(b)?;
+                    (self.power(base, &k), true)
+                }
+                _ => (self.memo[&f], false),
+            };
+            match (base, inverse) {
+                (Val::Const(c), false) => coeff *= c,
+                (Val::Const(c), true) => coeff /= c,
+                (v, false) => numer = Some(numer.map_or(v, |n| self.bin(MUL, n, v))),
+                (v, true) => denom = Some(denom.map_or(v, |d| self.bin(MUL, d, v))),
+            }
+        }
+        let negative = coeff < 0.0;
+        let c = Val::Const(coeff.abs());
+        let mut r = match numer {
+            Some(n) => self.bin(MUL, c, n),
+            None => c,
+        };
+        if let Some(d) = denom {
+            r = self.bin(DIV, r, d);
+        }
+        Ok((negative, r))
+    }
+
+    fn emit(&mut self, e: Id) -> Result<Val, CompileError> {
         Ok(match self.cx.node(e).clone() {
-            Node::Num(q) => self.constant(q.to_f64()),
+            Node::Num(q) => Val::Const(q.to_f64()),
             Node::Sym(s) => match (self.bind)(s) {
-                Some(Binding::Input(slot)) => self.push(Op::Input(slot as u32)),
-                Some(Binding::Value(v)) => self.constant(v),
+                Some(Binding::Input(slot)) => {
+                    self.max_input = self.max_input.max(slot + 1);
+                    Val::Input(slot as u32)
+                }
+                Some(Binding::Value(v)) => Val::Const(v),
                 None => return Err(CompileError::Unbound(self.cx.symbol(s).name.clone())),
             },
             Node::Undefined => return Err(CompileError::Undefined),
             Node::Add(ts) => {
-                let mut acc = get(self, ts[0]);
-                for &t in &ts[1..] {
-                    // a term with a negative coefficient is subtracted
-                    let (neg, r) = self.negated(t)?;
-                    acc = if neg {
-                        self.push(Op::Sub(acc, r))
+                let mut positive: Option<Val> = None;
+                let mut negative: Vec<Val> = Vec::new();
+                for &t in ts.iter() {
+                    let (neg, v) = self.term(t)?;
+                    if neg {
+                        negative.push(v);
                     } else {
-                        self.push(Op::Add(acc, r))
-                    };
+                        positive = Some(positive.map_or(v, |p| self.bin(ADD, p, v)));
+                    }
                 }
-                acc
+                match positive {
+                    Some(mut acc) => {
+                        for v in negative {
+                            acc = self.bin(SUB, acc, v);
+                        }
+                        acc
+                    }
+                    None => {
+                        let mut acc = negative[0];
+                        for &v in &negative[1..] {
+                            acc = self.bin(ADD, acc, v);
+                        }
+                        self.push(RawOp::Un(NEG, acc))
+                    }
+                }
             }
             Node::Mul(fs) => {
-                let mut numer: Option<u32> = None;
-                let mut denom: Option<u32> = None;
-                let mut negate = false;
-                for &f in fs.iter() {
-                    match self.cx.node(f) {
-                        Node::Num(q) if q.to_f64() == -1.0 => negate = !negate,
-                        Node::Pow(b, k) if k.is_negative() => {
-                            let b = *b;
-                            let k = k.neg();
-                            let base = self.node(b)?;
-                            let p = self.power(base, &k);
-                            denom = Some(match denom {
-                                None => p,
-                                Some(d) => self.push(Op::Mul(d, p)),
-                            });
-                        }
-                        _ => {
-                            let r = get(self, f);
-                            numer = Some(match numer {
-                                None => r,
-                                Some(n) => self.push(Op::Mul(n, r)),
-                            });
-                        }
-                    }
+                let (neg, v) = self.product(&fs)?;
+                if neg {
+                    self.push(RawOp::Un(NEG, v))
+                } else {
+                    v
                 }
-                let mut r = match (numer, denom) {
-                    (Some(n), None) => n,
-                    (Some(n), Some(d)) => self.push(Op::Div(n, d)),
-                    (None, Some(d)) => {
-                        let one = self.constant(1.0);
-                        self.push(Op::Div(one, d))
-                    }
-                    (None, None) => self.constant(1.0),
-                };
-                if negate {
-                    r = self.push(Op::Neg(r));
-                }
-                r
             }
             Node::Pow(b, k) => {
-                let base = get(self, b);
+                let base = self.memo[&b];
                 self.power(base, &k)
             }
             Node::Fun(f, x) => {
-                let a = get(self, x);
-                self.push(Op::Fun(f, a))
+                let a = self.memo[&x];
+                self.push(RawOp::Un(unary_code(f), a))
             }
         })
     }
 
-    /// (true, |t|) when term t has a negative coefficient (so it can be subtracted).
-    fn negated(&mut self, t: Id) -> Result<(bool, u32), CompileError> {
-        if self.cx.has_negative_sign(t) && !matches!(self.cx.node(t), Node::Add(_)) {
-            let cx_free = |b: &mut Self| -> Result<u32, CompileError> {
-                // |t| built from t's factors with the coefficient's sign flipped
-                match b.cx.node(t).clone() {
-                    Node::Num(q) => Ok(b.constant(-q.to_f64())),
-                    Node::Mul(fs) => {
-                        let coeff = match b.cx.node(fs[0]) {
-                            Node::Num(q) => -q.to_f64(),
-                            _ => unreachable!("negative sign means a numeric coefficient"),
-                        };
-                        let mut acc = if coeff == 1.0 {
-                            None
-                        } else {
-                            Some(b.constant(coeff))
-                        };
-                        for &f in &fs[1..] {
-                            let r = match b.cx.node(f) {
-                                Node::Pow(base, k) if k.is_negative() => {
-                                    let (base, k) = (*base, k.neg());
-                                    let base = b.node(base)?;
-                                    let p = b.power(base, &k);
-                                    let one = b.constant(1.0);
-                                    b.push(Op::Div(one, p))
-                                }
-                                _ => b.memo[&f],
-                            };
-                            acc = Some(match acc {
-                                None => r,
-                                Some(a) => b.push(Op::Mul(a, r)),
-                            });
-                        }
-                        Ok(acc.unwrap_or_else(|| b.constant(1.0)))
-                    }
-                    _ => unreachable!("only numbers and products carry a sign"),
-                }
-            };
-            let r = cx_free(self)?;
-            return Ok((true, r));
-        }
-        Ok((false, self.memo[&t]))
-    }
-
-    fn power(&mut self, base: u32, k: &sym::Rational) -> u32 {
+    fn power(&mut self, base: Val, k: &sym::Rational) -> Val {
         if let Some(n) = k.to_i64().and_then(|n| i32::try_from(n).ok()) {
-            if n == 1 {
-                return base;
-            }
-            if n == 2 {
-                return self.push(Op::Mul(base, base));
-            }
-            return self.push(Op::Powi(base, n));
+            return match n {
+                1 => base,
+                2 => self.bin(MUL, base, base),
+                -1 => self.bin(DIV, Val::Const(1.0), base),
+                _ => self.push(RawOp::Powi(base, n)),
+            };
         }
         if *k == sym::Rational::new(1, 2) {
-            return self.push(Op::Sqrt(base));
+            return self.push(RawOp::Un(SQRT, base));
         }
-        if self.is_const(base, 1.0) {
-            return base;
-        }
-        self.push(Op::Powf(base, k.to_f64()))
+        self.push(RawOp::Powf(base, k.to_f64()))
     }
 }
 
@@ -271,7 +339,7 @@ impl Program {
     /// let p = Program::compile(&cx, &[e], &|s| {
     ///     if s == x { Some(Binding::Input(0)) } else if s == k { Some(Binding::Value(4.0)) } else { None }
     /// }).unwrap();
-    /// let mut regs = vec![0.0; p.register_count()];
+    /// let mut regs = p.registers();
     /// let mut out = [0.0];
     /// p.eval(&[0.5], &mut regs, &mut out);
     /// assert!((out[0] - (0.5 + 0.5f64.sin())).abs() < 1e-15);
@@ -286,74 +354,160 @@ impl Program {
             bind,
             ops: Vec::new(),
             memo: HashMap::new(),
-            consts: HashMap::new(),
+            numbering: HashMap::new(),
+            max_input: 0,
         };
         let outs = outputs
             .iter()
             .map(|&e| b.node(e))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Program {
-            ops: b.ops,
-            outputs: outs,
-        }
-        .without_dead_code())
+        let n = b.ops.len();
+        Ok(Self::assemble(b.ops, outs, b.max_input, n, outputs.len()))
     }
 
-    /// Drops instructions no output depends on (left over from folding) and renumbers.
-    fn without_dead_code(self) -> Program {
-        let mut live = vec![false; self.ops.len()];
-        for &o in &self.outputs {
-            live[o as usize] = true;
-        }
-        for i in (0..self.ops.len()).rev() {
-            if !live[i] {
-                continue;
-            }
-            let mut mark = |r: u32| live[r as usize] = true;
-            match self.ops[i] {
-                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
-                    mark(a);
-                    mark(b);
-                }
-                Op::Neg(a) | Op::Powi(a, _) | Op::Powf(a, _) | Op::Sqrt(a) | Op::Fun(_, a) => {
-                    mark(a)
-                }
-                Op::Const(_) | Op::Input(_) => {}
-            }
-        }
-        let mut new_index = vec![u32::MAX; self.ops.len()];
-        let mut ops = Vec::new();
-        for (i, op) in self.ops.iter().enumerate() {
-            if !live[i] {
-                continue;
-            }
-            let m = |r: u32| new_index[r as usize];
-            let op = match *op {
-                Op::Add(a, b) => Op::Add(m(a), m(b)),
-                Op::Sub(a, b) => Op::Sub(m(a), m(b)),
-                Op::Mul(a, b) => Op::Mul(m(a), m(b)),
-                Op::Div(a, b) => Op::Div(m(a), m(b)),
-                Op::Neg(a) => Op::Neg(m(a)),
-                Op::Powi(a, k) => Op::Powi(m(a), k),
-                Op::Powf(a, k) => Op::Powf(m(a), k),
-                Op::Sqrt(a) => Op::Sqrt(m(a)),
-                Op::Fun(f, a) => Op::Fun(f, m(a)),
-                other => other,
-            };
-            new_index[i] = ops.len() as u32;
-            ops.push(op);
-        }
-        let outputs = self
-            .outputs
+    /// Compiles two stages into one program: [`Program::eval_first`] computes only
+    /// `first` (and what it needs); [`Program::eval_rest`] then computes `rest`,
+    /// reusing every subexpression of the first stage. The right-hand side uses it
+    /// so that the power of the nonconservative forces costs only what it adds to
+    /// M and f.
+    pub fn compile_staged(
+        cx: &Context,
+        first: &[Id],
+        rest: &[Id],
+        bind: &dyn Fn(SymId) -> Option<Binding>,
+    ) -> Result<Program, CompileError> {
+        let mut b = Builder {
+            cx,
+            bind,
+            ops: Vec::new(),
+            memo: HashMap::new(),
+            numbering: HashMap::new(),
+            max_input: 0,
+        };
+        let mut outs = first
             .iter()
-            .map(|&o| new_index[o as usize])
-            .collect();
-        Program { ops, outputs }
+            .map(|&e| b.node(e))
+            .collect::<Result<Vec<_>, _>>()?;
+        let split = b.ops.len();
+        for &e in rest {
+            outs.push(b.node(e)?);
+        }
+        Ok(Self::assemble(b.ops, outs, b.max_input, split, first.len()))
     }
 
-    /// Scratch registers `eval` needs.
-    pub fn register_count(&self) -> usize {
-        self.ops.len()
+    /// Drops instructions no output depends on and numbers the registers.
+    fn assemble(
+        raw: Vec<RawOp>,
+        outs: Vec<Val>,
+        n_inputs: usize,
+        split: usize,
+        stage1_outputs: usize,
+    ) -> Program {
+        let operands = |op: &RawOp| -> [Option<Val>; 2] {
+            match *op {
+                RawOp::Bin(_, a, b) => [Some(a), Some(b)],
+                RawOp::Un(_, a) | RawOp::Powi(a, _) | RawOp::Powf(a, _) => [Some(a), None],
+            }
+        };
+        let mut live = vec![false; raw.len()];
+        for v in &outs {
+            if let Val::Op(i) = v {
+                live[*i as usize] = true;
+            }
+        }
+        // instructions of the first stage are all created before `split`, and an
+        // instruction only uses earlier ones: liveness keeps that order
+        for i in (0..raw.len()).rev() {
+            if live[i] {
+                for v in operands(&raw[i]).into_iter().flatten() {
+                    if let Val::Op(j) = v {
+                        live[j as usize] = true;
+                    }
+                }
+            }
+        }
+        // constants used by live instructions or outputs
+        let mut constants: Vec<f64> = Vec::new();
+        let mut const_index: HashMap<u64, u32> = HashMap::new();
+        let mut note_const = |v: Val, constants: &mut Vec<f64>| {
+            if let Val::Const(c) = v {
+                const_index.entry(c.to_bits()).or_insert_with(|| {
+                    constants.push(c);
+                    (constants.len() - 1) as u32
+                });
+            }
+        };
+        for (i, op) in raw.iter().enumerate() {
+            if live[i] {
+                for v in operands(op).into_iter().flatten() {
+                    note_const(v, &mut constants);
+                }
+            }
+        }
+        for &v in &outs {
+            note_const(v, &mut constants);
+        }
+        let n_const = constants.len();
+        let base = (n_inputs + n_const) as u32;
+        let mut new_index = vec![u32::MAX; raw.len()];
+        let mut count = 0u32;
+        for (i, l) in live.iter().enumerate() {
+            if *l {
+                new_index[i] = base + count;
+                count += 1;
+            }
+        }
+        let reg = |v: Val| -> u32 {
+            match v {
+                Val::Input(s) => s,
+                Val::Const(c) => n_inputs as u32 + const_index[&c.to_bits()],
+                Val::Op(i) => new_index[i as usize],
+            }
+        };
+        let ops = raw
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| live[*i])
+            .map(|(_, op)| match *op {
+                RawOp::Bin(ADD, a, b) => Op::Add(reg(a), reg(b)),
+                RawOp::Bin(SUB, a, b) => Op::Sub(reg(a), reg(b)),
+                RawOp::Bin(MUL, a, b) => Op::Mul(reg(a), reg(b)),
+                RawOp::Bin(_, a, b) => Op::Div(reg(a), reg(b)),
+                RawOp::Powi(a, k) => Op::Powi(reg(a), k),
+                RawOp::Powf(a, k) => Op::Powf(reg(a), k),
+                RawOp::Un(code, a) => {
+                    let a = reg(a);
+                    match code {
+                        NEG => Op::Neg(a),
+                        SQRT => Op::Sqrt(a),
+                        20 => Op::Sin(a),
+                        21 => Op::Cos(a),
+                        22 => Op::Tan(a),
+                        23 => Op::Exp(a),
+                        24 => Op::Ln(a),
+                        25 => Op::Abs(a),
+                        _ => Op::Sign(a),
+                    }
+                }
+            })
+            .collect();
+        let outputs = outs.iter().map(|&v| reg(v)).collect();
+        let stage1_ops = live[..split.min(live.len())].iter().filter(|&&l| l).count();
+        Program {
+            n_inputs,
+            constants,
+            ops,
+            outputs,
+            stage1_ops,
+            stage1_outputs,
+        }
+    }
+
+    /// A register file for this program, with its constants in place.
+    pub fn registers(&self) -> Vec<f64> {
+        let mut r = vec![0.0; self.n_inputs + self.constants.len() + self.ops.len()];
+        r[self.n_inputs..self.n_inputs + self.constants.len()].copy_from_slice(&self.constants);
+        r
     }
 
     /// Number of outputs.
@@ -361,36 +515,93 @@ impl Program {
         self.outputs.len()
     }
 
-    /// Number of arithmetic operations (loads and constants excluded).
+    /// Number of arithmetic instructions.
     pub fn operation_count(&self) -> usize {
-        self.ops
-            .iter()
-            .filter(|o| !matches!(o, Op::Const(_) | Op::Input(_)))
-            .count()
+        self.ops.len()
     }
 
-    /// Evaluates the program: `regs` is scratch of [`Program::register_count`]
-    /// entries, `out` receives the outputs. Allocates nothing.
+    /// Evaluates the whole program. `inputs` must hold at least the slots the
+    /// program reads; `regs` must come from [`Program::registers`]. Allocates nothing.
     #[inline]
     pub fn eval(&self, inputs: &[f64], regs: &mut [f64], out: &mut [f64]) {
-        for (i, op) in self.ops.iter().enumerate() {
-            let v = match *op {
-                Op::Const(c) => c,
-                Op::Input(s) => inputs[s as usize],
-                Op::Add(a, b) => regs[a as usize] + regs[b as usize],
-                Op::Sub(a, b) => regs[a as usize] - regs[b as usize],
-                Op::Mul(a, b) => regs[a as usize] * regs[b as usize],
-                Op::Div(a, b) => regs[a as usize] / regs[b as usize],
-                Op::Neg(a) => -regs[a as usize],
-                Op::Powi(a, k) => regs[a as usize].powi(k),
-                Op::Powf(a, k) => regs[a as usize].powf(k),
-                Op::Sqrt(a) => regs[a as usize].sqrt(),
-                Op::Fun(f, a) => sym::apply_function(f, regs[a as usize]),
-            };
-            regs[i] = v;
+        self.run(inputs, regs, 0, 0, self.ops.len());
+        for (o, &k) in out.iter_mut().zip(&self.outputs) {
+            *o = regs[k as usize];
         }
-        for (o, &r) in out.iter_mut().zip(&self.outputs) {
-            *o = regs[r as usize];
+    }
+
+    /// Evaluates the first stage of a staged program; `out` gets its outputs.
+    #[inline]
+    pub fn eval_first(&self, inputs: &[f64], regs: &mut [f64], out: &mut [f64]) {
+        self.run(inputs, regs, 0, 0, self.stage1_ops);
+        for (o, &k) in out.iter_mut().zip(&self.outputs[..self.stage1_outputs]) {
+            *o = regs[k as usize];
+        }
+    }
+
+    /// Number of input slots the program reads (the first registers).
+    pub fn input_count(&self) -> usize {
+        self.n_inputs
+    }
+
+    /// Like [`Program::eval_first`], with the inputs already written into the
+    /// first [`Program::input_count`] registers (saves a copy in the hot loop).
+    #[inline]
+    pub fn eval_first_prefilled(&self, regs: &mut [f64], out: &mut [f64]) {
+        self.run(&[], regs, 1, 0, self.stage1_ops);
+        for (o, &k) in out.iter_mut().zip(&self.outputs[..self.stage1_outputs]) {
+            *o = regs[k as usize];
+        }
+    }
+
+    /// Evaluates the rest of a staged program after [`Program::eval_first`] on the
+    /// same inputs and registers; `out` gets the remaining outputs.
+    #[inline]
+    pub fn eval_rest(&self, regs: &mut [f64], out: &mut [f64]) {
+        self.run(&[], regs, 1, self.stage1_ops, self.ops.len());
+        for (o, &k) in out.iter_mut().zip(&self.outputs[self.stage1_outputs..]) {
+            *o = regs[k as usize];
+        }
+    }
+
+    /// Runs instructions `from..to`; copies the inputs in unless `prefilled` is 1.
+    #[inline(always)]
+    fn run(&self, inputs: &[f64], regs: &mut [f64], prefilled: u8, from: usize, to: usize) {
+        let n_in = self.n_inputs;
+        let first = n_in + self.constants.len();
+        // the one check that makes the unchecked accesses below sound: every operand
+        // index is below `first + ops.len()` by construction (`assemble`)
+        assert!(
+            regs.len() >= first + self.ops.len(),
+            "register file from another program"
+        );
+        if prefilled == 0 {
+            regs[..n_in].copy_from_slice(&inputs[..n_in]);
+        }
+        let r = regs.as_mut_ptr();
+        // SAFETY: `assemble` numbers every operand below the instruction's own
+        // result register, and the assert above bounds the file.
+        let get = |i: u32| unsafe { *r.add(i as usize) };
+        for (i, op) in self.ops[from..to].iter().enumerate() {
+            let v = match *op {
+                Op::Add(a, b) => get(a) + get(b),
+                Op::Sub(a, b) => get(a) - get(b),
+                Op::Mul(a, b) => get(a) * get(b),
+                Op::Div(a, b) => get(a) / get(b),
+                Op::Neg(a) => -get(a),
+                Op::Powi(a, k) => get(a).powi(k),
+                Op::Powf(a, k) => get(a).powf(k),
+                Op::Sqrt(a) => get(a).sqrt(),
+                Op::Sin(a) => get(a).sin(),
+                Op::Cos(a) => get(a).cos(),
+                Op::Tan(a) => get(a).tan(),
+                Op::Exp(a) => get(a).exp(),
+                Op::Ln(a) => get(a).ln(),
+                Op::Abs(a) => get(a).abs(),
+                Op::Sign(a) => sym::sign(get(a)),
+            };
+            // SAFETY: first + from + i < first + ops.len() ≤ regs.len().
+            unsafe { *r.add(first + from + i) = v };
         }
     }
 }

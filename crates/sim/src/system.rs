@@ -81,7 +81,15 @@ pub struct System {
     locks: Program,
     // scratch, sized once
     pub(crate) inputs: Vec<f64>,
-    regs: Vec<f64>,
+    /// The power of the nonconservative forces is the last output of `main` when it
+    /// does not depend on q̈ (no friction), saving a second program per call.
+    power_in_main: bool,
+    main_regs: Vec<f64>,
+    normals_regs: Vec<f64>,
+    power_regs: Vec<f64>,
+    energy_regs: Vec<f64>,
+    reactions_regs: Vec<f64>,
+    locks_regs: Vec<f64>,
     mf: Vec<f64>,
     aug: Vec<f64>,
     rhs: Vec<f64>,
@@ -145,11 +153,16 @@ impl System {
                 return Err(unknown(name, "parameter", &param_names));
             }
         }
+        // numeric values for evaluation, and the same values as exact numbers to
+        // substitute before compiling: terms that differ only in parameters (Σ m_k)
+        // then merge into one, which shrinks the programs of chains a lot
         let mut values: HashMap<SymId, f64> = HashMap::new();
+        let mut exact: Vec<(SymId, Id)> = Vec::new();
         for p in model.parameters.clone() {
             let name = model.cx.symbol(p.symbol).name.clone();
             if let Some(&(_, v)) = settings.parameters.iter().find(|(n, _)| *n == name) {
                 values.insert(p.symbol, v);
+                exact.push((p.symbol, exact_number(model, v)));
                 continue;
             }
             if let Some(v) = p.value {
@@ -161,6 +174,8 @@ impl System {
                     });
                 }
                 values.insert(p.symbol, x);
+                let e = model.cx.substitute(v, &exact);
+                exact.push((p.symbol, e));
             }
         }
         // inputs: their definitions, replaced where the settings say so
@@ -194,7 +209,8 @@ impl System {
         }
         let prepare = |model: &mut Model, e: Id| -> Id {
             let e = model.expand_definitions(e);
-            model.cx.substitute(e, &input_map)
+            let e = model.cx.substitute(e, &input_map);
+            model.cx.substitute(e, &exact)
         };
 
         let mut slots: HashMap<SymId, usize> = HashMap::new();
@@ -211,46 +227,44 @@ impl System {
             }
         }
         let input_syms: Vec<SymId> = model.inputs.iter().map(|i| i.symbol).collect();
-        let compile =
-            |model: &mut Model, what: &str, exprs: Vec<Id>| -> Result<Program, SetupError> {
-                let exprs: Vec<Id> = exprs.into_iter().map(|e| prepare(model, e)).collect();
-                let cx = &model.cx;
-                Program::compile(cx, &exprs, &|s| {
-                    if let Some(&slot) = slots.get(&s) {
-                        return Some(Binding::Input(slot));
+        let compile = |model: &mut Model,
+                       what: &str,
+                       exprs: Vec<Id>,
+                       rest: Vec<Id>|
+         -> Result<Program, SetupError> {
+            let exprs: Vec<Id> = exprs.into_iter().map(|e| prepare(model, e)).collect();
+            let rest: Vec<Id> = rest.into_iter().map(|e| prepare(model, e)).collect();
+            let cx = &model.cx;
+            Program::compile_staged(cx, &exprs, &rest, &|s| {
+                if let Some(&slot) = slots.get(&s) {
+                    return Some(Binding::Input(slot));
+                }
+                if let Some(&v) = values.get(&s) {
+                    return Some(Binding::Value(v));
+                }
+                if let SymbolKind::Constant(c) = cx.symbol(s).kind {
+                    return Some(Binding::Value(c));
+                }
+                None
+            })
+            .map_err(|e| match e {
+                crate::program::CompileError::Unbound(name) => {
+                    let is_input = input_syms.iter().any(|&s| cx.symbol(s).name == name);
+                    if is_input {
+                        SetupError::MissingInput { name }
+                    } else {
+                        SetupError::MissingValue { name }
                     }
-                    if let Some(&v) = values.get(&s) {
-                        return Some(Binding::Value(v));
-                    }
-                    if let SymbolKind::Constant(c) = cx.symbol(s).kind {
-                        return Some(Binding::Value(c));
-                    }
-                    None
-                })
-                .map_err(|e| match e {
-                    crate::program::CompileError::Unbound(name) => {
-                        let is_input = input_syms.iter().any(|&s| cx.symbol(s).name == name);
-                        if is_input {
-                            SetupError::MissingInput { name }
-                        } else {
-                            SetupError::MissingValue { name }
-                        }
-                    }
-                    other => SetupError::Compile {
-                        what: what.to_string(),
-                        message: other.to_string(),
-                    },
-                })
-            };
+                }
+                other => SetupError::Compile {
+                    what: what.to_string(),
+                    message: other.to_string(),
+                },
+            })
+        };
 
         let mut mf: Vec<Id> = d.mass_matrix.iter().flatten().copied().collect();
         mf.extend(d.forcing.iter().copied());
-        let main = compile(model, "the mass matrix and forcing", mf)?;
-        let normals = compile(
-            model,
-            "the friction normal forces",
-            d.frictions.iter().map(|f| f.normal).collect(),
-        )?;
         let power: Id = {
             let terms: Vec<Id> = d
                 .generalized_forces
@@ -263,16 +277,36 @@ impl System {
                 .collect();
             model.cx.add(&terms)
         };
-        let power = compile(model, "the power of nonconservative forces", vec![power])?;
+        let power_in_main = d.frictions.is_empty();
+        let main = compile(
+            model,
+            "the mass matrix and forcing",
+            mf,
+            if power_in_main { vec![power] } else { vec![] },
+        )?;
+        let normals = compile(
+            model,
+            "the friction normal forces",
+            d.frictions.iter().map(|f| f.normal).collect(),
+            vec![],
+        )?;
+        let power = compile(
+            model,
+            "the power of nonconservative forces",
+            vec![power],
+            vec![],
+        )?;
         let energy = compile(
             model,
             "the energies",
             vec![d.kinetic_energy, d.potential_energy],
+            vec![],
         )?;
         let reactions = compile(
             model,
             "the joint reactions",
             d.reactions.iter().flat_map(|r| r.force).collect(),
+            vec![],
         )?;
         // for each friction joint: J (∂φ_rel/∂q), φ̈_rel (affine in q̈), ω_rel
         let mut lock_exprs = Vec::new();
@@ -285,7 +319,7 @@ impl System {
             lock_exprs.push(model.cx.simplify(acc));
             lock_exprs.push(f.relative_rate);
         }
-        let locks = compile(model, "the friction joints' kinematics", lock_exprs)?;
+        let locks = compile(model, "the friction joints' kinematics", lock_exprs, vec![])?;
 
         let frictions: Vec<FrictionJoint> = d
             .frictions
@@ -345,11 +379,6 @@ impl System {
             initial[i] = *v;
         }
 
-        let regs = [&main, &normals, &power, &energy, &reactions, &locks]
-            .iter()
-            .map(|p| p.register_count())
-            .max()
-            .unwrap_or(0);
         let m = n + k;
         let symmetric = d.frictions.is_empty() && d.symmetric;
         Ok(System {
@@ -364,8 +393,14 @@ impl System {
             initial,
             symmetric,
             inputs: vec![0.0; 1 + 3 * n + 2 * k],
-            regs: vec![0.0; regs],
-            mf: vec![0.0; n * n + n],
+            main_regs: main.registers(),
+            normals_regs: normals.registers(),
+            power_regs: power.registers(),
+            energy_regs: energy.registers(),
+            reactions_regs: reactions.registers(),
+            locks_regs: locks.registers(),
+            power_in_main,
+            mf: vec![0.0; n * n + n + 1],
             aug: vec![0.0; m * m],
             rhs: vec![0.0; m],
             perm: vec![0; m],
@@ -414,7 +449,7 @@ impl System {
             *v = 0.0;
         }
         self.locks
-            .eval(&self.inputs, &mut self.regs, &mut self.lock_out);
+            .eval(&self.inputs, &mut self.locks_regs, &mut self.lock_out);
     }
 
     /// ω_rel of friction joint `j` at (t, y).
@@ -456,7 +491,20 @@ impl System {
             };
             self.inputs[1 + 3 * n + k + j] = f.normal;
         }
-        self.main.eval(&self.inputs, &mut self.regs, &mut self.mf);
+        if k == 0 {
+            // the hot path: the state goes straight into the program's registers
+            let n_in = self.main.input_count();
+            if n_in > 0 {
+                self.main_regs[0] = t;
+            }
+            let m = n_in.saturating_sub(1).min(2 * n);
+            self.main_regs[1..1 + m].copy_from_slice(&y[..m]);
+            self.main
+                .eval_first_prefilled(&mut self.main_regs, &mut self.mf);
+        } else {
+            self.main
+                .eval_first(&self.inputs, &mut self.main_regs, &mut self.mf);
+        }
         let stuck: usize = self
             .frictions
             .iter()
@@ -467,7 +515,7 @@ impl System {
             state: s.describe_state(y),
         };
         if stuck == 0 {
-            self.qdd.copy_from_slice(&self.mf[n * n..]);
+            self.qdd.copy_from_slice(&self.mf[n * n..n * n + n]);
             let (a, rest) = self.mf.split_at_mut(n * n);
             let _ = rest;
             let ok = if self.symmetric && k == 0 {
@@ -526,17 +574,17 @@ impl System {
         let n = self.n;
         self.inputs[1 + 2 * n..1 + 3 * n].copy_from_slice(&self.qdd);
         self.normals
-            .eval(&self.inputs, &mut self.regs, &mut self.normal_out);
+            .eval(&self.inputs, &mut self.normals_regs, &mut self.normal_out);
     }
 
     /// Solves the dynamics at (t, y): q̈ consistent with the friction modes (the
     /// sign of N for the lecture's model, |R| for the journal bearing).
     pub fn accelerations(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
         self.evaluations += 1;
-        self.load_state(t, y);
         if self.frictions.is_empty() {
             return self.solve_accelerations(t, y);
         }
+        self.load_state(t, y);
         let k = self.frictions.len();
         for _ in 0..60 {
             self.solve_accelerations(t, y)?;
@@ -577,10 +625,16 @@ impl System {
         self.accelerations(t, y)?;
         dy[..n].copy_from_slice(&y[n..2 * n]);
         dy[n..2 * n].copy_from_slice(&self.qdd);
-        let mut p = [0.0];
-        self.inputs[1 + 2 * n..1 + 3 * n].copy_from_slice(&self.qdd);
-        self.power.eval(&self.inputs, &mut self.regs, &mut p);
-        dy[2 * n] = p[0];
+        dy[2 * n] = if self.power_in_main {
+            let mut p = [0.0];
+            self.main.eval_rest(&mut self.main_regs, &mut p);
+            p[0]
+        } else {
+            let mut p = [0.0];
+            self.inputs[1 + 2 * n..1 + 3 * n].copy_from_slice(&self.qdd);
+            self.power.eval(&self.inputs, &mut self.power_regs, &mut p);
+            p[0]
+        };
         if let Some(bad) = dy.iter().position(|v| !v.is_finite()) {
             let what = if bad < n {
                 format!("the rate of `{}`", self.coordinates[bad])
@@ -602,7 +656,8 @@ impl System {
     pub fn energies(&mut self, t: f64, y: &[f64]) -> (f64, f64) {
         self.load_state(t, y);
         let mut out = [0.0; 2];
-        self.energy.eval(&self.inputs, &mut self.regs, &mut out);
+        self.energy
+            .eval(&self.inputs, &mut self.energy_regs, &mut out);
         (out[0], out[1])
     }
 
@@ -611,7 +666,8 @@ impl System {
         let n = self.n;
         self.load_state(t, y);
         self.inputs[1 + 2 * n..1 + 3 * n].copy_from_slice(&self.qdd);
-        self.reactions.eval(&self.inputs, &mut self.regs, out);
+        self.reactions
+            .eval(&self.inputs, &mut self.reactions_regs, out);
     }
 
     /// Can friction joint `j` hold at (t, y) if locked? Returns (τ, μ e |N|).
@@ -641,4 +697,18 @@ fn first_unvalued(model: &Model, e: Id, values: &HashMap<SymId, f64>) -> Option<
             !values.contains_key(s) && !matches!(model.cx.symbol(*s).kind, SymbolKind::Constant(_))
         })
         .map(|s| model.cx.symbol(s).name.clone())
+}
+
+/// `v` as an exact number (its shortest decimal representation, read exactly).
+fn exact_number(model: &mut Model, v: f64) -> Id {
+    let text = format!("{:?}", v.abs());
+    match sym::Rational::parse_decimal(&text) {
+        Some(q) => {
+            let q = if v < 0.0 { q.neg() } else { q };
+            model.cx.num(q)
+        }
+        // not representable as a decimal (never for finite values): keep the float's
+        // value through a fraction of big integers
+        None => model.cx.num(sym::Rational::ZERO),
+    }
 }
