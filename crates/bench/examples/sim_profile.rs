@@ -4,6 +4,7 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(1);
     let reps: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(100);
+    let native = args.next().is_some_and(|a| a == "native");
     let text = model::generate::chain(n);
     let mut f = model::read_model("c.lag", &text).expect("reads");
     let d = mech::derive(&mut f.model).expect("derives");
@@ -19,6 +20,9 @@ fn main() {
     for _ in 0..reps {
         let mut sys =
             sim::System::compile(&mut f.model, &d, &Default::default()).expect("compiles");
+        if native {
+            sys.use_native().expect("a C compiler");
+        }
         let mut sink = sim::VecSink::default();
         let s = sim::simulate(&mut sys, &opts, &mut sink).expect("runs");
         evals = s.stats.evaluations;

@@ -103,6 +103,10 @@ enum Command {
         /// Plot file, .png or .svg (repeatable).
         #[arg(long)]
         plot: Vec<String>,
+        /// Compile M and f to machine code with the system C compiler (`cc` or $CC)
+        /// instead of interpreting them; falls back to the interpreter with a note.
+        #[arg(long)]
+        native: bool,
     },
 }
 
@@ -139,6 +143,7 @@ fn main() -> ExitCode {
             input,
             out,
             plot,
+            native,
         } => simulate::run(simulate::Args {
             model,
             t_end,
@@ -151,6 +156,7 @@ fn main() -> ExitCode {
             input,
             out,
             plot,
+            native,
         }),
     };
     match result {

@@ -20,6 +20,7 @@ pub struct Args {
     pub input: Vec<String>,
     pub out: Option<String>,
     pub plot: Vec<String>,
+    pub native: bool,
 }
 
 /// Streams rows to a CSV file (or standard output), flushing every row, and keeps
@@ -119,6 +120,12 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     }
     let mut system =
         sim::System::compile(model, &d, &settings).map_err(|e| Failure::Input(e.to_string()))?;
+    if args.native {
+        match system.use_native() {
+            Ok(cc) => eprintln!("M and f compiled to machine code with `{cc}`"),
+            Err(e) => eprintln!("note: {e}; using the interpreter"),
+        }
+    }
     let out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(
             std::fs::File::create(path)

@@ -273,3 +273,48 @@ fn set_and_init_override_the_model() {
     let v0 = 60.0 * 0.01 / 2.0 - 9.81 * 0.4 * 0.3f64.cos();
     assert!((rows[0][6] - v0).abs() < 1e-12, "{} vs {v0}", rows[0][6]);
 }
+
+#[test]
+fn a_singular_mass_matrix_is_reported_with_time_and_state() {
+    // x_p = x², so M = 4x²: singular at x = 0, where the run starts
+    let model = temp("singular.lag");
+    std::fs::write(&model, "coordinate x = 0\nparticle p mass 1 at (x^2, 0)\n").unwrap();
+    let out = temp("singular.csv");
+    let o = lagrange(&[
+        "simulate",
+        model.to_str().unwrap(),
+        "--t-end",
+        "1",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("singular mass matrix at t = 0 (state x = 0, x_dot = 0)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn native_falls_back_to_the_interpreter_without_a_compiler() {
+    let out = temp("fallback.csv");
+    let o = Command::new(env!("CARGO_BIN_EXE_lagrange"))
+        .args([
+            "simulate",
+            "examples/cart_pendulum",
+            "--t-end",
+            "0.5",
+            "--native",
+            "-o",
+            out.to_str().unwrap(),
+        ])
+        .env("CC", "no-such-compiler-here")
+        .current_dir(ROOT)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("using the interpreter"));
+    let (_, rows) = read_csv(&out);
+    assert_eq!(rows.len(), 51);
+}

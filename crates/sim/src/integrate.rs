@@ -475,13 +475,15 @@ impl Stepper {
         }
     }
 
+    /// ytmp = y + h Σ a_j k_j, one stage at a time over contiguous vectors.
     fn combine(&mut self, y: &[f64], h: f64, terms: &[(usize, f64)]) {
-        for i in 0..self.n {
-            let mut s = 0.0;
-            for &(j, a) in terms {
-                s += a * self.k[j][i];
+        let n = self.n;
+        self.ytmp[..n].copy_from_slice(&y[..n]);
+        for &(j, a) in terms {
+            let ha = h * a;
+            for (t, kv) in self.ytmp[..n].iter_mut().zip(&self.k[j][..n]) {
+                *t += ha * kv;
             }
-            self.ytmp[i] = y[i] + h * s;
         }
     }
 
@@ -531,14 +533,16 @@ impl Stepper {
     ) -> Result<f64, SimError> {
         use dop853::*;
         // stage s lives in k[s - 1]
-        for s in 2..=12 {
-            for i in 0..self.n {
-                let mut acc = 0.0;
-                for &(j, a) in A[s] {
-                    acc += a * self.k[j - 1][i];
-                }
-                self.ytmp[i] = y[i] + h * acc;
+        let shifted = |terms: &[(usize, f64)]| -> [(usize, f64); 12] {
+            let mut out = [(0usize, 0.0f64); 12];
+            for (o, &(j, a)) in out.iter_mut().zip(terms) {
+                *o = (j - 1, a);
             }
+            out
+        };
+        for s in 2..=12 {
+            let terms = shifted(A[s]);
+            self.combine(y, h, &terms[..A[s].len()]);
             self.eval(f, t + C[s] * h, s - 1, true, y)?;
         }
         let n = self.n;
@@ -698,13 +702,11 @@ impl Stepper {
                     self.dense[3][i] = ydiff - h * k[12][i] - bspl;
                 }
                 for s in 14..=16 {
-                    for i in 0..n {
-                        let mut acc = 0.0;
-                        for &(j, a) in A[s] {
-                            acc += a * self.k[j - 1][i];
-                        }
-                        self.ytmp[i] = y[i] + h * acc;
+                    let mut terms = [(0usize, 0.0f64); 12];
+                    for (o, &(j, a)) in terms.iter_mut().zip(A[s]) {
+                        *o = (j - 1, a);
                     }
+                    self.combine(y, h, &terms[..A[s].len()]);
                     self.eval(f, t + C[s] * h, s - 1, true, y)?;
                 }
                 for (r, row) in D.iter().enumerate() {

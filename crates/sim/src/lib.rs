@@ -9,6 +9,7 @@
 mod error;
 mod integrate;
 mod linalg;
+mod native;
 mod program;
 mod simulate;
 mod system;
@@ -16,6 +17,7 @@ mod system;
 pub use error::{SetupError, SimError};
 pub use integrate::{Method, OdeRhs, Stats, Stepper};
 pub use linalg::{cholesky_solve, lu_solve, Singular};
+pub use native::NativeProgram;
 pub use program::{Binding, CompileError, Program};
 pub use simulate::{simulate, Event, EventKind, Failure, Options, Sink, Summary, VecSink};
 pub use system::{FrictionJoint, Mode, Settings, System};

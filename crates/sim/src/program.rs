@@ -539,6 +539,68 @@ impl Program {
         }
     }
 
+    /// C source of the program: `void NAME_first(const double *in, double *out)`
+    /// computes the first stage's outputs, `void NAME_all(…)` every output; `in`
+    /// holds the input slots, `out` receives the outputs in order.
+    pub fn to_c(&self, name: &str) -> String {
+        let n_in = self.n_inputs;
+        let first = n_in + self.constants.len();
+        let reg = |r: u32| -> String {
+            let r = r as usize;
+            if r < n_in {
+                format!("in[{r}]")
+            } else if r < first {
+                format!("{:.17e}", self.constants[r - n_in])
+            } else {
+                format!("r{}", r - first)
+            }
+        };
+        let body = |upto: usize, outputs: &[u32]| -> String {
+            let mut b = String::new();
+            for (i, op) in self.ops[..upto].iter().enumerate() {
+                let e = match *op {
+                    Op::Add(a, c) => format!("{} + {}", reg(a), reg(c)),
+                    Op::Sub(a, c) => format!("{} - {}", reg(a), reg(c)),
+                    Op::Mul(a, c) => format!("{} * {}", reg(a), reg(c)),
+                    Op::Div(a, c) => format!("{} / {}", reg(a), reg(c)),
+                    Op::Neg(a) => format!("-{}", reg(a)),
+                    Op::Powi(a, k) => format!("lg_powi({}, {k})", reg(a)),
+                    Op::Powf(a, k) => format!("pow({}, {:.17e})", reg(a), k),
+                    Op::Sqrt(a) => format!("sqrt({})", reg(a)),
+                    Op::Sin(a) => format!("sin({})", reg(a)),
+                    Op::Cos(a) => format!("cos({})", reg(a)),
+                    Op::Tan(a) => format!("tan({})", reg(a)),
+                    Op::Exp(a) => format!("exp({})", reg(a)),
+                    Op::Ln(a) => format!("log({})", reg(a)),
+                    Op::Abs(a) => format!("fabs({})", reg(a)),
+                    Op::Sign(a) => format!("lg_sgn({})", reg(a)),
+                };
+                b.push_str(&format!("    const double r{i} = {e};\n"));
+            }
+            for (j, &o) in outputs.iter().enumerate() {
+                b.push_str(&format!("    out[{j}] = {};\n", reg(o)));
+            }
+            b
+        };
+        let mut c = String::from(
+            "#include <math.h>\n\
+             static inline double lg_sgn(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x); }\n\
+             static inline double lg_powi(double x, int k) {\n\
+             \x20   double r = 1.0, b = k < 0 ? 1.0 / x : x; unsigned n = k < 0 ? -k : k;\n\
+             \x20   while (n) { if (n & 1) r *= b; b *= b; n >>= 1; }\n\
+             \x20   return r;\n}\n",
+        );
+        c.push_str(&format!(
+            "void {name}_first(const double *restrict in, double *restrict out) {{\n{}}}\n",
+            body(self.stage1_ops, &self.outputs[..self.stage1_outputs])
+        ));
+        c.push_str(&format!(
+            "void {name}_all(const double *restrict in, double *restrict out) {{\n{}}}\n",
+            body(self.ops.len(), &self.outputs)
+        ));
+        c
+    }
+
     /// Number of input slots the program reads (the first registers).
     pub fn input_count(&self) -> usize {
         self.n_inputs

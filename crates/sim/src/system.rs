@@ -84,6 +84,8 @@ pub struct System {
     /// The power of the nonconservative forces is the last output of `main` when it
     /// does not depend on q̈ (no friction), saving a second program per call.
     power_in_main: bool,
+    /// Machine code for `main`, when [`System::use_native`] succeeded.
+    native: Option<crate::native::NativeProgram>,
     main_regs: Vec<f64>,
     normals_regs: Vec<f64>,
     power_regs: Vec<f64>,
@@ -400,6 +402,7 @@ impl System {
             reactions_regs: reactions.registers(),
             locks_regs: locks.registers(),
             power_in_main,
+            native: None,
             mf: vec![0.0; n * n + n + 1],
             aug: vec![0.0; m * m],
             rhs: vec![0.0; m],
@@ -416,6 +419,21 @@ impl System {
             locks,
             evaluations: 0,
         })
+    }
+
+    /// Replaces the interpreter of the M-and-f program by machine code built with
+    /// the system C compiler. Returns the compiler used; on failure the interpreter
+    /// stays in use and the error says why.
+    pub fn use_native(&mut self) -> Result<String, String> {
+        let native = crate::native::NativeProgram::build(&self.main)?;
+        let compiler = native.compiler.clone();
+        self.native = Some(native);
+        Ok(compiler)
+    }
+
+    /// Is the M-and-f program running as machine code?
+    pub fn is_native(&self) -> bool {
+        self.native.is_some()
     }
 
     /// Number of arithmetic operations of the M-and-f program.
@@ -491,7 +509,14 @@ impl System {
             };
             self.inputs[1 + 3 * n + k + j] = f.normal;
         }
-        if k == 0 {
+        if let Some(native) = &self.native {
+            if k == 0 {
+                self.inputs[0] = t;
+                self.inputs[1..1 + 2 * n].copy_from_slice(&y[..2 * n]);
+            }
+            // with the power too when it is a second stage: one call per evaluation
+            native.eval_all(&self.inputs, &mut self.mf);
+        } else if k == 0 {
             // the hot path: the state goes straight into the program's registers
             let n_in = self.main.input_count();
             if n_in > 0 {
@@ -625,7 +650,9 @@ impl System {
         self.accelerations(t, y)?;
         dy[..n].copy_from_slice(&y[n..2 * n]);
         dy[n..2 * n].copy_from_slice(&self.qdd);
-        dy[2 * n] = if self.power_in_main {
+        dy[2 * n] = if self.power_in_main && self.native.is_some() {
+            self.mf[n * n + n]
+        } else if self.power_in_main {
             let mut p = [0.0];
             self.main.eval_rest(&mut self.main_regs, &mut p);
             p[0]
