@@ -355,7 +355,7 @@ impl Context {
     /// The canonical sum of `terms`.
     pub fn add(&mut self, terms: &[Id]) -> Id {
         let mut constant = Rational::ZERO;
-        let mut parts: Small<(Id, Rational)> = Small::new();
+        let mut parts: Small<Id> = Small::new();
         let mut stack: Small<Id> = terms.iter().rev().copied().collect();
         while let Some(t) = stack.pop() {
             match self.node(t) {
@@ -374,30 +374,35 @@ impl Context {
                         stack.push(scaled);
                     }
                 }
-                _ => {
-                    let (c, mono) = self.split_coefficient(t);
-                    parts.push((mono, c));
-                }
+                _ => parts.push(t),
             }
         }
         if parts.is_empty() {
             return self.num(constant);
         }
+        // terms are compared and merged by their coefficient-free factors, read in
+        // place: no node is built for a term that does not merge with another
         if parts.len() > 1 {
-            parts.sort_by(|a, b| self.cmp_expr(a.0, b.0));
+            parts.sort_by(|&a, &b| self.cmp_monomial(a, b));
         }
         let mut out: Small<Id> = Small::new();
         let mut i = 0;
         while i < parts.len() {
-            let mono = parts[i].0;
-            let mut c = parts[i].1.clone();
             let mut j = i + 1;
-            while j < parts.len() && parts[j].0 == mono {
-                c = c.add(&parts[j].1);
+            while j < parts.len() && self.same_monomial(parts[i], parts[j]) {
                 j += 1;
             }
-            if !c.is_zero() {
-                out.push(self.scale_monomial(c, mono));
+            if j == i + 1 {
+                out.push(parts[i]);
+            } else {
+                let mut c = Rational::ZERO;
+                for &p in &parts[i..j] {
+                    c = c.add(&self.coefficient_of(p));
+                }
+                if !c.is_zero() {
+                    let (_, mono) = self.split_coefficient(parts[i]);
+                    out.push(self.scale_monomial(c, mono));
+                }
             }
             i = j;
         }

@@ -43,6 +43,41 @@ impl Context {
         }
     }
 
+    /// Order of the coefficient-free parts of two terms (the coefficients ignored).
+    pub(crate) fn cmp_monomial(&self, a: Id, b: Id) -> Ordering {
+        if a == b {
+            return Ordering::Equal;
+        }
+        let (fa, _) = self.factor_list(&a);
+        let (fb, _) = self.factor_list(&b);
+        self.cmp_factors(fa, fb)
+    }
+
+    /// Do two terms differ at most in their numeric coefficient?
+    pub(crate) fn same_monomial(&self, a: Id, b: Id) -> bool {
+        a == b || self.factor_list(&a).0 == self.factor_list(&b).0
+    }
+
+    /// The numeric coefficient of a term.
+    pub(crate) fn coefficient_of(&self, e: Id) -> Rational {
+        self.factor_list(&e).1.cloned().unwrap_or(Rational::ONE)
+    }
+
+    fn cmp_factors(&self, fa: &[Id], fb: &[Id]) -> Ordering {
+        for (&x, &y) in fa.iter().zip(fb.iter()) {
+            if x == y {
+                continue;
+            }
+            let (bx, ex) = self.base_exp(x);
+            let (by, ey) = self.base_exp(y);
+            let o = self.cmp_base(bx, by).then_with(|| ey.cmp(&ex));
+            if o != Ordering::Equal {
+                return o;
+            }
+        }
+        fa.len().cmp(&fb.len())
+    }
+
     /// Total order on terms, used to sort sums.
     pub fn cmp_expr(&self, a: Id, b: Id) -> Ordering {
         if a == b {
