@@ -212,6 +212,31 @@ impl Context {
         id
     }
 
+    /// A sum or product with the given (canonical) children, found without
+    /// allocating when it already exists.
+    fn intern_seq(&mut self, tag: u8, ids: &[Id]) -> Id {
+        let mut h = FxHasher::default();
+        crate::node::hash_seq(tag, ids, &mut h);
+        let hash = h.finish();
+        let nodes = &self.nodes;
+        let found =
+            self.table
+                .find(hash, |&id| match (&nodes[id.index()], tag) {
+                    (Node::Add(ts), crate::node::TAG_ADD)
+                    | (Node::Mul(ts), crate::node::TAG_MUL) => &ts[..] == ids,
+                    _ => false,
+                });
+        if let Some(&id) = found {
+            return id;
+        }
+        let node = if tag == crate::node::TAG_ADD {
+            Node::Add(ids.into())
+        } else {
+            Node::Mul(ids.into())
+        };
+        self.intern(node)
+    }
+
     /// The node behind a handle.
     pub fn node(&self, e: Id) -> &Node {
         &self.nodes[e.index()]
@@ -319,7 +344,7 @@ impl Context {
                     let rest = if rest.len() == 1 {
                         rest[0]
                     } else {
-                        self.intern(Node::Mul(rest.into_iter().collect()))
+                        self.intern_seq(crate::node::TAG_MUL, &rest)
                     };
                     (q, rest)
                 }
@@ -349,7 +374,7 @@ impl Context {
             Node::Add(_) => return self.mul(&[cn, mono]),
             _ => fs.push(mono),
         }
-        self.intern(Node::Mul(fs.into_iter().collect()))
+        self.intern_seq(crate::node::TAG_MUL, &fs)
     }
 
     /// The canonical sum of `terms`.
@@ -412,7 +437,7 @@ impl Context {
         match out.len() {
             0 => self.zero(),
             1 => out[0],
-            _ => self.intern(Node::Add(out.into_iter().collect())),
+            _ => self.intern_seq(crate::node::TAG_ADD, &out),
         }
     }
 
@@ -526,7 +551,7 @@ impl Context {
             let c = self.num(coeff);
             out.insert(0, c);
         }
-        self.intern(Node::Mul(out.into_iter().collect()))
+        self.intern_seq(crate::node::TAG_MUL, &out)
     }
 
     /// x^a · |x|^b with a ≥ 1 and b < 0 (integers) becomes x^(a−1) · sign(x) · |x|^(b+1),

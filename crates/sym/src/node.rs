@@ -65,7 +65,7 @@ impl Func {
 }
 
 /// One node of the DAG, always in canonical form (see [`Context`](crate::Context)).
-#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+#[derive(Clone, PartialEq, Eq, Debug)]
 pub enum Node {
     /// An exact rational number.
     Num(Rational),
@@ -83,4 +83,47 @@ pub enum Node {
     Fun(Func, Id),
     /// The result of an undefined operation (division by zero); absorbs everything.
     Undefined,
+}
+
+/// Tags of the hashed node kinds (the hash is written by hand so that a sum or a
+/// product can be looked up from a slice before a node is allocated for it).
+pub(crate) const TAG_ADD: u8 = 2;
+/// See [`TAG_ADD`].
+pub(crate) const TAG_MUL: u8 = 3;
+
+impl std::hash::Hash for Node {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        match self {
+            Node::Num(q) => {
+                h.write_u8(0);
+                q.hash(h);
+            }
+            Node::Sym(s) => {
+                h.write_u8(1);
+                s.hash(h);
+            }
+            Node::Add(ts) => hash_seq(TAG_ADD, ts, h),
+            Node::Mul(fs) => hash_seq(TAG_MUL, fs, h),
+            Node::Pow(b, e) => {
+                h.write_u8(4);
+                b.hash(h);
+                e.hash(h);
+            }
+            Node::Fun(f, x) => {
+                h.write_u8(5);
+                f.hash(h);
+                x.hash(h);
+            }
+            Node::Undefined => h.write_u8(6),
+        }
+    }
+}
+
+/// The hash of a sum or product with these children.
+pub(crate) fn hash_seq<H: std::hash::Hasher>(tag: u8, ids: &[Id], h: &mut H) {
+    h.write_u8(tag);
+    h.write_usize(ids.len());
+    for id in ids {
+        h.write_u32(id.0);
+    }
 }
