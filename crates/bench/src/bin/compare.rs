@@ -324,9 +324,9 @@ fn main() {
     let _ = writeln!(md, "\n## One right-hand side (M, f and the solve)\n");
     let _ = writeln!(
         md,
-        "| N | lagrange | SymPy lambdify + numpy.linalg.solve | ratio | our M,f program ops |"
+        "| N | lagrange (interpreter) | lagrange (native) | SymPy lambdify + numpy.linalg.solve | ratio (interpreter) | ratio (native) | our M,f program ops |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|");
     for (o, j) in &rows {
         let sp = j
             .as_ref()
