@@ -70,44 +70,7 @@ enum Command {
         out: Option<String>,
     },
     /// Integrate the equations of motion; write CSV rows and plots.
-    Simulate {
-        /// The model file.
-        model: String,
-        /// End time.
-        #[arg(long)]
-        t_end: f64,
-        /// Sample spacing of the output.
-        #[arg(long, default_value_t = 0.01)]
-        dt_out: f64,
-        /// Relative tolerance.
-        #[arg(long, default_value_t = 1e-8)]
-        rtol: f64,
-        /// Absolute tolerance.
-        #[arg(long, default_value_t = 1e-10)]
-        atol: f64,
-        /// Integration method: dopri5 (default), dop853 (tight tolerances), ros2 (stiff).
-        #[arg(long, default_value = "dopri5")]
-        method: String,
-        /// Override a parameter's value, e.g. `--set k=60` (repeatable).
-        #[arg(long = "set", value_name = "NAME=VALUE")]
-        set: Vec<String>,
-        /// Initial value of a coordinate or rate, e.g. `--init theta=0.6` (repeatable).
-        #[arg(long, value_name = "NAME=VALUE")]
-        init: Vec<String>,
-        /// Define an input as a function of t, e.g. `--input 'f1=2*sin(3*t)'` (repeatable).
-        #[arg(long, value_name = "NAME=EXPR")]
-        input: Vec<String>,
-        /// CSV file (default: standard output).
-        #[arg(long, short)]
-        out: Option<String>,
-        /// Plot file, .png or .svg (repeatable).
-        #[arg(long)]
-        plot: Vec<String>,
-        /// Compile M and f to machine code with the system C compiler (`cc` or $CC)
-        /// instead of interpreting them; falls back to the interpreter with a note.
-        #[arg(long)]
-        native: bool,
-    },
+    Simulate(simulate::Args),
 }
 
 fn main() -> ExitCode {
@@ -131,33 +94,7 @@ fn main() -> ExitCode {
                 "unknown example family `{other}`: the families are: chain"
             ))),
         },
-        Command::Simulate {
-            model,
-            t_end,
-            dt_out,
-            rtol,
-            atol,
-            method,
-            set,
-            init,
-            input,
-            out,
-            plot,
-            native,
-        } => simulate::run(simulate::Args {
-            model,
-            t_end,
-            dt_out,
-            rtol,
-            atol,
-            method,
-            set,
-            init,
-            input,
-            out,
-            plot,
-            native,
-        }),
+        Command::Simulate(args) => simulate::run(args),
     };
     match result {
         Ok(code) => code,

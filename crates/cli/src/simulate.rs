@@ -8,18 +8,43 @@ use std::io::Write;
 use std::process::ExitCode;
 
 /// Command-line options of `simulate`.
+#[derive(clap::Args)]
 pub struct Args {
+    /// The model file.
     pub model: String,
+    /// End time.
+    #[arg(long)]
     pub t_end: f64,
+    /// Sample spacing of the output.
+    #[arg(long, default_value_t = 0.01)]
     pub dt_out: f64,
+    /// Relative tolerance.
+    #[arg(long, default_value_t = 1e-8)]
     pub rtol: f64,
+    /// Absolute tolerance.
+    #[arg(long, default_value_t = 1e-10)]
     pub atol: f64,
+    /// Integration method: dopri5 (default), dop853 (tight tolerances), ros2 (stiff).
+    #[arg(long, default_value = "dopri5")]
     pub method: String,
+    /// Override a parameter's value, e.g. `--set k=60` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
+    /// Initial value of a coordinate or rate, e.g. `--init theta=0.6` (repeatable).
+    #[arg(long, value_name = "NAME=VALUE")]
     pub init: Vec<String>,
+    /// Define an input as a function of t, e.g. `--input 'f1=2*sin(3*t)'` (repeatable).
+    #[arg(long, value_name = "NAME=EXPR")]
     pub input: Vec<String>,
+    /// CSV file (default: standard output).
+    #[arg(long, short)]
     pub out: Option<String>,
+    /// Plot file, .png or .svg (repeatable).
+    #[arg(long)]
     pub plot: Vec<String>,
+    /// Compile M and f to machine code with the system C compiler (`cc` or $CC)
+    /// instead of interpreting them; falls back to the interpreter with a note.
+    #[arg(long)]
     pub native: bool,
 }
 

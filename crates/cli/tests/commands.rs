@@ -1,16 +1,9 @@
 //! `lagrange check`, the output formats, determinism and exit codes.
 
-use std::process::{Command, Output};
+mod common;
+use common::*;
 
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-
-fn lagrange(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lagrange"))
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .expect("the lagrange binary runs")
-}
+use std::process::Command;
 
 fn examples() -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(format!("{ROOT}/examples"))

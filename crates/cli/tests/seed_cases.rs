@@ -9,17 +9,11 @@
 //! pin's normal reaction along the rod N = w cos θ + (m l/2) θ̇² − m Ẍ sin θ and the
 //! friction moment −μ e s N moved to the left-hand side.
 
-use serde_json::Value;
-use std::process::Command;
-use sym::Context;
+mod common;
+use common::*;
 
-fn lagrange(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lagrange"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .output()
-        .expect("the lagrange binary runs")
-}
+use serde_json::Value;
+use sym::Context;
 
 fn derive_json(case: &str) -> Value {
     let out = lagrange(&["derive", case, "--format", "json"]);

@@ -1,17 +1,10 @@
 //! `lagrange simulate`: CSV streaming and failure, plots, errors, overrides.
 
+mod common;
+use common::*;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-
-fn lagrange(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lagrange"))
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .expect("the lagrange binary runs")
-}
+use std::process::Command;
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("lagrange-sim-{}", std::process::id()));

@@ -30,8 +30,9 @@ pub mod generate;
 mod reader;
 mod syntax;
 
-pub use error::{edit_distance, suggest, ModelError};
+pub use error::ModelError;
 pub use reader::{read_model, ModelFile, CLAUSES, STATEMENTS};
+pub use sym::{edit_distance, suggest};
 
 /// Reads a model file from disk. When `path` does not exist but `path.lag` does,
 /// reads that.

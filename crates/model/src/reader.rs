@@ -1,7 +1,7 @@
 //! Reads statements into a [`mech::Model`], resolving names and reporting every
 //! problem at its place in the file.
 
-use crate::error::{suggest, ModelError};
+use crate::error::ModelError;
 use crate::syntax::{matching_close, statements, Statement, Tok, TokKind};
 use mech::{
     Attachment, Body, Damper, DamperKind, Definition, Force, Friction, Gravity, Input, Joint,
@@ -10,6 +10,7 @@ use mech::{
 use std::collections::HashMap;
 use std::ops::Range;
 use std::sync::Arc;
+use sym::suggest;
 use sym::Id;
 
 /// Words that start statements.

@@ -152,21 +152,7 @@ pub fn statements(text: &str) -> Result<Vec<Statement>, LexError> {
             b'=' => push(&mut cur, TokKind::Equals, i..i + 1),
             b'+' | b'-' | b'*' | b'/' | b'^' => push(&mut cur, TokKind::Op(c as char), i..i + 1),
             c if c.is_ascii_digit() || c == b'.' => {
-                while i < bytes.len() && (bytes[i].is_ascii_digit() || bytes[i] == b'.') {
-                    i += 1;
-                }
-                if i < bytes.len() && (bytes[i] == b'e' || bytes[i] == b'E') {
-                    let mut j = i + 1;
-                    if j < bytes.len() && (bytes[j] == b'+' || bytes[j] == b'-') {
-                        j += 1;
-                    }
-                    if j < bytes.len() && bytes[j].is_ascii_digit() {
-                        i = j;
-                        while i < bytes.len() && bytes[i].is_ascii_digit() {
-                            i += 1;
-                        }
-                    }
-                }
+                i = sym::number_end(bytes, i);
                 push(&mut cur, TokKind::Number, start..i);
                 continue;
             }

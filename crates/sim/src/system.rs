@@ -107,32 +107,14 @@ pub struct System {
 }
 
 fn unknown(name: &str, what: &'static str, candidates: &[String]) -> SetupError {
-    let best = candidates
-        .iter()
-        .min_by_key(|c| edit(name, c))
-        .filter(|c| edit(name, c) <= 2)
+    let hint = sym::suggest(name, candidates.iter().map(String::as_str))
         .map(|c| format!("; did you mean `{c}`?"))
         .unwrap_or_default();
     SetupError::UnknownName {
         name: name.to_string(),
         what,
-        hint: best,
+        hint,
     }
-}
-
-fn edit(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, &cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 impl System {

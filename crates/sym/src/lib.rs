@@ -59,9 +59,11 @@ pub use cse::Cse;
 pub use eval::{apply as apply_function, sign};
 pub use expand::MAX_EXPANDED_POWER;
 pub use linear::{LinearForm, NotLinear};
-pub use names::{latex_name, unicode_name};
+pub use names::{edit_distance, latex_name, suggest, unicode_name};
 pub use node::{Func, Id, Node};
-pub use parse::{parse_expression, Ast, AstKind, BinOp, ParseError, Span, FUNCTION_NAMES};
+pub use parse::{
+    number_end, parse_expression, Ast, AstKind, BinOp, ParseError, Span, FUNCTION_NAMES,
+};
 pub use print::Style;
 pub use rational::Rational;
 pub use symbol::{derivative_suffix, split_derivative_name, SymId, Symbol, SymbolKind};

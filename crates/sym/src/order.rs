@@ -78,27 +78,15 @@ impl Context {
         fa.len().cmp(&fb.len())
     }
 
-    /// Total order on terms, used to sort sums.
+    /// Total order on terms, used to sort sums: by factors, then coefficient.
     pub fn cmp_expr(&self, a: Id, b: Id) -> Ordering {
         if a == b {
             return Ordering::Equal;
         }
         let (fa, ca) = self.factor_list(&a);
         let (fb, cb) = self.factor_list(&b);
-        for (&x, &y) in fa.iter().zip(fb.iter()) {
-            if x == y {
-                continue;
-            }
-            let (bx, ex) = self.base_exp(x);
-            let (by, ey) = self.base_exp(y);
-            let o = self.cmp_base(bx, by).then_with(|| ey.cmp(&ex));
-            if o != Ordering::Equal {
-                return o;
-            }
-        }
         let one = Rational::ONE;
-        fa.len()
-            .cmp(&fb.len())
+        self.cmp_factors(fa, fb)
             .then_with(|| ca.unwrap_or(&one).cmp(cb.unwrap_or(&one)))
     }
 

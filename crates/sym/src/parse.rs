@@ -148,6 +148,28 @@ fn describe(t: &Tok) -> String {
     }
 }
 
+/// End of the number literal starting at `start` (digits and `.`, then an optional
+/// exponent `e[+-]digits`); shared with the model-file lexer.
+pub fn number_end(bytes: &[u8], start: usize) -> usize {
+    let mut i = start;
+    while i < bytes.len() && (bytes[i].is_ascii_digit() || bytes[i] == b'.') {
+        i += 1;
+    }
+    if i < bytes.len() && (bytes[i] == b'e' || bytes[i] == b'E') {
+        let mut j = i + 1;
+        if j < bytes.len() && (bytes[j] == b'+' || bytes[j] == b'-') {
+            j += 1;
+        }
+        if j < bytes.len() && bytes[j].is_ascii_digit() {
+            i = j;
+            while i < bytes.len() && bytes[i].is_ascii_digit() {
+                i += 1;
+            }
+        }
+    }
+    i
+}
+
 fn lex(text: &str) -> Result<Vec<(Tok, Span)>, ParseError> {
     let bytes = text.as_bytes();
     let mut toks = Vec::new();
@@ -160,21 +182,7 @@ fn lex(text: &str) -> Result<Vec<(Tok, Span)>, ParseError> {
         }
         let start = i;
         if c.is_ascii_digit() || (c == b'.' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit)) {
-            while i < bytes.len() && (bytes[i].is_ascii_digit() || bytes[i] == b'.') {
-                i += 1;
-            }
-            if i < bytes.len() && (bytes[i] == b'e' || bytes[i] == b'E') {
-                let mut j = i + 1;
-                if j < bytes.len() && (bytes[j] == b'+' || bytes[j] == b'-') {
-                    j += 1;
-                }
-                if j < bytes.len() && bytes[j].is_ascii_digit() {
-                    i = j;
-                    while i < bytes.len() && bytes[i].is_ascii_digit() {
-                        i += 1;
-                    }
-                }
-            }
+            i = number_end(bytes, i);
             let lit = &text[start..i];
             let q = Rational::parse_decimal(lit)
                 .ok_or_else(|| ParseError::new(start..i, format!("malformed number `{lit}`")))?;
