@@ -349,20 +349,7 @@ impl Program {
         outputs: &[Id],
         bind: &dyn Fn(SymId) -> Option<Binding>,
     ) -> Result<Program, CompileError> {
-        let mut b = Builder {
-            cx,
-            bind,
-            ops: Vec::new(),
-            memo: HashMap::new(),
-            numbering: HashMap::new(),
-            max_input: 0,
-        };
-        let outs = outputs
-            .iter()
-            .map(|&e| b.node(e))
-            .collect::<Result<Vec<_>, _>>()?;
-        let n = b.ops.len();
-        Ok(Self::assemble(b.ops, outs, b.max_input, n, outputs.len()))
+        Self::compile_staged(cx, outputs, &[], bind)
     }
 
     /// Compiles two stages into one program: [`Program::eval_first`] computes only
