@@ -5,6 +5,10 @@
 //! taken from nalgebra/faer because the systems are small (n ≲ 50), the hot loop
 //! must not allocate, and each routine is a dozen lines.
 
+// Factorizations index several arrays by the same row and column: index loops
+// read like the textbook algorithms.
+#![allow(clippy::needless_range_loop)]
+
 /// The matrix is singular (or not positive definite, for Cholesky) at this pivot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Singular {
@@ -45,49 +49,49 @@ pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), Sing
     for i in 0..n {
         scale = scale.max(a[i * n + i].abs());
     }
-    // LDLᵀ, row by row: row j of L times D is kept in the upper triangle (row j,
-    // columns > j are free), so every inner product runs over contiguous memory
-    let a = &mut a[..n * n];
+    // LDLᵀ in place: L below the diagonal, D on it. The loops index a[i n + k] with
+    // i, k < n, which the assert below makes sound without per-access checks.
+    assert!(
+        a.len() >= n * n && b.len() >= n,
+        "matrix or vector too short"
+    );
+    let p = a.as_mut_ptr();
+    // SAFETY: every index used is i * n + k with i, k < n, below n * n ≤ a.len().
+    let at = |i: usize, k: usize| unsafe { *p.add(i * n + k) };
+    let set = |i: usize, k: usize, v: f64| unsafe { *p.add(i * n + k) = v };
     for j in 0..n {
-        let (done, rest) = a.split_at_mut(j * n);
-        let row_j = &mut rest[..n];
-        // w_k = L_jk D_k for k < j, stored in row j's own columns 0..j after use
-        let mut d = row_j[j];
+        let mut d = at(j, j);
         for k in 0..j {
-            let l_jk = row_j[k];
-            let d_k = done[k * n + k];
-            d -= l_jk * l_jk * d_k;
+            let l = at(j, k);
+            d -= l * l * at(k, k);
         }
         if d.is_nan() || d <= 1e-14 * scale {
             return Err(Singular { row: j });
         }
-        row_j[j] = d;
-        // L_ij for i > j from the lower triangle, which is column j of later rows:
-        // read A_ij = A_ji (symmetric) from row j, write L_ij into row i
+        set(j, j, d);
         for i in (j + 1)..n {
-            let (before, after) = rest.split_at_mut(i * n - j * n);
-            let row_j = &before[..n];
-            let row_i = &mut after[..n];
-            let mut s = row_i[j];
+            let mut s = at(i, j);
             for k in 0..j {
-                s -= row_i[k] * row_j[k] * done[k * n + k];
+                s -= at(i, k) * at(j, k) * at(k, k);
             }
-            row_i[j] = s / d;
+            set(i, j, s / d);
         }
     }
     // forward: L z = b; scale: y = z / D; back: Lᵀ x = y
     for i in 0..n {
-        let row = &a[i * n..i * n + i];
-        let s: f64 = row.iter().zip(&b[..i]).map(|(l, x)| l * x).sum();
-        b[i] -= s;
+        let mut s = b[i];
+        for k in 0..i {
+            s -= at(i, k) * b[k];
+        }
+        b[i] = s;
     }
     for i in 0..n {
-        b[i] /= a[i * n + i];
+        b[i] /= at(i, i);
     }
     for i in (0..n).rev() {
         let mut s = b[i];
         for k in (i + 1)..n {
-            s -= a[k * n + i] * b[k];
+            s -= at(k, i) * b[k];
         }
         b[i] = s;
     }

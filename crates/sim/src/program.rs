@@ -176,6 +176,8 @@ impl Builder<'_> {
                 self.push(RawOp::Un(NEG, x))
             }
             (ADD, Val::Const(c), x) | (ADD, x, Val::Const(c)) if c == 0.0 => x,
+            // structural zeros of M (and of its factor) drop out of the solve
+            (MUL, Val::Const(c), _) | (MUL, _, Val::Const(c)) if c == 0.0 => Val::Const(0.0),
             (SUB, x, Val::Const(0.0)) => x,
             _ => self.push(RawOp::Bin(code, a, b)),
         }
@@ -380,6 +382,95 @@ impl Program {
             outs.push(b.node(e)?);
         }
         Ok(Self::assemble(b.ops, outs, b.max_input, split, first.len()))
+    }
+
+    /// Compiles the symmetric positive definite system M q̈ = f with its LDLᵀ solve
+    /// unrolled into the program (M given row-major, n×n, only its lower triangle
+    /// read). Outputs of the first stage: q̈ (n), then the pivots D (n), then the
+    /// diagonal of M (n) — the caller checks the pivots against the diagonal for
+    /// singularity. `rest` is a second stage as in [`Program::compile_staged`].
+    /// Constant entries of M fold, so the solve costs only what the configuration
+    /// dependence needs.
+    pub fn compile_solved(
+        cx: &Context,
+        mass: &[Id],
+        forcing: &[Id],
+        rest: &[Id],
+        bind: &dyn Fn(SymId) -> Option<Binding>,
+    ) -> Result<Program, CompileError> {
+        let n = forcing.len();
+        let mut b = Builder {
+            cx,
+            bind,
+            ops: Vec::new(),
+            memo: HashMap::new(),
+            numbering: HashMap::new(),
+            max_input: 0,
+        };
+        let mut m = vec![Val::Const(0.0); n * n];
+        for i in 0..n {
+            for j in 0..=i {
+                m[i * n + j] = b.node(mass[i * n + j])?;
+            }
+        }
+        let f = forcing
+            .iter()
+            .map(|&e| b.node(e))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut l = vec![Val::Const(0.0); n * n];
+        let mut d = vec![Val::Const(0.0); n];
+        for j in 0..n {
+            let mut dj = m[j * n + j];
+            for k in 0..j {
+                let ljk = l[j * n + k];
+                let t = b.bin(MUL, ljk, ljk);
+                let t = b.bin(MUL, t, d[k]);
+                dj = b.bin(SUB, dj, t);
+            }
+            d[j] = dj;
+            for i in (j + 1)..n {
+                let mut s = m[i * n + j];
+                for k in 0..j {
+                    let t = b.bin(MUL, l[i * n + k], l[j * n + k]);
+                    let t = b.bin(MUL, t, d[k]);
+                    s = b.bin(SUB, s, t);
+                }
+                l[i * n + j] = if s == Val::Const(0.0) {
+                    s
+                } else {
+                    b.bin(DIV, s, dj)
+                };
+            }
+        }
+        let mut x = f.clone();
+        for i in 0..n {
+            for k in 0..i {
+                if l[i * n + k] != Val::Const(0.0) {
+                    let t = b.bin(MUL, l[i * n + k], x[k]);
+                    x[i] = b.bin(SUB, x[i], t);
+                }
+            }
+        }
+        for i in 0..n {
+            x[i] = b.bin(DIV, x[i], d[i]);
+        }
+        for i in (0..n).rev() {
+            for k in (i + 1)..n {
+                if l[k * n + i] != Val::Const(0.0) {
+                    let t = b.bin(MUL, l[k * n + i], x[k]);
+                    x[i] = b.bin(SUB, x[i], t);
+                }
+            }
+        }
+        let mut outs: Vec<Val> = x;
+        outs.extend(d.iter().copied());
+        outs.extend((0..n).map(|i| m[i * n + i]));
+        let split = b.ops.len();
+        let first_count = outs.len();
+        for &e in rest {
+            outs.push(b.node(e)?);
+        }
+        Ok(Self::assemble(b.ops, outs, b.max_input, split, first_count))
     }
 
     /// Drops instructions no output depends on and numbers the registers.

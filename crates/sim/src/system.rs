@@ -12,6 +12,9 @@ use mech::{Derivation, Model, NormalForce};
 use std::collections::HashMap;
 use sym::{Id, SymId, SymbolKind};
 
+/// Largest system whose LDLᵀ solve is unrolled into the compiled program.
+pub const MAX_UNROLLED_SOLVE: usize = 12;
+
 /// Values chosen at run time.
 #[derive(Clone, Debug, Default)]
 pub struct Settings {
@@ -84,6 +87,11 @@ pub struct System {
     /// The power of the nonconservative forces is the last output of `main` when it
     /// does not depend on q̈ (no friction), saving a second program per call.
     power_in_main: bool,
+    /// The M-and-f program with the solve unrolled into it (outputs [q̈, pivots,
+    /// diag M, power]), for the native backend of small systems.
+    solved: Option<Program>,
+    /// The native code computes q̈ itself (from `solved`).
+    solved_in_program: bool,
     /// Machine code for `main`, when [`System::use_native`] succeeded.
     native: Option<crate::native::NativeProgram>,
     main_regs: Vec<f64>,
@@ -262,6 +270,51 @@ impl System {
             model.cx.add(&terms)
         };
         let power_in_main = d.frictions.is_empty();
+        // without friction M is symmetric positive definite: small systems get the
+        // LDLᵀ solve unrolled into the program itself
+        let solved_in_program = power_in_main && d.symmetric && n <= MAX_UNROLLED_SOLVE;
+        // the unrolled solve pays off in machine code, not in the interpreter
+        // (whose loops cost more per operation than the Rust LDLᵀ): it is built
+        // here and used by `use_native`
+        let solved = if solved_in_program {
+            let mass: Vec<Id> = d
+                .mass_matrix
+                .iter()
+                .flatten()
+                .map(|&e| prepare(model, e))
+                .collect();
+            let forcing: Vec<Id> = d.forcing.iter().map(|&e| prepare(model, e)).collect();
+            let power = prepare(model, power);
+            let cx = &model.cx;
+            Program::compile_solved(cx, &mass, &forcing, &[power], &|s| {
+                if let Some(&slot) = slots.get(&s) {
+                    return Some(Binding::Input(slot));
+                }
+                if let Some(&v) = values.get(&s) {
+                    return Some(Binding::Value(v));
+                }
+                match cx.symbol(s).kind {
+                    SymbolKind::Constant(c) => Some(Binding::Value(c)),
+                    _ => None,
+                }
+            })
+            .map_err(|e| match e {
+                crate::program::CompileError::Unbound(name) => {
+                    if input_syms.iter().any(|&s| cx.symbol(s).name == name) {
+                        SetupError::MissingInput { name }
+                    } else {
+                        SetupError::MissingValue { name }
+                    }
+                }
+                other => SetupError::Compile {
+                    what: "the mass matrix and forcing".into(),
+                    message: other.to_string(),
+                },
+            })
+            .ok()
+        } else {
+            None
+        };
         let main = compile(
             model,
             "the mass matrix and forcing",
@@ -384,8 +437,10 @@ impl System {
             reactions_regs: reactions.registers(),
             locks_regs: locks.registers(),
             power_in_main,
+            solved,
+            solved_in_program: false,
             native: None,
-            mf: vec![0.0; n * n + n + 1],
+            mf: vec![0.0; (n * n + n).max(3 * n) + 1],
             aug: vec![0.0; m * m],
             rhs: vec![0.0; m],
             perm: vec![0; m],
@@ -407,9 +462,14 @@ impl System {
     /// the system C compiler. Returns the compiler used; on failure the interpreter
     /// stays in use and the error says why.
     pub fn use_native(&mut self) -> Result<String, String> {
-        let native = crate::native::NativeProgram::build(&self.main)?;
+        let (program, solved) = match &self.solved {
+            Some(p) => (p, true),
+            None => (&self.main, false),
+        };
+        let native = crate::native::NativeProgram::build(program)?;
         let compiler = native.compiler.clone();
         self.native = Some(native);
+        self.solved_in_program = solved;
         Ok(compiler)
     }
 
@@ -521,6 +581,20 @@ impl System {
             t,
             state: s.describe_state(y),
         };
+        if self.solved_in_program {
+            // pivots of the unrolled LDLᵀ against the diagonal of M
+            let scale = self.mf[2 * n..3 * n]
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            let bad = self.mf[n..2 * n]
+                .iter()
+                .any(|&d| d.is_nan() || d <= 1e-14 * scale);
+            if bad {
+                return Err(singular(self));
+            }
+            self.qdd.copy_from_slice(&self.mf[..n]);
+            return Ok(());
+        }
         if stuck == 0 {
             self.qdd.copy_from_slice(&self.mf[n * n..n * n + n]);
             let (a, rest) = self.mf.split_at_mut(n * n);
@@ -633,7 +707,11 @@ impl System {
         dy[..n].copy_from_slice(&y[n..2 * n]);
         dy[n..2 * n].copy_from_slice(&self.qdd);
         dy[2 * n] = if self.power_in_main && self.native.is_some() {
-            self.mf[n * n + n]
+            self.mf[if self.solved_in_program {
+                3 * n
+            } else {
+                n * n + n
+            }]
         } else if self.power_in_main {
             let mut p = [0.0];
             self.main.eval_rest(&mut self.main_regs, &mut p);

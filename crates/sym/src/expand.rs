@@ -40,6 +40,18 @@ impl Context {
                         let xs: SmallVec<[Id; 8]> = std::iter::repeat_n(b, n as usize).collect();
                         self.distribute(&xs)
                     }
+                    // s^(7/2) = s^3 · s^(1/2): the integer part is multiplied out, so
+                    // that s·√s and s^(3/2) expand alike
+                    (Node::Add(_), None) if q.abs() > crate::Rational::ONE && !q.is_negative() => {
+                        let (p, r) = q.numer_denom();
+                        let whole = num_integer::Integer::div_floor(&p, &r);
+                        let whole = crate::Rational::from_bigs(whole, 1.into());
+                        let frac = q.sub(&whole);
+                        let w = self.pow(b, whole);
+                        let w = self.expand(w);
+                        let f = self.pow(b, frac);
+                        self.distribute(&[w, f])
+                    }
                     _ => {
                         let p = self.pow(b, q);
                         // the power may have split into a product of sums

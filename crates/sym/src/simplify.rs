@@ -49,7 +49,9 @@ impl Context {
         // one choice of sin² or cos² elimination for numerator and denominator alike
         let forms: Vec<(Id, Id)> = [Eliminate::Sin, Eliminate::Cos]
             .into_iter()
-            .map(|w| (self.reduced(n, w), self.reduced(d, w)))
+            // the denominator stays a product of its (already simplified) factors:
+            // expanding it would hide them from the common-denominator zero test
+            .map(|w| (self.reduced(n, w), d))
             .collect();
         let size = |cx: &Self, (a, b): (Id, Id)| cx.tree_size(a) + cx.tree_size(b);
         let (n, d) = if size(self, forms[1]) < size(self, forms[0]) {
