@@ -145,6 +145,63 @@ fn ours(n: usize) -> Ours {
     }
 }
 
+/// Hand-written N = 1 right-hand side against ours, in alternating rounds:
+/// (hand-written seconds per call, interpreted / hand, native / hand).
+fn hand_comparison() -> (f64, f64, Option<f64>) {
+    let text = model::generate::chain(1);
+    let mut f = model::read_model("chain1.lag", &text).expect("reads");
+    let d = mech::derive(&mut f.model).expect("derives");
+    let mut interp = System::compile(&mut f.model, &d, &Settings::default()).expect("compiles");
+    let mut native = System::compile(&mut f.model, &d, &Settings::default()).expect("compiles");
+    let has_native = native.use_native().is_ok();
+    let mut y0 = interp.initial.clone();
+    y0.push(0.0);
+    let y = [y0[0], y0[1], y0[2], y0[3]];
+    let mut acc = [0.0; 2];
+    let (mut hand, mut r1, mut r2) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..9 {
+        let h = per_call(
+            || {
+                hand_rhs_n1(0.3, std::hint::black_box(&y), &mut acc);
+                std::hint::black_box(&acc);
+            },
+            0.05,
+            3,
+        );
+        let a = per_call(
+            || {
+                interp.accelerations(0.3, &y0).expect("evaluates");
+                std::hint::black_box(&interp.qdd);
+            },
+            0.05,
+            3,
+        );
+        hand.push(h);
+        r1.push(a / h);
+        if has_native {
+            let b = per_call(
+                || {
+                    native.accelerations(0.3, &y0).expect("evaluates");
+                    std::hint::black_box(&native.qdd);
+                },
+                0.05,
+                3,
+            );
+            r2.push(b / h);
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let r2 = if has_native {
+        Some(median(&mut r2))
+    } else {
+        None
+    };
+    (median(&mut hand), median(&mut r1), r2)
+}
+
 fn stage<'a>(j: &'a Value, name: &str) -> Option<&'a Value> {
     let s = j.get("stages")?.get(name)?;
     (s.get("status")?.as_str()? == "ok").then_some(s)
@@ -248,17 +305,10 @@ fn main() {
         };
         rows.push((o, peer_json));
     }
-    // the hand-written reference for one right-hand side of N = 1
-    let y = [0.1, 0.3, 0.0, 0.5];
-    let mut acc = [0.0; 2];
-    let hand_s = per_call(
-        || {
-            hand_rhs_n1(0.3, std::hint::black_box(&y), &mut acc);
-            std::hint::black_box(&acc);
-        },
-        0.2,
-        5,
-    );
+    // the hand-written reference for one right-hand side of N = 1, timed in
+    // alternating rounds with ours (interpreted and native), so that both see the
+    // same machine: the ratio is the median of the rounds' ratios
+    let (hand_s, hand_ratio, hand_native_ratio) = hand_comparison();
 
     let mut md = String::new();
     let _ = writeln!(
@@ -343,18 +393,13 @@ fn main() {
             o.program_ops
         );
     }
-    let n1 = rows.iter().find(|r| r.0.n == 1);
-    if let Some((o, _)) = n1 {
-        let _ = writeln!(
-            md,
-            "\nN = 1 against a hand-written Rust right-hand side (closed-form M and f, Cramer's rule): {:.1} ns hand-written; {:.1} ns interpreted ({:.2}× the hand-written time); {} native.",
-            hand_s * 1e9,
-            o.rhs_us * 1e3,
-            o.rhs_us * 1e-6 / hand_s,
-            o.native_rhs_us
-                .map_or("no C compiler, so not measured".to_string(), |v| format!("{:.1} ns ({:.2}×)", v * 1e3, v * 1e-6 / hand_s))
-        );
-    }
+    let _ = writeln!(
+        md,
+        "\nN = 1 against a hand-written Rust right-hand side (closed-form M and f, Cramer's rule), timed in alternating rounds: {:.1} ns hand-written; ours {:.2}× that interpreted, {} native (medians of the rounds' ratios).",
+        hand_s * 1e9,
+        hand_ratio,
+        hand_native_ratio.map_or("not measured (no C compiler)".to_string(), |r| format!("{r:.2}×"))
+    );
     let _ = writeln!(md, "\n## Both sides compute the same thing\n");
     let _ = writeln!(
         md,
