@@ -93,7 +93,7 @@ pub fn newton_euler_equations(
         .collect();
     let extra_v = model.cx.add(&model.potentials.clone());
     let mut out = Vec::with_capacity(coords.len());
-    for (i, &(q, qd)) in coords.iter().enumerate() {
+    for &(q, qd) in &coords {
         let mut terms: Vec<Id> = Vec::new();
         for (b, k) in kin.iter().enumerate() {
             let partial = [
@@ -129,7 +129,6 @@ pub fn newton_euler_equations(
         terms.push(model.cx.diff(extra_v, q));
         let e = model.cx.add(&terms);
         out.push(model.cx.simplify(e));
-        let _ = i;
     }
     out
 }

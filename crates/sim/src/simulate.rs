@@ -222,7 +222,6 @@ pub fn simulate(
     sink: &mut dyn Sink,
 ) -> Result<Summary, Box<Failure>> {
     let started = Instant::now();
-    let n = sys.n;
     let mut y = sys.initial.clone();
     y.push(0.0);
     let reactions = vec![0.0; 2 * sys.joints.len()];
@@ -235,7 +234,6 @@ pub fn simulate(
     };
     let result = drive(&mut run, opts, &mut y);
     run.summary.wall = started.elapsed();
-    let _ = n;
     match result {
         Ok(()) => Ok(run.summary),
         Err(error) => Err(Box::new(Failure {

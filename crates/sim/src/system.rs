@@ -597,8 +597,7 @@ impl System {
         }
         if stuck == 0 {
             self.qdd.copy_from_slice(&self.mf[n * n..n * n + n]);
-            let (a, rest) = self.mf.split_at_mut(n * n);
-            let _ = rest;
+            let a = &mut self.mf[..n * n];
             let ok = if self.symmetric && k == 0 {
                 cholesky_solve(a, n, &mut self.qdd)
             } else {

@@ -325,7 +325,7 @@ impl Parser {
                         span: sp,
                     });
                 }
-                let (_, open) = self.bump();
+                self.bump();
                 let mut args = Vec::new();
                 if *self.peek() != Tok::RParen {
                     loop {
@@ -337,7 +337,7 @@ impl Parser {
                         break;
                     }
                 }
-                let close = self.expect_close(&open)?;
+                let close = self.expect_close()?;
                 Ok(Ast {
                     kind: AstKind::Call {
                         name: n,
@@ -349,7 +349,7 @@ impl Parser {
             }
             Tok::LParen => {
                 let inner = self.expr()?;
-                let close = self.expect_close(&sp)?;
+                let close = self.expect_close()?;
                 Ok(Ast {
                     kind: inner.kind,
                     span: sp.start..close.end,
@@ -369,13 +369,12 @@ impl Parser {
         }
     }
 
-    fn expect_close(&mut self, open: &Span) -> Result<Span, ParseError> {
+    fn expect_close(&mut self) -> Result<Span, ParseError> {
         if *self.peek() == Tok::RParen {
             return Ok(self.bump().1);
         }
         let sp = self.span();
         let found = describe(self.peek());
-        let _ = open;
         Err(ParseError::new(sp, format!("expected `)`, found {found}"))
             .with_hint("a `(` earlier in the expression is never closed: add `)`"))
     }
