@@ -74,6 +74,10 @@ pub struct Stepper {
     dense: Vec<Vec<f64>>,
     dense_t: f64,
     dense_h: f64,
+    /// DOPRI5: the dense-output coefficients of the last step are still to compute.
+    dense_pending: bool,
+    /// DOPRI5: k[6] holds f at the new point, to become k[0] when the next step starts.
+    fsal_pending: bool,
     jac: Vec<f64>,
     w: Vec<f64>,
     ft: Vec<f64>,
@@ -364,6 +368,8 @@ impl Stepper {
             dense: vec![vec![0.0; n]; dense_parts],
             dense_t: 0.0,
             dense_h: 0.0,
+            dense_pending: false,
+            fsal_pending: false,
             jac: vec![0.0; jac_len],
             w: vec![0.0; jac_len],
             ft: vec![0.0; if method == Method::Ros2 { n } else { 0 }],
@@ -376,6 +382,43 @@ impl Stepper {
     /// right-hand side changed discontinuously, at an event).
     pub fn reset(&mut self) {
         self.fsal_valid = false;
+        self.fsal_pending = false;
+        self.dense_pending = false;
+    }
+
+    fn take_fsal(&mut self) {
+        if self.fsal_pending {
+            self.k.swap(0, 6);
+            self.fsal_pending = false;
+            self.dense_pending = false;
+        }
+    }
+
+    /// Computes the DOPRI5 dense-output coefficients of the last accepted step.
+    fn prepare_dense(&mut self) {
+        if !self.dense_pending {
+            return;
+        }
+        self.dense_pending = false;
+        let (n, h) = (self.n, self.dense_h);
+        let k = &self.k;
+        let [d0, d1, d2, d3, d4] = &mut self.dense[..] else {
+            unreachable!("five dense-output vectors for dopri5")
+        };
+        for i in 0..n {
+            let ydiff = self.y_new[i] - d0[i];
+            let bspl = h * k[0][i] - ydiff;
+            d1[i] = ydiff;
+            d2[i] = bspl;
+            d3[i] = ydiff - h * k[6][i] - bspl;
+            d4[i] = h
+                * (D1 * k[0][i]
+                    + D3 * k[2][i]
+                    + D4 * k[3][i]
+                    + D5 * k[4][i]
+                    + D6 * k[5][i]
+                    + D7 * k[6][i]);
+        }
     }
 
     fn eval(
@@ -395,6 +438,7 @@ impl Stepper {
     }
 
     fn ensure_f0(&mut self, f: &mut dyn OdeRhs, t: f64, y: &[f64]) -> Result<(), SimError> {
+        self.take_fsal();
         if !self.fsal_valid {
             self.stats.evaluations += 1;
             f.eval(t, y, &mut self.k[0])?;
@@ -667,25 +711,12 @@ impl Stepper {
         self.dense_h = h;
         match self.method {
             Method::Dopri5 => {
-                for i in 0..n {
-                    let k = &self.k;
-                    let ydiff = self.y_new[i] - y[i];
-                    let bspl = h * k[0][i] - ydiff;
-                    self.dense[0][i] = y[i];
-                    self.dense[1][i] = ydiff;
-                    self.dense[2][i] = bspl;
-                    self.dense[3][i] = ydiff - h * k[6][i] - bspl;
-                    self.dense[4][i] = h
-                        * (D1 * k[0][i]
-                            + D3 * k[2][i]
-                            + D4 * k[3][i]
-                            + D5 * k[4][i]
-                            + D6 * k[5][i]
-                            + D7 * k[6][i]);
-                }
-                let last = std::mem::take(&mut self.k[6]);
-                self.k[0].copy_from_slice(&last);
-                self.k[6] = last;
+                // dense output is prepared only when asked for (most steps of a
+                // run with sparse output never are); the first stage of the next
+                // step is the last of this one, swapped in when that step starts
+                self.dense[0][..n].copy_from_slice(&y[..n]);
+                self.dense_pending = true;
+                self.fsal_pending = true;
             }
             Method::Dop853 => {
                 use dop853::*;
@@ -740,7 +771,8 @@ impl Stepper {
     }
 
     /// The dense-output state at time `t` inside the last accepted step.
-    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
+    pub fn interpolate(&mut self, t: f64, out: &mut [f64]) {
+        self.prepare_dense();
         let h = self.dense_h;
         let th = if h == 0.0 {
             1.0

@@ -331,7 +331,7 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
         for (j, &g0) in g_start.iter().enumerate() {
             let g1 = guard(run.sys, t1, &stepper.y_new, j)?;
             if g1 < 0.0 {
-                let te = locate(run.sys, &stepper, t, t1, j, g0.max(0.0), g1)?;
+                let te = locate(run.sys, &mut stepper, t, t1, j, g0.max(0.0), g1)?;
                 if first.is_none_or(|(tf, _)| te < tf) {
                     first = Some((te, j));
                 }
@@ -410,7 +410,7 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
 /// by the Illinois variant of regula falsi (to 1e-13 relative in t).
 fn locate(
     sys: &mut System,
-    stepper: &Stepper,
+    stepper: &mut Stepper,
     t0: f64,
     t1: f64,
     j: usize,
