@@ -130,7 +130,18 @@ fn unary_apply(code: u8, x: f64) -> f64 {
     }
 }
 
-impl Builder<'_> {
+impl<'a> Builder<'a> {
+    fn new(cx: &'a Context, bind: &'a dyn Fn(SymId) -> Option<Binding>) -> Builder<'a> {
+        Builder {
+            cx,
+            bind,
+            ops: Vec::new(),
+            memo: HashMap::new(),
+            numbering: HashMap::new(),
+            max_input: 0,
+        }
+    }
+
     fn push(&mut self, op: RawOp) -> Val {
         // fold operations on constants
         let folded = match op {
@@ -365,14 +376,7 @@ impl Program {
         rest: &[Id],
         bind: &dyn Fn(SymId) -> Option<Binding>,
     ) -> Result<Program, CompileError> {
-        let mut b = Builder {
-            cx,
-            bind,
-            ops: Vec::new(),
-            memo: HashMap::new(),
-            numbering: HashMap::new(),
-            max_input: 0,
-        };
+        let mut b = Builder::new(cx, bind);
         let mut outs = first
             .iter()
             .map(|&e| b.node(e))
@@ -399,14 +403,7 @@ impl Program {
         bind: &dyn Fn(SymId) -> Option<Binding>,
     ) -> Result<Program, CompileError> {
         let n = forcing.len();
-        let mut b = Builder {
-            cx,
-            bind,
-            ops: Vec::new(),
-            memo: HashMap::new(),
-            numbering: HashMap::new(),
-            max_input: 0,
-        };
+        let mut b = Builder::new(cx, bind);
         let mut m = vec![Val::Const(0.0); n * n];
         for i in 0..n {
             for j in 0..=i {

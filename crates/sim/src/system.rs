@@ -12,6 +12,44 @@ use mech::{Derivation, Model, NormalForce};
 use std::collections::HashMap;
 use sym::{Id, SymId, SymbolKind};
 
+/// Where the compiled programs read each symbol, and how their errors are told.
+struct Binder<'a> {
+    slots: &'a HashMap<SymId, usize>,
+    values: &'a HashMap<SymId, f64>,
+    inputs: &'a [SymId],
+}
+
+impl Binder<'_> {
+    fn bind(&self, cx: &sym::Context, s: SymId) -> Option<Binding> {
+        if let Some(&slot) = self.slots.get(&s) {
+            return Some(Binding::Input(slot));
+        }
+        if let Some(&v) = self.values.get(&s) {
+            return Some(Binding::Value(v));
+        }
+        match cx.symbol(s).kind {
+            SymbolKind::Constant(c) => Some(Binding::Value(c)),
+            _ => None,
+        }
+    }
+
+    fn error(&self, cx: &sym::Context, what: &str, e: crate::program::CompileError) -> SetupError {
+        match e {
+            crate::program::CompileError::Unbound(name) => {
+                if self.inputs.iter().any(|&s| cx.symbol(s).name == name) {
+                    SetupError::MissingInput { name }
+                } else {
+                    SetupError::MissingValue { name }
+                }
+            }
+            other => SetupError::Compile {
+                what: what.to_string(),
+                message: other.to_string(),
+            },
+        }
+    }
+}
+
 /// Largest system whose LDLᵀ solve is unrolled into the compiled program.
 pub const MAX_UNROLLED_SOLVE: usize = 12;
 
@@ -219,6 +257,11 @@ impl System {
             }
         }
         let input_syms: Vec<SymId> = model.inputs.iter().map(|i| i.symbol).collect();
+        let binder = Binder {
+            slots: &slots,
+            values: &values,
+            inputs: &input_syms,
+        };
         let compile = |model: &mut Model,
                        what: &str,
                        exprs: Vec<Id>,
@@ -227,32 +270,8 @@ impl System {
             let exprs: Vec<Id> = exprs.into_iter().map(|e| prepare(model, e)).collect();
             let rest: Vec<Id> = rest.into_iter().map(|e| prepare(model, e)).collect();
             let cx = &model.cx;
-            Program::compile_staged(cx, &exprs, &rest, &|s| {
-                if let Some(&slot) = slots.get(&s) {
-                    return Some(Binding::Input(slot));
-                }
-                if let Some(&v) = values.get(&s) {
-                    return Some(Binding::Value(v));
-                }
-                if let SymbolKind::Constant(c) = cx.symbol(s).kind {
-                    return Some(Binding::Value(c));
-                }
-                None
-            })
-            .map_err(|e| match e {
-                crate::program::CompileError::Unbound(name) => {
-                    let is_input = input_syms.iter().any(|&s| cx.symbol(s).name == name);
-                    if is_input {
-                        SetupError::MissingInput { name }
-                    } else {
-                        SetupError::MissingValue { name }
-                    }
-                }
-                other => SetupError::Compile {
-                    what: what.to_string(),
-                    message: other.to_string(),
-                },
-            })
+            Program::compile_staged(cx, &exprs, &rest, &|s| binder.bind(cx, s))
+                .map_err(|e| binder.error(cx, what, e))
         };
 
         let mut mf: Vec<Id> = d.mass_matrix.iter().flatten().copied().collect();
@@ -286,32 +305,7 @@ impl System {
             let forcing: Vec<Id> = d.forcing.iter().map(|&e| prepare(model, e)).collect();
             let power = prepare(model, power);
             let cx = &model.cx;
-            Program::compile_solved(cx, &mass, &forcing, &[power], &|s| {
-                if let Some(&slot) = slots.get(&s) {
-                    return Some(Binding::Input(slot));
-                }
-                if let Some(&v) = values.get(&s) {
-                    return Some(Binding::Value(v));
-                }
-                match cx.symbol(s).kind {
-                    SymbolKind::Constant(c) => Some(Binding::Value(c)),
-                    _ => None,
-                }
-            })
-            .map_err(|e| match e {
-                crate::program::CompileError::Unbound(name) => {
-                    if input_syms.iter().any(|&s| cx.symbol(s).name == name) {
-                        SetupError::MissingInput { name }
-                    } else {
-                        SetupError::MissingValue { name }
-                    }
-                }
-                other => SetupError::Compile {
-                    what: "the mass matrix and forcing".into(),
-                    message: other.to_string(),
-                },
-            })
-            .ok()
+            Program::compile_solved(cx, &mass, &forcing, &[power], &|s| binder.bind(cx, s)).ok()
         } else {
             None
         };
