@@ -49,9 +49,10 @@ impl NativeProgram {
         let dir: PathBuf = std::env::temp_dir().join("lagrange-native");
         std::fs::create_dir_all(&dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-        let stem = format!("m{:016x}", hash(&source));
+        // one file pair per program and process: concurrent runs never share a file
+        let stem = format!("m{:016x}-{}", hash(&source), std::process::id());
         let c_path = dir.join(format!("{stem}.c"));
-        let so_path = dir.join(format!("{stem}-{}.so", std::process::id()));
+        let so_path = dir.join(format!("{stem}.so"));
         std::fs::write(&c_path, &source)
             .map_err(|e| format!("cannot write {}: {e}", c_path.display()))?;
         let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
@@ -83,6 +84,7 @@ impl NativeProgram {
         unsafe {
             let handle = libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
             let _ = std::fs::remove_file(&so_path);
+            let _ = std::fs::remove_file(&c_path);
             if handle.is_null() {
                 return Err("cannot load the compiled library".into());
             }
