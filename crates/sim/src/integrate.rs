@@ -519,6 +519,23 @@ impl Stepper {
         }
     }
 
+    /// ytmp = y + h Σ a_j k_j for a fixed number of terms: one pass over the
+    /// components with the sum unrolled (the DOPRI5 stages).
+    fn stage<const T: usize>(&mut self, y: &[f64], h: f64, terms: [(usize, f64); T]) {
+        let n = self.n;
+        let k = &self.k;
+        let ks: [&[f64]; T] = std::array::from_fn(|m| &k[terms[m].0][..n]);
+        let a: [f64; T] = std::array::from_fn(|m| h * terms[m].1);
+        let (y, out) = (&y[..n], &mut self.ytmp[..n]);
+        for i in 0..n {
+            let mut s = y[i];
+            for m in 0..T {
+                s += a[m] * ks[m][i];
+            }
+            out[i] = s;
+        }
+    }
+
     /// ytmp = y + h Σ a_j k_j, one stage at a time over contiguous vectors.
     fn combine(&mut self, y: &[f64], h: f64, terms: &[(usize, f64)]) {
         let n = self.n;
@@ -538,17 +555,17 @@ impl Stepper {
         y: &[f64],
         h: f64,
     ) -> Result<f64, SimError> {
-        self.combine(y, h, &[(0, A21)]);
+        self.stage(y, h, [(0, A21)]);
         self.eval(f, t + C2 * h, 1, true, y)?;
-        self.combine(y, h, &[(0, A31), (1, A32)]);
+        self.stage(y, h, [(0, A31), (1, A32)]);
         self.eval(f, t + C3 * h, 2, true, y)?;
-        self.combine(y, h, &[(0, A41), (1, A42), (2, A43)]);
+        self.stage(y, h, [(0, A41), (1, A42), (2, A43)]);
         self.eval(f, t + C4 * h, 3, true, y)?;
-        self.combine(y, h, &[(0, A51), (1, A52), (2, A53), (3, A54)]);
+        self.stage(y, h, [(0, A51), (1, A52), (2, A53), (3, A54)]);
         self.eval(f, t + C5 * h, 4, true, y)?;
-        self.combine(y, h, &[(0, A61), (1, A62), (2, A63), (3, A64), (4, A65)]);
+        self.stage(y, h, [(0, A61), (1, A62), (2, A63), (3, A64), (4, A65)]);
         self.eval(f, t + h, 5, true, y)?;
-        self.combine(y, h, &[(0, A71), (2, A73), (3, A74), (4, A75), (5, A76)]);
+        self.stage(y, h, [(0, A71), (2, A73), (3, A74), (4, A75), (5, A76)]);
         self.y_new.copy_from_slice(&self.ytmp);
         self.eval(f, t + h, 6, true, y)?;
         let n = self.n;

@@ -20,6 +20,18 @@ impl Context {
         let mut den = Vec::new();
         for f in factors {
             match self.node(f).clone() {
+                // s^(-1/2) = s^(1/2) / s: a fractional denominator becomes an integer
+                // power of its base, the remainder goes to the numerator
+                Node::Pow(b, e) if e.is_negative() && !e.is_integer() => {
+                    let a = e.neg();
+                    let (p, q) = a.numer_denom();
+                    let k = Rational::from_bigs(num_integer::Integer::div_ceil(&p, &q), 1.into());
+                    num.push(self.pow(b, k.sub(&a)));
+                    let g = self.pow(b, k.neg());
+                    let (n2, mut d2) = self.split_fraction(g);
+                    num.push(n2);
+                    den.append(&mut d2);
+                }
                 Node::Pow(b, e) if e.is_negative() && e.is_integer() => {
                     // a fraction inside a denominator: 1/(n/d)^k = d^k/n^k
                     let (b, inner_den) = if matches!(self.node(b), Node::Add(_)) {
