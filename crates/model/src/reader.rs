@@ -614,11 +614,8 @@ impl Reader<'_> {
                 let c = self.clauses(st, kw, &["unit", "latex"])?;
                 let (n, value) = self.name_and_value(c.head, kw_span)?;
                 let unit = c.get("unit").map(|t| self.text[span_of(t)].to_string());
-                let latex = c.get("latex").map(|t| self.string(t)).transpose()?;
                 let s = self.model.cx.lookup(n).expect("declared in pass 1");
-                if let Some(l) = latex {
-                    self.model.cx.set_latex(s, l);
-                }
+                self.latex_clause(&c, s)?;
                 let p = self
                     .model
                     .parameters
@@ -640,9 +637,7 @@ impl Reader<'_> {
                     )
                 })?;
                 let s = self.model.cx.lookup(n).expect("declared in pass 1");
-                if let Some(l) = c.get("latex").map(|t| self.string(t)).transpose()? {
-                    self.model.cx.set_latex(s, l);
-                }
+                self.latex_clause(&c, s)?;
                 self.model.definitions.push(Definition { symbol: s, value });
             }
             "coordinate" => {
@@ -653,9 +648,7 @@ impl Reader<'_> {
                     None => None,
                 };
                 let s = self.model.cx.lookup(n).expect("declared in pass 1");
-                if let Some(l) = c.get("latex").map(|t| self.string(t)).transpose()? {
-                    self.model.cx.set_latex(s, l);
-                }
+                self.latex_clause(&c, s)?;
                 let co = self
                     .model
                     .coordinates
@@ -975,6 +968,15 @@ impl Reader<'_> {
                 None,
             )),
         }
+    }
+
+    /// Applies an optional `latex "…"` clause to symbol `s`.
+    fn latex_clause(&mut self, c: &Clauses, s: sym::SymId) -> R<()> {
+        if let Some(t) = c.get("latex") {
+            let l = self.string(t)?;
+            self.model.cx.set_latex(s, l);
+        }
+        Ok(())
     }
 
     fn string(&self, toks: &[Tok]) -> R<String> {

@@ -152,6 +152,20 @@ pub struct System {
     pub evaluations: u64,
 }
 
+/// Every name given at run time must be one of `candidates`.
+fn known_names<'a>(
+    given: impl Iterator<Item = &'a String>,
+    candidates: &[String],
+    what: &'static str,
+) -> Result<(), SetupError> {
+    for name in given {
+        if !candidates.contains(name) {
+            return Err(unknown(name, what, candidates));
+        }
+    }
+    Ok(())
+}
+
 fn unknown(name: &str, what: &'static str, candidates: &[String]) -> SetupError {
     let hint = sym::suggest(name, candidates.iter().map(String::as_str))
         .map(|c| format!("; did you mean `{c}`?"))
@@ -178,11 +192,11 @@ impl System {
             .iter()
             .map(|p| model.cx.symbol(p.symbol).name.clone())
             .collect();
-        for (name, _) in &settings.parameters {
-            if !param_names.contains(name) {
-                return Err(unknown(name, "parameter", &param_names));
-            }
-        }
+        known_names(
+            settings.parameters.iter().map(|(n, _)| n),
+            &param_names,
+            "parameter",
+        )?;
         // numeric values for evaluation, and the same values as exact numbers to
         // substitute before compiling: terms that differ only in parameters (Σ m_k)
         // then merge into one, which shrinks the programs of chains a lot
@@ -214,11 +228,11 @@ impl System {
             .iter()
             .map(|i| model.cx.symbol(i.symbol).name.clone())
             .collect();
-        for (name, _) in &settings.inputs {
-            if !input_names.contains(name) {
-                return Err(unknown(name, "input", &input_names));
-            }
-        }
+        known_names(
+            settings.inputs.iter().map(|(n, _)| n),
+            &input_names,
+            "input",
+        )?;
         let mut input_map: Vec<(SymId, Id)> = Vec::new();
         for i in model.inputs.clone() {
             let name = model.cx.symbol(i.symbol).name.clone();
