@@ -85,7 +85,7 @@ fn a_failing_run_keeps_every_row_written_before_it() {
     // the force √(1 − t) becomes NaN after t = 1: the run must stop there, say
     // when, and leave the rows up to that time in the file
     let model = temp("fails.lag");
-    std::fs::write(&model, "parameter k = 4\ncoordinate x = 1\nparticle p mass 1 at (x, 0)\nspring stiffness k on x\npotential sqrt(1 - t)*x\n").unwrap();
+    std::fs::write(&model, "parameter k = 4\ncoordinate x = 1\nparticle p mass 1 at (x, 0)\nspring stiffness k on x\nforce (sqrt(1 - t), 0) on p at (x, 0)\n").unwrap();
     let out = temp("fails.csv");
     let o = lagrange(&[
         "simulate",

@@ -6,8 +6,8 @@ use crate::error::DeriveError;
 use crate::friction::{friction_modes, FrictionMode};
 use crate::kinematics::{body_kinematics, dot, sub, BodyKinematics};
 use crate::linsolve;
-use crate::loads::{body_forces, nonconservative_loads, ScalarLoad};
-use crate::model::{Model, SpringKind, Vec2};
+use crate::loads::{body_forces, nonconservative_loads, PointDampers, ScalarLoad};
+use crate::model::{Model, Origin, SpringKind, Vec2};
 use crate::reactions::joint_reactions;
 use sym::{Id, SymId};
 
@@ -85,8 +85,34 @@ pub fn virtual_work(model: &mut Model, loads: &[ScalarLoad]) -> Vec<Id> {
         .collect()
 }
 
-/// V: gravity, springs and extra potentials, simplified.
-pub fn potential_energy(model: &mut Model) -> Id {
+/// Fails with [`DeriveError::Budget`] when the symbolic work has stopped on its
+/// budget, or [`DeriveError::Undefined`] when one of `values` is undefined,
+/// naming `what`.
+pub(crate) fn settled(
+    model: &Model,
+    values: &[Id],
+    what: impl FnOnce() -> String,
+    origin: Option<Origin>,
+) -> Result<(), DeriveError> {
+    if let Some(reason) = model.cx.stop_reason() {
+        return Err(DeriveError::Budget {
+            what: what(),
+            origin,
+            reason,
+        });
+    }
+    if values.iter().any(|&v| model.cx.is_undefined(v)) {
+        return Err(DeriveError::Undefined {
+            what: what(),
+            origin,
+        });
+    }
+    Ok(())
+}
+
+/// V: gravity, springs and extra potentials, each simplified on its own (so that
+/// a contribution too large to derive is named), then summed.
+pub fn potential_energy(model: &mut Model) -> Result<Id, DeriveError> {
     let mut terms = Vec::new();
     if let Some(g) = model.gravity.clone() {
         for b in 0..model.bodies.len() {
@@ -95,7 +121,10 @@ pub fn potential_energy(model: &mut Model) -> Id {
             let h = dot(model, g.direction, r);
             let mg = model.cx.mul2(model.bodies[b].mass, g.g);
             let v = model.cx.mul2(mg, h);
-            terms.push(model.cx.neg(v));
+            let v = model.cx.neg(v);
+            let v = model.cx.simplify(v);
+            settled(model, &[v], || "the potential of gravity".into(), g.origin)?;
+            terms.push(v);
         }
     }
     let half = model.cx.frac(1, 2);
@@ -118,26 +147,43 @@ pub fn potential_energy(model: &mut Model) -> Id {
                 }
             }
         };
-        terms.push(model.cx.mul(&[half, s.stiffness, stretch2]));
+        let v = model.cx.mul(&[half, s.stiffness, stretch2]);
+        let v = model.cx.simplify(v);
+        settled(model, &[v], || "the potential of a spring".into(), s.origin)?;
+        terms.push(v);
     }
-    terms.extend(model.potentials.iter().copied());
+    for p in model.potentials.clone() {
+        let v = model.cx.simplify(p.energy);
+        settled(model, &[v], || "a potential".into(), p.origin)?;
+        terms.push(v);
+    }
     let v = model.cx.add(&terms);
-    model.cx.simplify(v)
+    let v = model.cx.simplify(v);
+    settled(model, &[v], || "the potential energy V".into(), None)?;
+    Ok(v)
 }
 
 /// Kinetic energy of each body: ½ m |ṙ_G|² + ½ I ω².
-pub fn kinetic_energies(model: &mut Model, kin: &[BodyKinematics]) -> Vec<Id> {
+pub fn kinetic_energies(model: &mut Model, kin: &[BodyKinematics]) -> Result<Vec<Id>, DeriveError> {
     let half = model.cx.frac(1, 2);
-    (0..model.bodies.len())
-        .map(|b| {
-            let v2 = dot(model, kin[b].velocity, kin[b].velocity);
-            let t = model.cx.mul(&[half, model.bodies[b].mass, v2]);
-            let w2 = model.cx.powi(kin[b].angular_velocity, 2);
-            let r = model.cx.mul(&[half, model.bodies[b].inertia, w2]);
-            let s = model.cx.add2(t, r);
-            model.cx.simplify(s)
-        })
-        .collect()
+    let mut out = Vec::with_capacity(model.bodies.len());
+    for (b, k) in kin.iter().enumerate() {
+        let v2 = dot(model, k.velocity, k.velocity);
+        let t = model.cx.mul(&[half, model.bodies[b].mass, v2]);
+        let w2 = model.cx.powi(k.angular_velocity, 2);
+        let r = model.cx.mul(&[half, model.bodies[b].inertia, w2]);
+        let s = model.cx.add2(t, r);
+        let s = model.cx.simplify(s);
+        let origin = model.bodies[b].origin;
+        settled(
+            model,
+            &[s],
+            || format!("the kinetic energy of `{}`", model.bodies[b].name),
+            origin,
+        )?;
+        out.push(s);
+    }
+    Ok(out)
 }
 
 /// Splits equations Eᵢ = 0 into M q̈ = f.
@@ -166,12 +212,26 @@ pub fn mass_matrix_form(
 pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
     crate::validate::validate(model)?;
     let kin = body_kinematics(model);
-    let body_kinetic_energies = kinetic_energies(model, &kin);
+    for (b, k) in kin.iter().enumerate() {
+        let origin = model.bodies[b].origin;
+        let mut parts = k.position.to_vec();
+        parts.extend(k.velocity);
+        parts.extend(k.acceleration);
+        parts.extend([k.angle, k.angular_velocity, k.angular_acceleration]);
+        settled(
+            model,
+            &parts,
+            || format!("the kinematics of `{}`", model.bodies[b].name),
+            origin,
+        )?;
+    }
+    let body_kinetic_energies = kinetic_energies(model, &kin)?;
     let t = model.cx.add(&body_kinetic_energies);
     let kinetic_energy = model.cx.simplify(t);
-    let potential_energy = potential_energy(model);
+    let potential_energy = potential_energy(model)?;
     let l = model.cx.sub(kinetic_energy, potential_energy);
     let lagrangian = model.cx.simplify(l);
+    settled(model, &[lagrangian], || "the Lagrangian".into(), None)?;
 
     let mut terms = Vec::with_capacity(model.coordinates.len());
     for i in 0..model.coordinates.len() {
@@ -182,6 +242,13 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
         let momentum_rate = model.cx.simplify(dp);
         let dq = model.cx.diff(lagrangian, c.symbol);
         let coordinate_derivative = model.cx.simplify(dq);
+        let name = model.cx.symbol(c.symbol).name.clone();
+        settled(
+            model,
+            &[momentum, momentum_rate, coordinate_derivative],
+            || format!("the Lagrange terms of `{name}`"),
+            None,
+        )?;
         terms.push(LagrangeTerms {
             momentum,
             momentum_rate,
@@ -189,10 +256,25 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
         });
     }
 
-    let forces = body_forces(model, true);
+    let forces = body_forces(model, true)?;
     let reaction_forces = joint_reactions(model, &kin, &forces);
-    let loads = nonconservative_loads(model);
+    for (j, r) in reaction_forces.iter().enumerate() {
+        let origin = model.joints[j].origin;
+        settled(
+            model,
+            r,
+            || format!("the reaction at `{}`", model.joints[j].name),
+            origin,
+        )?;
+    }
+    let loads = nonconservative_loads(model, PointDampers::Included);
     let mut generalized_forces = virtual_work(model, &loads);
+    settled(
+        model,
+        &generalized_forces,
+        || "the generalized forces".into(),
+        None,
+    )?;
     let frictions = friction_modes(model, &reaction_forces);
     for f in &frictions {
         for (q, &fq) in generalized_forces.iter_mut().zip(&f.generalized_force) {
@@ -210,8 +292,14 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
             model.cx.simplify(e)
         })
         .collect();
+    settled(model, &equations, || "the equations of motion".into(), None)?;
     let (mass_matrix, forcing) = mass_matrix_form(model, &equations)?;
     let n = mass_matrix.len();
+    if let Some(i) = (0..n).find(|&i| model.cx.is_zero(mass_matrix[i][i])) {
+        return Err(DeriveError::NoInertia {
+            coordinate: model.cx.symbol(model.coordinates[i].symbol).name.clone(),
+        });
+    }
     let pairs: Vec<(Id, Id)> = (0..n)
         .flat_map(|i| ((i + 1)..n).map(move |j| (i, j)))
         .map(|(i, j)| (mass_matrix[i][j], mass_matrix[j][i]))

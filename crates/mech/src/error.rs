@@ -1,5 +1,9 @@
 //! Errors of the derivation.
 
+use crate::model::Origin;
+use crate::validate::JointProblem;
+use sym::StopReason;
+
 /// Why a model could not be derived.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum DeriveError {
@@ -18,6 +22,32 @@ pub enum DeriveError {
         /// The body's name.
         body: String,
     },
+    /// The joints do not form a tree hanging from the ground.
+    #[error("the joints do not form a tree at joint `{joint}` ({})", describe_joint_problem(.problem))]
+    NotATree {
+        /// The joint where it shows.
+        joint: String,
+        /// How.
+        problem: JointProblem,
+    },
+    /// Friction in a joint whose relative angle is constant.
+    #[error("joint `{joint}` does not rotate (its relative angle is constant): there is no motion for its friction to resist")]
+    FrictionWithoutRotation {
+        /// The joint.
+        joint: String,
+    },
+    /// A spring or damper between two points that always coincide.
+    #[error("a {what} joins two points that are always at the same place: the direction of its force is undefined")]
+    CoincidentPoints {
+        /// `spring` or `damper`.
+        what: &'static str,
+    },
+    /// A coordinate carries no inertia: its row of M is identically zero.
+    #[error("coordinate `{coordinate}` moves nothing that has inertia: its row of the mass matrix is zero")]
+    NoInertia {
+        /// The coordinate.
+        coordinate: String,
+    },
     /// An equation is not linear in the accelerations (cannot form M q̈ = f).
     #[error("the equation of `{coordinate}` is not linear in the accelerations: {detail}")]
     NotLinearInAccelerations {
@@ -26,4 +56,40 @@ pub enum DeriveError {
         /// Which acceleration appears nonlinearly.
         detail: String,
     },
+    /// An element's contribution is undefined (a division by zero).
+    #[error("{what} is undefined (a division by zero)")]
+    Undefined {
+        /// What was being derived.
+        what: String,
+        /// The statement it came from.
+        origin: Option<Origin>,
+    },
+    /// The symbolic work exceeded its budget.
+    #[error("stopped while deriving {what}: {reason}")]
+    Budget {
+        /// What was being derived.
+        what: String,
+        /// The statement it came from, when one can be named.
+        origin: Option<Origin>,
+        /// Which limit was reached.
+        reason: StopReason,
+    },
+}
+
+impl DeriveError {
+    /// The statement the error points at, when it has one.
+    pub fn origin(&self) -> Option<Origin> {
+        match self {
+            DeriveError::Undefined { origin, .. } | DeriveError::Budget { origin, .. } => *origin,
+            _ => None,
+        }
+    }
+}
+
+fn describe_joint_problem(p: &JointProblem) -> &'static str {
+    match p {
+        JointProblem::SelfJoint { .. } => "it joins a body to itself",
+        JointProblem::TwoParents { .. } => "its child already hangs from another joint",
+        JointProblem::Cycle { .. } => "following parents from it leads back to its child",
+    }
 }

@@ -13,7 +13,7 @@
 //! model.add_particle("mass", m, [x, zero]);
 //! let k = model.cx.parse("k").unwrap();
 //! let l0 = model.cx.zero();
-//! model.springs.push(mech::Spring { stiffness: k, free_length: l0, kind: mech::SpringKind::On(x) });
+//! model.springs.push(mech::Spring { stiffness: k, free_length: l0, kind: mech::SpringKind::On(x), origin: None });
 //! let d = mech::derive(&mut model).unwrap();
 //! assert_eq!(model.cx.to_plain(d.forcing[0]), "-k*x");
 //! let report = mech::check(&mut model, &d, &Default::default());
@@ -39,7 +39,11 @@ pub use friction::{FrictionMode, Holding};
 pub use kinematics::BodyKinematics;
 pub use model::{
     Attachment, Body, Coordinate, Damper, DamperKind, Definition, Force, Friction, Gravity, Input,
-    Joint, JointKind, Model, Moment, NormalForce, Parameter, Point, Spring, SpringKind, Vec2,
+    Joint, JointKind, Model, Moment, NormalForce, Origin, Parameter, Point, Potential, Spring,
+    SpringKind, Vec2,
 };
 pub use newton_euler::newton_euler_equations;
-pub use validate::{massless_body, unused_coordinate};
+pub use validate::{
+    coincident_points, friction_without_rotation, joint_problem, massless_body, unused_coordinate,
+    CoincidentPoints, JointProblem,
+};

@@ -7,6 +7,8 @@
 //! Its virtual work is W δs, so its generalized force is Qᵢ = W ∂s/∂qᵢ; the
 //! Newton–Euler path projects with the partial rate ∂ṡ/∂q̇ᵢ instead.
 
+use crate::derive::settled;
+use crate::error::DeriveError;
 use crate::kinematics::{dot, scale, sub, vector_rate};
 use crate::model::{Attachment, DamperKind, Model, SpringKind, Vec2};
 use sym::Id;
@@ -84,9 +86,19 @@ pub fn rate(model: &mut Model, s: Id) -> Id {
     model.cx.simplify(d)
 }
 
+/// Which dampers [`nonconservative_loads`] includes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PointDampers {
+    /// All of them (the virtual-work path).
+    Included,
+    /// Not those `between` two points, which the Newton–Euler path applies as
+    /// forces at the points instead.
+    AsForces,
+}
+
 /// The nonconservative scalar loads other than joint friction: applied forces and
 /// moments, dampers.
-pub fn nonconservative_loads(model: &mut Model) -> Vec<ScalarLoad> {
+pub fn nonconservative_loads(model: &mut Model, point_dampers: PointDampers) -> Vec<ScalarLoad> {
     let mut out = Vec::new();
     for i in 0..model.forces.len() {
         let f = model.forces[i].clone();
@@ -123,6 +135,7 @@ pub fn nonconservative_loads(model: &mut Model) -> Vec<ScalarLoad> {
         let d = model.dampers[i].clone();
         let s = match d.kind {
             DamperKind::On(s) => s,
+            DamperKind::Between(..) if point_dampers == PointDampers::AsForces => continue,
             DamperKind::Between(p1, p2) => distance(model, p1, p2).0,
             DamperKind::Joint(j) => relative_angle(model, j),
         };
@@ -170,7 +183,10 @@ pub fn spring_scalar_loads(model: &mut Model) -> Vec<ScalarLoad> {
 /// Every force on a body that has a place: gravity, applied forces on known
 /// bodies, point springs and point dampers. Used for joint reactions and by the
 /// Newton–Euler path.
-pub fn body_forces(model: &mut Model, include_gravity: bool) -> Vec<BodyForce> {
+pub fn body_forces(
+    model: &mut Model,
+    include_gravity: bool,
+) -> Result<Vec<BodyForce>, DeriveError> {
     let mut out = Vec::new();
     if let (Some(g), true) = (model.gravity.clone(), include_gravity) {
         for b in 0..model.bodies.len() {
@@ -192,7 +208,10 @@ pub fn body_forces(model: &mut Model, include_gravity: bool) -> Vec<BodyForce> {
         if let SpringKind::Between(p1, p2) = s.kind {
             let (len, _) = distance(model, p1, p2);
             let t = spring_tension(model, s.stiffness, s.free_length, len);
+            let from = out.len();
             pair_forces(model, p1, p2, t, &mut out);
+            let fs: Vec<Id> = out[from..].iter().flat_map(|f| f.force).collect();
+            settled(model, &fs, || "the force of a spring".into(), s.origin)?;
         }
     }
     for i in 0..model.dampers.len() {
@@ -201,10 +220,13 @@ pub fn body_forces(model: &mut Model, include_gravity: bool) -> Vec<BodyForce> {
             let (len, _) = distance(model, p1, p2);
             let r = rate(model, len);
             let t = model.cx.mul2(d.coefficient, r);
+            let from = out.len();
             pair_forces(model, p1, p2, t, &mut out);
+            let fs: Vec<Id> = out[from..].iter().flat_map(|f| f.force).collect();
+            settled(model, &fs, || "the force of a damper".into(), d.origin)?;
         }
     }
-    out
+    Ok(out)
 }
 
 /// Velocity of a point expression (for partial velocities).

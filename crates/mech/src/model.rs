@@ -8,6 +8,12 @@ use sym::{Context, Id, SymId};
 /// A 2-vector of expressions (x, y) in the ground frame (y up).
 pub type Vec2 = [Id; 2];
 
+/// Where a part of a model was declared: the index of its statement in the model
+/// file, which the model crate maps back to file, line and column. Parts built
+/// from Rust have none.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Origin(pub u32);
+
 /// A parameter: a constant of the model, with an optional numeric value.
 #[derive(Clone, Debug)]
 pub struct Parameter {
@@ -68,6 +74,8 @@ pub struct Body {
     pub angle: Id,
     /// A particle has no rotational inertia and no orientation.
     pub is_particle: bool,
+    /// Its declaration.
+    pub origin: Option<Origin>,
 }
 
 /// Where something is attached: a body or the ground.
@@ -88,6 +96,8 @@ pub struct Point {
     pub body: Attachment,
     /// Its position in the ground frame.
     pub position: Vec2,
+    /// Its declaration.
+    pub origin: Option<Origin>,
 }
 
 /// Kind of a joint.
@@ -117,6 +127,8 @@ pub struct Joint {
     pub child: usize,
     /// Location of the joint.
     pub position: Vec2,
+    /// Its declaration.
+    pub origin: Option<Origin>,
 }
 
 /// Uniform gravity acting on every body.
@@ -126,6 +138,8 @@ pub struct Gravity {
     pub g: Id,
     /// Unit direction of the field (default (0, −1)).
     pub direction: Vec2,
+    /// Its declaration.
+    pub origin: Option<Origin>,
 }
 
 /// A linear spring.
@@ -137,6 +151,8 @@ pub struct Spring {
     pub free_length: Id,
     /// What it stretches.
     pub kind: SpringKind,
+    /// Its declaration.
+    pub origin: Option<Origin>,
 }
 
 /// What a spring or a linear damper acts on.
@@ -149,6 +165,15 @@ pub enum SpringKind {
     Between(usize, usize),
 }
 
+/// An extra potential energy V(q).
+#[derive(Clone, Debug)]
+pub struct Potential {
+    /// V.
+    pub energy: Id,
+    /// Its declaration.
+    pub origin: Option<Origin>,
+}
+
 /// A viscous damper.
 #[derive(Clone, Debug)]
 pub struct Damper {
@@ -156,6 +181,8 @@ pub struct Damper {
     pub coefficient: Id,
     /// What it acts on.
     pub kind: DamperKind,
+    /// Its declaration.
+    pub origin: Option<Origin>,
 }
 
 /// What a damper resists.
@@ -179,6 +206,8 @@ pub struct Force {
     pub position: Vec2,
     /// The force vector (may depend on q, q̇, t and inputs).
     pub vector: Vec2,
+    /// Its declaration.
+    pub origin: Option<Origin>,
 }
 
 /// A moment (torque) applied to a body.
@@ -190,6 +219,8 @@ pub struct Moment {
     pub reaction: Option<Attachment>,
     /// Counter-clockwise moment.
     pub value: Id,
+    /// Its declaration.
+    pub origin: Option<Origin>,
 }
 
 /// How the normal force of joint friction is taken from the joint reaction.
@@ -216,6 +247,8 @@ pub struct Friction {
     pub normal: NormalForce,
     /// Symbol standing for the sliding direction sgn(ω_rel) in the sliding-mode equations.
     pub direction: SymId,
+    /// Its declaration.
+    pub origin: Option<Origin>,
 }
 
 /// A planar mechanical system.
@@ -260,7 +293,7 @@ pub struct Model {
     /// Springs.
     pub springs: Vec<Spring>,
     /// Extra potential energies.
-    pub potentials: Vec<Id>,
+    pub potentials: Vec<Potential>,
     /// Dampers.
     pub dampers: Vec<Damper>,
     /// Applied forces.
@@ -338,6 +371,7 @@ impl Model {
             position,
             angle: zero,
             is_particle: true,
+            origin: None,
         });
         self.bodies.len() - 1
     }
@@ -358,6 +392,7 @@ impl Model {
             position,
             angle,
             is_particle: false,
+            origin: None,
         });
         self.bodies.len() - 1
     }
@@ -369,6 +404,7 @@ impl Model {
         self.gravity = Some(Gravity {
             g,
             direction: [zero, down],
+            origin: None,
         });
     }
 

@@ -10,7 +10,9 @@
 
 use crate::derive::Derivation;
 use crate::kinematics::{body_kinematics, dot, scale, sub};
-use crate::loads::{nonconservative_loads, point_velocity, rate, spring_scalar_loads};
+use crate::loads::{
+    nonconservative_loads, point_velocity, rate, spring_scalar_loads, PointDampers,
+};
 use crate::model::{DamperKind, Model, SpringKind, Vec2};
 use sym::{Id, SymId};
 
@@ -84,14 +86,16 @@ pub fn newton_euler_equations(
 ) -> Vec<Id> {
     let kin = body_kinematics(model);
     let point_forces = point_forces(model);
-    let mut scalar_loads = nonconservative_loads(model);
+    // dampers between points act as the point forces above, not as scalar loads too
+    let mut scalar_loads = nonconservative_loads(model, PointDampers::AsForces);
     scalar_loads.extend(spring_scalar_loads(model));
     let coords: Vec<(SymId, SymId)> = model
         .coordinates
         .iter()
         .map(|c| (c.symbol, c.velocity))
         .collect();
-    let extra_v = model.cx.add(&model.potentials.clone());
+    let potentials: Vec<Id> = model.potentials.iter().map(|p| p.energy).collect();
+    let extra_v = model.cx.add(&potentials);
     let mut out = Vec::with_capacity(coords.len());
     for &(q, qd) in &coords {
         let mut terms: Vec<Id> = Vec::new();

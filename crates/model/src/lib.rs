@@ -25,13 +25,19 @@
 // Diagnostics carry their source snippet and are built once, on the error path.
 #![allow(clippy::result_large_err)]
 
+mod build;
+mod clauses;
 mod error;
 pub mod generate;
 mod reader;
+mod scope;
+mod source;
+mod statements;
 mod syntax;
 
+pub use clauses::{CLAUSES, STATEMENTS};
 pub use error::ModelError;
-pub use reader::{read_model, ModelFile, CLAUSES, STATEMENTS};
+pub use reader::{read_model, ModelFile};
 pub use sym::{edit_distance, suggest};
 
 /// Reads a model file from disk. When `path` does not exist but `path.lag` does,

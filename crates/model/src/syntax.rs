@@ -170,16 +170,13 @@ pub fn statements(text: &str) -> Result<Vec<Statement>, LexError> {
             _ => {
                 let ch = text[i..].chars().next().unwrap_or('?');
                 let end = i + ch.len_utf8();
-                let hint = if ch.is_alphabetic() {
-                    "names are ASCII: write Greek letters by name (theta, mu, omega)"
-                } else {
-                    "expressions use + - * / ^ and parentheses"
-                };
-                return Err((
-                    i..end,
-                    format!("unexpected character `{ch}`"),
-                    Some(hint.into()),
-                ));
+                if ch == '\u{feff}' && i == 0 {
+                    // a byte-order mark at the start of the file is not content
+                    i = end;
+                    continue;
+                }
+                let (message, hint) = sym::unexpected_character(ch);
+                return Err((i..end, message, Some(hint.into())));
             }
         }
         i += 1;

@@ -109,7 +109,7 @@ fn malformed_expression() {
     assert_eq!(e.message, "division by zero");
     assert_eq!((e.line, e.column), (5, 21));
     let e = error(&format!("{HEAD}particle bob mass m at (l*sin(θ), 0)\n"));
-    assert_eq!(e.message, "unexpected character `θ`");
+    assert_eq!(e.message, "unexpected character `θ` (U+03B8)");
     assert_eq!((e.line, e.column), (5, 31));
     assert!(e.hint.unwrap().contains("theta"));
     let e = error("coordinate x\nparticle p mass (1 at (x, 0)\n");
@@ -137,8 +137,8 @@ fn statement_level_mistakes() {
     ));
     assert_eq!(e.message, "unknown body `bobb`");
     assert_eq!(e.hint.as_deref(), Some("did you mean `bob`?"));
-    let e = error(&format!("{HEAD}parameter mass = 3\n"));
-    assert_eq!(e.message, "`mass` is a keyword and cannot be a name");
+    let e = error(&format!("{HEAD}parameter t = 3\n"));
+    assert_eq!(e.message, "`t` is predefined (time) and cannot be declared");
 }
 
 #[test]

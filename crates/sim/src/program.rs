@@ -10,6 +10,19 @@
 use std::collections::HashMap;
 use sym::{Context, Func, Id, Node, SymId};
 
+/// `v` as a C expression of type double: the shortest round-trip literal, or
+/// `HUGE_VAL`/`NAN` from `<math.h>` for the non-finite values constant folding can
+/// produce.
+fn c_double(v: f64) -> String {
+    if v.is_nan() {
+        "NAN".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "HUGE_VAL" } else { "(-HUGE_VAL)" }.into()
+    } else {
+        format!("{v:?}")
+    }
+}
+
 /// An operation; operands are register indices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Op {
@@ -625,7 +638,7 @@ impl Program {
             if r < n_in {
                 format!("in[{r}]")
             } else if r < first {
-                format!("{:.17e}", self.constants[r - n_in])
+                c_double(self.constants[r - n_in])
             } else {
                 format!("r{}", r - first)
             }
@@ -640,7 +653,7 @@ impl Program {
                     Op::Div(a, c) => format!("{} / {}", reg(a), reg(c)),
                     Op::Neg(a) => format!("-{}", reg(a)),
                     Op::Powi(a, k) => format!("lg_powi({}, {k})", reg(a)),
-                    Op::Powf(a, k) => format!("pow({}, {:.17e})", reg(a), k),
+                    Op::Powf(a, k) => format!("pow({}, {})", reg(a), c_double(k)),
                     Op::Sqrt(a) => format!("sqrt({})", reg(a)),
                     Op::Sin(a) => format!("sin({})", reg(a)),
                     Op::Cos(a) => format!("cos({})", reg(a)),

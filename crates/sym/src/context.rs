@@ -12,6 +12,7 @@ use hashbrown::HashTable;
 use rustc_hash::{FxHashMap, FxHasher};
 use smallvec::SmallVec;
 use std::hash::{Hash, Hasher};
+use std::time::{Duration, Instant};
 
 type Small<T> = SmallVec<[T; 8]>;
 
@@ -26,6 +27,64 @@ pub(crate) struct Caches {
     pub(crate) reduce_sin: FxHashMap<Id, Id>,
     pub(crate) reduce_cos: FxHashMap<Id, Id>,
 }
+
+/// Limits on the symbolic work done in one [`Context`]: the number of distinct
+/// nodes it may hold and the wall-clock time since [`Context::set_budget`]. Work
+/// that would exceed them stops early (see [`Context::stop_reason`]) instead of
+/// running for hours or exhausting memory.
+///
+/// ```
+/// use sym::{Budget, Context, StopReason};
+/// let mut cx = Context::new();
+/// cx.set_budget(Budget { max_nodes: 200, max_time: None });
+/// let e = cx.parse("(a + b + c + d)^6").unwrap();
+/// let _ = cx.expand(e);
+/// assert_eq!(cx.stop_reason(), Some(StopReason::NodeLimit(200)));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// Most distinct nodes the arena may hold.
+    pub max_nodes: usize,
+    /// Longest time the work may take, counted from [`Context::set_budget`].
+    pub max_time: Option<Duration>,
+}
+
+impl Default for Budget {
+    /// 40 million nodes (a few GB), no time limit.
+    fn default() -> Self {
+        Budget {
+            max_nodes: 40_000_000,
+            max_time: None,
+        }
+    }
+}
+
+/// Why symbolic work stopped before it was done.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopReason {
+    /// The arena reached this many nodes.
+    NodeLimit(usize),
+    /// The work took longer than this.
+    TimeLimit(Duration),
+}
+
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StopReason::NodeLimit(n) => write!(f, "the expressions grew past {n} nodes"),
+            StopReason::TimeLimit(d) => {
+                write!(
+                    f,
+                    "the symbolic work took longer than {:.1} s",
+                    d.as_secs_f64()
+                )
+            }
+        }
+    }
+}
+
+/// How often (in new nodes) the clock is read.
+const CLOCK_STRIDE: usize = 4096;
 
 /// The expression arena: owns every node and symbol.
 ///
@@ -46,6 +105,10 @@ pub struct Context {
     symbol_by_name: FxHashMap<String, SymId>,
     time: SymId,
     pub(crate) caches: Caches,
+    budget: Budget,
+    deadline: Option<Instant>,
+    stopped: Option<StopReason>,
+    undefined: Id,
 }
 
 fn hash_node(node: &Node) -> u64 {
@@ -70,12 +133,55 @@ impl Context {
             symbol_by_name: FxHashMap::default(),
             time: SymId(0),
             caches: Caches::default(),
+            budget: Budget::default(),
+            deadline: None,
+            stopped: None,
+            undefined: Id(0),
         };
         cx.time = cx.new_symbol("t", SymbolKind::Time);
         cx.new_symbol("pi", SymbolKind::Constant(std::f64::consts::PI));
         cx.num(Rational::ZERO);
         cx.num(Rational::ONE);
+        cx.undefined = cx.intern(Node::Undefined);
         cx
+    }
+
+    // ---- budget --------------------------------------------------------------------
+
+    /// Sets the limits of the work to come and starts its clock. Once a limit is
+    /// reached, every constructor that would build a new compound node returns the
+    /// undefined value instead, so that running work collapses quickly; callers
+    /// check [`Context::stop_reason`] after each step.
+    pub fn set_budget(&mut self, budget: Budget) {
+        if self.stopped.take().is_some() {
+            // memo entries made while stopped hold undefined values
+            self.caches = Caches::default();
+        }
+        self.budget = budget;
+        self.deadline = budget.max_time.map(|d| Instant::now() + d);
+    }
+
+    /// The limits in force.
+    pub fn budget(&self) -> Budget {
+        self.budget
+    }
+
+    /// Why work stopped, once a limit of the budget was reached.
+    pub fn stop_reason(&self) -> Option<StopReason> {
+        self.stopped
+    }
+
+    fn charge_new_node(&mut self) {
+        let n = self.nodes.len();
+        if n >= self.budget.max_nodes {
+            self.stopped = Some(StopReason::NodeLimit(self.budget.max_nodes));
+        } else if n.is_multiple_of(CLOCK_STRIDE) {
+            if let (Some(d), Some(limit)) = (self.deadline, self.budget.max_time) {
+                if Instant::now() >= d {
+                    self.stopped = Some(StopReason::TimeLimit(limit));
+                }
+            }
+        }
     }
 
     // ---- symbols ---------------------------------------------------------------
@@ -204,6 +310,10 @@ impl Context {
         if let Some(&id) = self.table.find(hash, |&id| nodes[id.index()] == node) {
             return id;
         }
+        if self.stopped.is_some() && !matches!(node, Node::Num(_) | Node::Sym(_)) {
+            return self.undefined;
+        }
+        self.charge_new_node();
         let id = Id(self.nodes.len() as u32);
         self.nodes.push(node);
         let nodes = &self.nodes;
@@ -292,7 +402,7 @@ impl Context {
 
     /// The undefined value (result of dividing by zero).
     pub fn undefined(&mut self) -> Id {
-        self.intern(Node::Undefined)
+        self.undefined
     }
 
     /// A symbol as an expression.
@@ -532,7 +642,7 @@ impl Context {
             return self.zero();
         }
         if !refold {
-            refold = self.absorb_abs(&mut out);
+            refold = self.normalize_abs_sign(&mut out);
         }
         if refold {
             let c = self.num(coeff);
@@ -554,32 +664,70 @@ impl Context {
         self.intern_seq(crate::node::TAG_MUL, &out)
     }
 
-    /// x^a · |x|^b with a ≥ 1 and b < 0 (integers) becomes x^(a−1) · sign(x) · |x|^(b+1),
-    /// since x = sign(x)·|x|: so that `x/abs(x)` and `sign(x)` are one node.
-    /// Returns whether `factors` changed.
-    fn absorb_abs(&mut self, factors: &mut Small<Id>) -> bool {
-        let mut changed = false;
-        for i in 0..factors.len() {
-            let (ab, be) = self.base_exp(factors[i]);
-            let Node::Fun(Func::Abs, x) = *self.node(ab) else {
-                continue;
-            };
-            if !(be.is_integer() && be.is_negative()) {
-                continue;
+    /// Puts the integer powers of x, |x| and sgn x in one product into one canonical
+    /// form. With |x| = x·sgn x and sgn²x = 1 (for x ≠ 0), x^a·|x|^b·sgn(x)^c is
+    /// x^A·sgn(x)^C with A = a + b, C = (b + c) mod 2, written as x^A when C = 0, and
+    /// as sgn x, x^(A−1)·|x| or x^(A+1)/|x| when C = 1 (A = 0, A > 0, A < 0). So
+    /// `x/abs(x)` is `sign(x)`, `abs(x)*sign(x)` is `x`, `x*sign(x)` is `abs(x)` and
+    /// `sign(x)^2` is 1. Returns whether `factors` changed.
+    fn normalize_abs_sign(&mut self, factors: &mut Small<Id>) -> bool {
+        let mut cores: Small<Id> = Small::new();
+        for &f in factors.iter() {
+            let (b, e) = self.base_exp(f);
+            if let Node::Fun(Func::Abs | Func::Sign, x) = *self.node(b) {
+                if e.is_integer() && !cores.contains(&x) {
+                    cores.push(x);
+                }
             }
-            let Some(j) = factors.iter().position(|&f| {
-                let (b, e) = self.base_exp(f);
-                b == x && e.is_integer() && !e.is_negative()
-            }) else {
-                continue;
-            };
-            let (_, xe) = self.base_exp(factors[j]);
-            factors[j] = self.pow(x, xe.sub(&Rational::ONE));
-            factors[i] = self.pow(ab, be.add(&Rational::ONE));
-            let s = self.fun(Func::Sign, x);
-            factors.push(s);
-            changed = true;
-            break;
+        }
+        let mut changed = false;
+        for x in cores {
+            let abs = self.intern(Node::Fun(Func::Abs, x));
+            let sgn = self.intern(Node::Fun(Func::Sign, x));
+            let (mut a, mut b, mut c) = (0i64, 0i64, 0i64);
+            let mut members: Small<Id> = Small::new();
+            for &f in factors.iter() {
+                let (base, e) = self.base_exp(f);
+                let Some(k) = e.to_i64().filter(|_| e.is_integer()) else {
+                    continue;
+                };
+                let slot = if base == x {
+                    &mut a
+                } else if base == abs {
+                    &mut b
+                } else if base == sgn {
+                    &mut c
+                } else {
+                    continue;
+                };
+                *slot += k;
+                members.push(f);
+            }
+            let big = a + b;
+            let odd = (b + c).rem_euclid(2) == 1;
+            let mut canonical: Small<Id> = Small::new();
+            match (odd, big.signum()) {
+                (false, _) => canonical.push(self.powi(x, big)),
+                (true, 0) => canonical.push(sgn),
+                (true, 1) => {
+                    canonical.push(self.powi(x, big - 1));
+                    canonical.push(abs);
+                }
+                (true, _) => {
+                    canonical.push(self.powi(x, big + 1));
+                    canonical.push(self.intern(Node::Pow(abs, Rational::MINUS_ONE)));
+                }
+            }
+            canonical.retain(|&mut f| !matches!(self.node(f), Node::Num(q) if q.is_one()));
+            let mut have = members.clone();
+            have.sort();
+            let mut want = canonical.clone();
+            want.sort();
+            if have != want {
+                factors.retain(|f| !members.contains(f));
+                factors.extend(canonical);
+                changed = true;
+            }
         }
         changed
     }
@@ -630,6 +778,27 @@ impl Context {
                 self.mul(&ps)
             }
             Node::Fun(Func::Abs, x) if e.to_i64().is_some_and(|k| k % 2 == 0) => self.pow(x, e),
+            // sgn²x = 1 for x ≠ 0, so integer powers of sgn x are 1 or sgn x
+            Node::Fun(Func::Sign, _) if e.is_integer() => {
+                if e.to_i64().is_some_and(|k| k % 2 == 0) {
+                    self.one()
+                } else {
+                    base
+                }
+            }
+            // |x|³ = x²·|x|: odd powers of |x| keep one |x| (see `normalize_abs_sign`)
+            Node::Fun(Func::Abs, x) if e.is_integer() => match e.to_i64() {
+                Some(k) if k > 1 => {
+                    let p = self.powi(x, k - 1);
+                    self.mul(&[p, base])
+                }
+                Some(k) if k < -1 => {
+                    let p = self.powi(x, k + 1);
+                    let inv = self.intern(Node::Pow(base, Rational::MINUS_ONE));
+                    self.mul(&[p, inv])
+                }
+                _ => self.intern(Node::Pow(base, e)),
+            },
             Node::Add(ts) if e.is_negative() || !e.is_integer() => {
                 // (4x + 4y)^-1 = (1/4)(x + y)^-1 and (-x + y)^-1 = -(x - y)^-1: denominators
                 // and roots of sums are kept primitive with a positive leading term

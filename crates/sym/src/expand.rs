@@ -8,6 +8,27 @@ use smallvec::SmallVec;
 /// larger powers stay as they are (a guard against accidental blow-up).
 pub const MAX_EXPANDED_POWER: i64 = 64;
 
+/// Most terms a power of a sum `(a + b + …)^n` with `n ≥ 3` may expand into; larger
+/// powers stay as powers. Squares always expand (kinetic energies are squares of
+/// long sums), so the canonical form of mechanics is unchanged; a potential such
+/// as `(1 + x + y + sin(x) + cos(y))^20` (10 626 terms) is differentiated as a
+/// power instead of being multiplied out.
+pub const MAX_EXPANDED_TERMS: u64 = 2000;
+
+/// The number of monomials of `(t₁ + … + t_k)^n` before like terms merge,
+/// C(n + k − 1, k − 1), saturating.
+fn multinomial_terms(n: u64, k: u64) -> u64 {
+    let mut c: u64 = 1;
+    for i in 1..k {
+        // c = C(n + i, i), built up exactly: C(n+i, i) = C(n+i-1, i-1)·(n+i)/i
+        c = match c.checked_mul(n + i) {
+            Some(v) => v / i,
+            None => return u64::MAX,
+        };
+    }
+    c
+}
+
 impl Context {
     /// Fully expanded form: products distributed over sums, `(a + b)^n` multiplied
     /// out for positive integer `n`. Arguments of functions and bases of other
@@ -35,8 +56,16 @@ impl Context {
             }
             Node::Pow(b, q) => {
                 let b = self.expand(b);
+                let terms = match self.node(b) {
+                    Node::Add(ts) => ts.len() as u64,
+                    _ => 0,
+                };
+                let small =
+                    |n: i64| n == 2 || multinomial_terms(n as u64, terms) <= MAX_EXPANDED_TERMS;
                 match (self.node(b), q.to_i64()) {
-                    (Node::Add(_), Some(n)) if (2..=MAX_EXPANDED_POWER).contains(&n) => {
+                    (Node::Add(_), Some(n))
+                        if (2..=MAX_EXPANDED_POWER).contains(&n) && small(n) =>
+                    {
                         let xs: SmallVec<[Id; 8]> = std::iter::repeat_n(b, n as usize).collect();
                         self.distribute(&xs)
                     }

@@ -11,7 +11,7 @@
 //! * Coordinates know their derivatives: [`Context::time_derivative`] applies the
 //!   chain rule with q̇ and q̈ as symbols of their own.
 //! * Printers for the input syntax (round-trips through [`Context::parse`]),
-//!   Unicode, LaTeX, and Rust/C code; [`Context::cse`] finds shared subexpressions.
+//!   Unicode and LaTeX; [`Context::cse`] finds shared subexpressions.
 //!
 //! ```
 //! use sym::Context;
@@ -34,7 +34,6 @@
 //! );
 //! ```
 
-mod code;
 mod context;
 mod cse;
 mod diff;
@@ -53,16 +52,16 @@ mod symbol;
 mod together;
 mod trig;
 
-pub use code::{float_literal, sign_helper, Lang};
-pub use context::Context;
+pub use context::{Budget, Context, StopReason};
 pub use cse::Cse;
 pub use eval::{apply as apply_function, sign};
-pub use expand::MAX_EXPANDED_POWER;
+pub use expand::{MAX_EXPANDED_POWER, MAX_EXPANDED_TERMS};
 pub use linear::{LinearForm, NotLinear};
 pub use names::{edit_distance, latex_name, suggest, unicode_name};
 pub use node::{Func, Id, Node};
 pub use parse::{
-    number_end, parse_expression, Ast, AstKind, BinOp, ParseError, Span, FUNCTION_NAMES,
+    is_function_name, number_end, parse_expression, unexpected_character, Ast, AstKind, ParseError,
+    Span, FUNCTION_NAMES, MAX_EXPONENT, MAX_NESTING, MAX_NUMBER_LENGTH,
 };
 pub use print::Style;
 pub use rational::Rational;

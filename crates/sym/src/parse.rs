@@ -57,20 +57,63 @@ impl ParseError {
     }
 }
 
-/// Binary operators of the syntax.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum BinOp {
-    /// `+`
-    Add,
-    /// `-`
-    Sub,
-    /// `*`
-    Mul,
-    /// `/`
-    Div,
-    /// `^`
-    Pow,
+/// Characters that show as nothing (or as a space) in an editor.
+fn is_invisible(ch: char) -> bool {
+    ch.is_control()
+        || matches!(
+            ch,
+            '\u{a0}' | '\u{ad}' | '\u{200b}'..='\u{200f}' | '\u{2028}'..='\u{202f}' | '\u{2060}' | '\u{feff}'
+        )
 }
+
+/// The message and hint for a character that has no place in an expression or a
+/// model file, naming its code point (and, for the invisible ones met in practice,
+/// what it is).
+///
+/// ```
+/// assert_eq!(sym::unexpected_character('\0').0, "unexpected invisible character U+0000 (NUL)");
+/// ```
+pub fn unexpected_character(ch: char) -> (String, &'static str) {
+    let name = match ch {
+        '\0' => Some("NUL"),
+        '\u{a0}' => Some("no-break space"),
+        '\u{ad}' => Some("soft hyphen"),
+        '\u{200b}' => Some("zero-width space"),
+        '\u{200c}' => Some("zero-width non-joiner"),
+        '\u{200d}' => Some("zero-width joiner"),
+        '\u{2028}' => Some("line separator"),
+        '\u{2029}' => Some("paragraph separator"),
+        '\u{feff}' => Some("byte-order mark"),
+        c if c.is_control() => Some("control character"),
+        _ => None,
+    };
+    let code = format!("U+{:04X}", ch as u32);
+    let message = match name {
+        Some(n) => format!("unexpected invisible character {code} ({n})"),
+        None if is_invisible(ch) => format!("unexpected invisible character {code}"),
+        None => format!("unexpected character `{ch}` ({code})"),
+    };
+    let hint = if ch.is_alphabetic() {
+        "names are ASCII: write Greek letters by name (theta, mu, omega)"
+    } else if is_invisible(ch) {
+        "delete it: an invisible character, often pasted in with the text"
+    } else {
+        "expressions use + - * / ^, parentheses, names, numbers and function calls"
+    };
+    (message, hint)
+}
+
+/// Deepest nesting of parentheses, calls, unary signs and exponents an expression
+/// may have. Real models nest a handful of levels; the limit keeps every recursive
+/// pass over an expression (parsing, building, printing, differentiating) far from
+/// the end of the stack.
+pub const MAX_NESTING: usize = 100;
+
+/// Longest number literal accepted, in characters.
+pub const MAX_NUMBER_LENGTH: usize = 100;
+
+/// Largest numerator or denominator of a numeric exponent (`x^1000`, `x^(1/1000)`).
+pub const MAX_EXPONENT: i64 = 1000;
 
 /// A node of the syntax tree with the span it was parsed from.
 #[derive(Clone, Debug, PartialEq)]
@@ -81,7 +124,8 @@ pub struct Ast {
     pub span: Span,
 }
 
-/// The kinds of syntax-tree nodes.
+/// The kinds of syntax-tree nodes. Sums and products are n-ary, so that a long
+/// flat sum is one node, not a chain as deep as it is long.
 #[derive(Clone, Debug, PartialEq)]
 pub enum AstKind {
     /// A number literal, exact.
@@ -99,8 +143,12 @@ pub enum AstKind {
     },
     /// Unary minus.
     Neg(Box<Ast>),
-    /// A binary operation.
-    Binary(BinOp, Box<Ast>, Box<Ast>),
+    /// `a + b - c`: the terms, each with `true` when it is subtracted.
+    Sum(Vec<(bool, Ast)>),
+    /// `a * b / c`: the factors, each with `true` when it divides.
+    Product(Vec<(bool, Ast)>),
+    /// `base ^ exponent`.
+    Pow(Box<Ast>, Box<Ast>),
 }
 
 impl Ast {
@@ -111,13 +159,45 @@ impl Ast {
         out
     }
 
+    /// Every function call in the tree: the function's name and the span of that
+    /// name, in text order.
+    pub fn calls(&self) -> Vec<(&str, Span)> {
+        let mut out = Vec::new();
+        let mut stack = vec![self];
+        while let Some(a) = stack.pop() {
+            match &a.kind {
+                AstKind::Number(_) | AstKind::Name(_) => {}
+                AstKind::Call {
+                    name,
+                    name_span,
+                    args,
+                } => {
+                    out.push((name.as_str(), name_span.clone()));
+                    stack.extend(args.iter().rev());
+                }
+                AstKind::Neg(x) => stack.push(x),
+                AstKind::Sum(items) | AstKind::Product(items) => {
+                    stack.extend(items.iter().rev().map(|(_, x)| x))
+                }
+                AstKind::Pow(x, y) => {
+                    stack.push(y);
+                    stack.push(x);
+                }
+            }
+        }
+        out
+    }
+
     fn collect_names<'a>(&'a self, out: &mut Vec<(&'a str, Span)>) {
         match &self.kind {
             AstKind::Number(_) => {}
             AstKind::Name(n) => out.push((n, self.span.clone())),
             AstKind::Call { args, .. } => args.iter().for_each(|a| a.collect_names(out)),
             AstKind::Neg(a) => a.collect_names(out),
-            AstKind::Binary(_, a, b) => {
+            AstKind::Sum(items) | AstKind::Product(items) => {
+                items.iter().for_each(|(_, a)| a.collect_names(out))
+            }
+            AstKind::Pow(a, b) => {
                 a.collect_names(out);
                 b.collect_names(out);
             }
@@ -170,6 +250,42 @@ pub fn number_end(bytes: &[u8], start: usize) -> usize {
     i
 }
 
+/// A number literal read exactly, when it is one a double-precision simulation can
+/// represent: `1e400` would become infinite and `1e-400` zero, both silently.
+fn number_literal(lit: &str, span: Span) -> Result<Rational, ParseError> {
+    if lit.len() > MAX_NUMBER_LENGTH {
+        return Err(ParseError::new(
+            span,
+            format!("number literal of {} characters is too long", lit.len()),
+        )
+        .with_hint(format!(
+            "write at most {MAX_NUMBER_LENGTH} characters, with an exponent (`1.5e-3`)"
+        )));
+    }
+    let q = Rational::parse_decimal(lit);
+    let in_range = q.as_ref().is_some_and(|q| {
+        let v = q.to_f64();
+        q.is_zero() || (v.is_finite() && v.abs() >= f64::MIN_POSITIVE)
+    });
+    match q {
+        Some(q) if in_range => Ok(q),
+        Some(_) | None if lit.bytes().filter(|&b| b == b'.').count() < 2 && looks_scaled(lit) => {
+            Err(ParseError::new(
+                span,
+                format!("number `{lit}` is outside the range of double precision"),
+            )
+            .with_hint("numbers must lie between about 2.2e-308 and 1.8e308 in magnitude"))
+        }
+        _ => Err(ParseError::new(span, format!("malformed number `{lit}`"))),
+    }
+}
+
+/// Is `lit` a well-formed literal (digits, at most one point, an exponent)?
+fn looks_scaled(lit: &str) -> bool {
+    let mant = lit.split(['e', 'E']).next().unwrap_or("");
+    !mant.is_empty() && mant != "." && mant.bytes().all(|b| b.is_ascii_digit() || b == b'.')
+}
+
 fn lex(text: &str) -> Result<Vec<(Tok, Span)>, ParseError> {
     let bytes = text.as_bytes();
     let mut toks = Vec::new();
@@ -183,9 +299,7 @@ fn lex(text: &str) -> Result<Vec<(Tok, Span)>, ParseError> {
         let start = i;
         if c.is_ascii_digit() || (c == b'.' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit)) {
             i = number_end(bytes, i);
-            let lit = &text[start..i];
-            let q = Rational::parse_decimal(lit)
-                .ok_or_else(|| ParseError::new(start..i, format!("malformed number `{lit}`")))?;
+            let q = number_literal(&text[start..i], start..i)?;
             toks.push((Tok::Num(q), start..i));
             continue;
         }
@@ -209,14 +323,8 @@ fn lex(text: &str) -> Result<Vec<(Tok, Span)>, ParseError> {
             _ => {
                 let ch = text[start..].chars().next().unwrap_or('?');
                 let end = start + ch.len_utf8();
-                let err = ParseError::new(start..end, format!("unexpected character `{ch}`"));
-                return Err(if ch.is_alphabetic() {
-                    err.with_hint("names are ASCII: write Greek letters by name (theta, mu, omega)")
-                } else {
-                    err.with_hint(
-                        "expressions use + - * / ^, parentheses, names, numbers and function calls",
-                    )
-                });
+                let (message, hint) = unexpected_character(ch);
+                return Err(ParseError::new(start..end, message).with_hint(hint));
             }
         };
         i += 1;
@@ -229,6 +337,7 @@ fn lex(text: &str) -> Result<Vec<(Tok, Span)>, ParseError> {
 struct Parser {
     toks: Vec<(Tok, Span)>,
     pos: usize,
+    depth: usize,
 }
 
 impl Parser {
@@ -248,26 +357,53 @@ impl Parser {
         t
     }
 
+    /// One level deeper (a parenthesis, a call, a sign, an exponent).
+    fn enter(&mut self, at: Span) -> Result<(), ParseError> {
+        self.depth += 1;
+        if self.depth > MAX_NESTING {
+            return Err(ParseError::new(
+                at,
+                format!("expression nested more than {MAX_NESTING} levels deep"),
+            )
+            .with_hint(format!(
+                "the limit is {MAX_NESTING} levels of parentheses, calls, signs and exponents; \
+                 name an inner part with `let` to split it"
+            )));
+        }
+        Ok(())
+    }
+
+    fn leave(&mut self) {
+        self.depth -= 1;
+    }
+
     fn expr(&mut self) -> Result<Ast, ParseError> {
-        let mut lhs = self.term()?;
+        let first = self.term()?;
+        if !matches!(self.peek(), Tok::Op('+' | '-')) {
+            return Ok(first);
+        }
+        let start = first.span.start;
+        let mut terms = vec![(false, first)];
         while let Tok::Op(c @ ('+' | '-')) = *self.peek() {
             self.bump();
-            let rhs = self.term()?;
-            let op = if c == '+' { BinOp::Add } else { BinOp::Sub };
-            lhs = binary(op, lhs, rhs);
+            terms.push((c == '-', self.term()?));
         }
-        Ok(lhs)
+        let end = terms.last().map_or(start, |(_, t)| t.span.end);
+        Ok(Ast {
+            kind: AstKind::Sum(terms),
+            span: start..end,
+        })
     }
 
     fn term(&mut self) -> Result<Ast, ParseError> {
-        let mut lhs = self.unary()?;
+        let first = self.unary()?;
+        let start = first.span.start;
+        let mut factors = vec![(false, first)];
         loop {
             match *self.peek() {
                 Tok::Op(c @ ('*' | '/')) => {
                     self.bump();
-                    let rhs = self.unary()?;
-                    let op = if c == '*' { BinOp::Mul } else { BinOp::Div };
-                    lhs = binary(op, lhs, rhs);
+                    factors.push((c == '/', self.unary()?));
                 }
                 Tok::Num(_) | Tok::Name(_) | Tok::LParen => {
                     let sp = self.span();
@@ -277,25 +413,34 @@ impl Parser {
                             .with_hint("write products with `*`, e.g. `2*x`, `m*g`"),
                     );
                 }
-                _ => return Ok(lhs),
+                _ => break,
             }
         }
+        if factors.len() == 1 {
+            return Ok(factors.pop().expect("one factor").1);
+        }
+        let end = factors.last().map_or(start, |(_, f)| f.span.end);
+        Ok(Ast {
+            kind: AstKind::Product(factors),
+            span: start..end,
+        })
     }
 
     fn unary(&mut self) -> Result<Ast, ParseError> {
         match *self.peek() {
-            Tok::Op('-') => {
+            Tok::Op(c @ ('-' | '+')) => {
                 let (_, sp) = self.bump();
+                self.enter(sp.clone())?;
                 let inner = self.unary()?;
+                self.leave();
+                if c == '+' {
+                    return Ok(inner);
+                }
                 let span = sp.start..inner.span.end;
                 Ok(Ast {
                     kind: AstKind::Neg(Box::new(inner)),
                     span,
                 })
-            }
-            Tok::Op('+') => {
-                self.bump();
-                self.unary()
             }
             _ => self.power(),
         }
@@ -304,9 +449,15 @@ impl Parser {
     fn power(&mut self) -> Result<Ast, ParseError> {
         let base = self.primary()?;
         if *self.peek() == Tok::Op('^') {
-            self.bump();
+            let (_, sp) = self.bump();
+            self.enter(sp)?;
             let exp = self.unary()?;
-            return Ok(binary(BinOp::Pow, base, exp));
+            self.leave();
+            let span = base.span.start..exp.span.end;
+            return Ok(Ast {
+                kind: AstKind::Pow(Box::new(base), Box::new(exp)),
+                span,
+            });
         }
         Ok(base)
     }
@@ -326,6 +477,7 @@ impl Parser {
                     });
                 }
                 self.bump();
+                self.enter(sp.clone())?;
                 let mut args = Vec::new();
                 if *self.peek() != Tok::RParen {
                     loop {
@@ -338,6 +490,7 @@ impl Parser {
                     }
                 }
                 let close = self.expect_close()?;
+                self.leave();
                 Ok(Ast {
                     kind: AstKind::Call {
                         name: n,
@@ -348,8 +501,10 @@ impl Parser {
                 })
             }
             Tok::LParen => {
+                self.enter(sp.clone())?;
                 let inner = self.expr()?;
                 let close = self.expect_close()?;
+                self.leave();
                 Ok(Ast {
                     kind: inner.kind,
                     span: sp.start..close.end,
@@ -380,14 +535,6 @@ impl Parser {
     }
 }
 
-fn binary(op: BinOp, a: Ast, b: Ast) -> Ast {
-    let span = a.span.start..b.span.end;
-    Ast {
-        kind: AstKind::Binary(op, Box::new(a), Box::new(b)),
-        span,
-    }
-}
-
 /// Parses expression text into a syntax tree.
 ///
 /// ```
@@ -399,6 +546,7 @@ pub fn parse_expression(text: &str) -> Result<Ast, ParseError> {
     let mut p = Parser {
         toks: lex(text)?,
         pos: 0,
+        depth: 0,
     };
     let ast = p.expr()?;
     match p.peek() {
@@ -414,6 +562,11 @@ pub fn parse_expression(text: &str) -> Result<Ast, ParseError> {
 
 /// Names of the functions [`Context::build`] knows, for hints.
 pub const FUNCTION_NAMES: &str = "sin, cos, tan, exp, ln, sqrt, abs, sign";
+
+/// Is `name` a function [`Context::build`] knows (`sqrt`, `sgn` and `log` included)?
+pub fn is_function_name(name: &str) -> bool {
+    name == "sqrt" || Func::from_name(name).is_some()
+}
 
 impl Context {
     /// Builds a syntax tree into a canonical expression; `resolve` turns each name
@@ -455,33 +608,52 @@ impl Context {
                     None => self.sqrt(x),
                 }
             }
-            AstKind::Binary(op, a, b) => {
+            AstKind::Sum(terms) => {
+                let mut xs = Vec::with_capacity(terms.len());
+                for (negated, t) in terms {
+                    let x = self.build(t, resolve)?;
+                    xs.push(if *negated { self.neg(x) } else { x });
+                }
+                self.add(&xs)
+            }
+            AstKind::Product(factors) => {
+                let mut xs = Vec::with_capacity(factors.len());
+                for (divides, f) in factors {
+                    let x = self.build(f, resolve)?;
+                    if *divides {
+                        if matches!(self.node(x), Node::Num(q) if q.is_zero()) {
+                            return Err(ParseError::new(f.span.clone(), "division by zero"));
+                        }
+                        xs.push(self.pow(x, Rational::MINUS_ONE));
+                    } else {
+                        xs.push(x);
+                    }
+                }
+                self.mul(&xs)
+            }
+            AstKind::Pow(a, b) => {
                 let x = self.build(a, resolve)?;
                 let y = self.build(b, resolve)?;
-                match op {
-                    BinOp::Add => self.add2(x, y),
-                    BinOp::Sub => self.sub(x, y),
-                    BinOp::Mul => self.mul2(x, y),
-                    BinOp::Div => {
-                        if matches!(self.node(y), Node::Num(q) if q.is_zero()) {
-                            return Err(ParseError::new(b.span.clone(), "division by zero"));
-                        }
-                        self.div(x, y)
-                    }
-                    BinOp::Pow => match self.node(y) {
-                        Node::Num(q) => {
-                            let q = q.clone();
-                            self.pow(x, q)
-                        }
-                        _ => {
-                            return Err(ParseError::new(
-                                b.span.clone(),
-                                "exponent must be a number",
-                            )
-                            .with_hint("for a variable exponent write exp(b*ln(a))"))
-                        }
-                    },
+                let Node::Num(q) = self.node(y) else {
+                    return Err(ParseError::new(b.span.clone(), "exponent must be a number")
+                        .with_hint("for a variable exponent write exp(b*ln(a))"));
+                };
+                let q = q.clone();
+                let (p, r) = q.numer_denom();
+                let small = |v: &num_bigint::BigInt| {
+                    num_traits::ToPrimitive::to_i64(v)
+                        .is_some_and(|v| v.unsigned_abs() <= MAX_EXPONENT as u64)
+                };
+                if !(small(&p) && small(&r)) {
+                    return Err(ParseError::new(
+                        b.span.clone(),
+                        format!("exponent `{q}` is too large"),
+                    )
+                    .with_hint(format!(
+                        "numeric exponents have numerator and denominator of at most {MAX_EXPONENT}"
+                    )));
                 }
+                self.pow(x, q)
             }
         };
         if matches!(self.node(e), Node::Undefined) {

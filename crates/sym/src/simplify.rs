@@ -70,12 +70,26 @@ impl Context {
         self.reduce_trig(x, which)
     }
 
-    /// Number of nodes of `e` counted as a tree (shared subexpressions counted each time).
+    /// Number of nodes of `e` counted as a tree (shared subexpressions counted each
+    /// time), saturating; linear in the size of the DAG.
     pub fn tree_size(&self, e: Id) -> usize {
-        1 + self
-            .children(e)
-            .iter()
-            .map(|&c| self.tree_size(c))
-            .sum::<usize>()
+        let mut sizes: rustc_hash::FxHashMap<Id, usize> = rustc_hash::FxHashMap::default();
+        let mut stack = vec![(e, false)];
+        while let Some((x, children_done)) = stack.pop() {
+            if sizes.contains_key(&x) {
+                continue;
+            }
+            let children = self.children(x);
+            if children_done {
+                let s = children
+                    .iter()
+                    .fold(1usize, |acc, c| acc.saturating_add(sizes[c]));
+                sizes.insert(x, s);
+            } else {
+                stack.push((x, true));
+                stack.extend(children.iter().map(|&c| (c, false)));
+            }
+        }
+        sizes[&e]
     }
 }

@@ -265,18 +265,16 @@ fn display_form_recombines_angle_differences() {
 }
 
 #[test]
-fn cse_and_code() {
+fn cse_finds_shared_subexpressions() {
     let mut cx = Context::new();
     let a = cx.parse("sin(x)*cos(y) + sin(x)^2").unwrap();
     let b = cx.parse("cos(y)*sin(x)*z").unwrap();
     let cse = cx.cse(&[a, b]);
-    // sin(x) is used three times, cos(y)·sin(x) is shared by both outputs
-    let printed: Vec<String> = cse.temporaries.iter().map(|&t| cx.to_plain(t)).collect();
-    assert!(printed.contains(&"sin(x)".to_string()), "{printed:?}");
-    let name = |s: sym::SymId| cx.symbol(s).name.clone();
-    let temp = |e: sym::Id| cse.temporary(e).map(|i| format!("t{i}"));
-    let code = cx.to_code(b, sym::Lang::C, &name, &temp);
-    assert!(code.contains("t"), "{code}");
+    // sin(x) is used three times and cos(y) twice; products are flattened, so
+    // cos(y)·sin(x) is not a node of its own in `cos(y)*sin(x)*z`
+    let mut printed: Vec<String> = cse.temporaries.iter().map(|&t| cx.to_plain(t)).collect();
+    printed.sort();
+    assert_eq!(printed, ["cos(y)", "sin(x)"]);
 }
 
 #[test]
@@ -314,4 +312,103 @@ fn exact_numbers_never_overflow() {
     assert_eq!(cx.to_plain(e), "x + 2");
     let big = cx.parse("123456789012345678901234567890").unwrap();
     assert_eq!(cx.to_plain(big), "123456789012345678901234567890");
+}
+
+#[test]
+fn absolute_values_and_signs_have_one_form() {
+    // |x|·sgn x = x and x·sgn x = |x| (|x| = x·sgn x); sgn²x = 1 and 1/sgn x = sgn x
+    // for x ≠ 0; |x|² = x²; |x|³ = x²·|x|; x/|x| = sgn x; √(x²) = |x|.
+    let mut cx = Context::new();
+    simplifies_to!(cx, "abs(q)*sign(q)" => "q", print);
+    simplifies_to!(cx, "k*q - k*abs(q)*sign(q)" => "0", print);
+    simplifies_to!(cx, "q*sign(q)" => "abs(q)", print);
+    simplifies_to!(cx, "-c*sign(q)^2*q_dot" => "-c*q_dot", print);
+    simplifies_to!(cx, "1/sign(q)" => "sign(q)", print);
+    simplifies_to!(cx, "abs(q)^2" => "q^2", print);
+    simplifies_to!(cx, "abs(q)^3" => "q^2*abs(q)", print);
+    simplifies_to!(cx, "q/abs(q)" => "sign(q)", print);
+    simplifies_to!(cx, "sqrt(q^2)*sign(q)" => "q", print);
+    simplifies_to!(cx, "q^2*sign(q)" => "q*abs(q)", print);
+    simplifies_to!(cx, "abs(q)^(-3)*q" => "1/(q*abs(q))", print);
+    // with a sum inside: (a − b)·sgn(a − b) is |a − b|, and k|d|·sgn d − k·d = 0
+    simplifies_to!(cx, "(a - b)*sign(a - b) - abs(a - b)" => "0", print);
+    simplifies_to!(cx, "k*abs(a - b)*sign(a - b) - k*(a - b)" => "0", print);
+}
+
+#[test]
+fn long_flat_sums_and_deep_nesting() {
+    let mut cx = Context::new();
+    // 50 000 terms in one sum: flat, no recursion per term
+    let text = vec!["x"; 50_000].join("+");
+    let e = cx.parse(&text).unwrap();
+    assert_eq!(cx.to_plain(e), "50000*x");
+    let prod = vec!["y"; 20_000].join("*");
+    let e = cx.parse(&prod).unwrap();
+    assert_eq!(cx.to_plain(e), "y^20000");
+    // nesting up to the limit works; one level more is an error naming the limit
+    let ok = format!(
+        "{}x{}",
+        "(".repeat(sym::MAX_NESTING),
+        ")".repeat(sym::MAX_NESTING)
+    );
+    assert!(cx.parse(&ok).is_ok());
+    for deep in [
+        format!("{}x{}", "(".repeat(10_000), ")".repeat(10_000)),
+        format!("{}x{}", "sin(".repeat(10_000), ")".repeat(10_000)),
+        format!("{}x", "-".repeat(10_000)),
+        vec!["x"; 10_000].join("^"),
+    ] {
+        let err = cx.parse(&deep).unwrap_err();
+        assert!(
+            err.message.contains("nested more than 100 levels"),
+            "{}",
+            err.message
+        );
+    }
+}
+
+#[test]
+fn number_literals_outside_double_precision_are_errors() {
+    let mut cx = Context::new();
+    for lit in ["1e400", "1e4096", "1e-400", "1e99999999999999999999"] {
+        let err = cx.parse(lit).unwrap_err();
+        assert!(
+            err.message
+                .contains("outside the range of double precision"),
+            "{lit}: {}",
+            err.message
+        );
+    }
+    assert!(cx.parse("1.7e308").is_ok());
+    assert!(cx.parse("2.3e-308").is_ok());
+    let long = "1".repeat(200);
+    assert!(cx.parse(&long).unwrap_err().message.contains("too long"));
+    let err = cx.parse("x^100000").unwrap_err();
+    assert!(err.message.contains("too large"), "{}", err.message);
+}
+
+#[test]
+fn budgets_stop_work_that_explodes() {
+    use sym::{Budget, StopReason};
+    let mut cx = Context::new();
+    // (a + b + c + d + e)^40 would have C(44, 4) = 135 751 terms: it is kept as a power
+    let e = cx.parse("(a + b + c + d + e)^40").unwrap();
+    let x = cx.expand(e);
+    assert_eq!(x, e);
+    // a product of sums has no such shortcut: the node budget stops it
+    cx.set_budget(Budget {
+        max_nodes: cx.node_count() + 10_000,
+        max_time: None,
+    });
+    let p = cx
+        .parse("(a + b + c + d + e + f + g + h)^2*(a - b + c - d + e - f + g - h + 1)^2*(a + 2*b + 3*c + 4*d + 5*e + 6*f + 7*g + 8*h)^2")
+        .unwrap();
+    let x = cx.expand(p);
+    assert!(matches!(cx.stop_reason(), Some(StopReason::NodeLimit(_))));
+    assert!(cx.is_undefined(x));
+    // a new budget clears the stop and the memo entries made while stopped
+    cx.set_budget(Budget::default());
+    let y = cx.parse("(a + b)^2").unwrap();
+    let z = cx.expand(y);
+    assert_eq!(cx.to_plain(z), "a^2 + 2*a*b + b^2");
 }

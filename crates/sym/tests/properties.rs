@@ -24,15 +24,27 @@ enum Gen {
     SafeSqrt(Box<Gen>),
     /// exp(sin(a)): bounded
     SafeExp(Box<Gen>),
+    Abs(Box<Gen>),
+    Sign(Box<Gen>),
 }
 
 fn gen() -> impl Strategy<Value = Gen> {
+    gen_of(false)
+}
+
+/// Expressions with |x| and sgn x as well (not for derivative tests, which would
+/// meet their kinks).
+fn gen_with_abs() -> impl Strategy<Value = Gen> {
+    gen_of(true)
+}
+
+fn gen_of(with_abs: bool) -> impl Strategy<Value = Gen> {
     let leaf = prop_oneof![
         (0u8..3).prop_map(Gen::Var),
         (-3i8..=3).prop_map(Gen::Int),
         ((-5i8..=5), (1u8..=4)).prop_map(|(n, d)| Gen::Frac(n, d)),
     ];
-    leaf.prop_recursive(4, 24, 2, |inner| {
+    leaf.prop_recursive(4, 24, 2, move |inner| {
         let b = |g: Gen| Box::new(g);
         prop_oneof![
             (inner.clone(), inner.clone()).prop_map(move |(x, y)| Gen::Add(b(x), b(y))),
@@ -44,7 +56,11 @@ fn gen() -> impl Strategy<Value = Gen> {
             inner.clone().prop_map(move |x| Gen::Sin(b(x))),
             inner.clone().prop_map(move |x| Gen::Cos(b(x))),
             inner.clone().prop_map(move |x| Gen::SafeSqrt(b(x))),
-            inner.prop_map(move |x| Gen::SafeExp(b(x))),
+            inner.clone().prop_map(move |x| Gen::SafeExp(b(x))),
+            inner
+                .clone()
+                .prop_map(move |x| if with_abs { Gen::Abs(b(x)) } else { x }),
+            inner.prop_map(move |x| if with_abs { Gen::Sign(b(x)) } else { x }),
         ]
     })
 }
@@ -103,12 +119,35 @@ fn build(cx: &mut Context, g: &Gen) -> Id {
             let s = cx.sin(a);
             cx.fun(sym::Func::Exp, s)
         }
+        Gen::Abs(a) => {
+            let a = build(cx, a);
+            cx.fun(sym::Func::Abs, a)
+        }
+        Gen::Sign(a) => {
+            let a = build(cx, a);
+            cx.fun(sym::Func::Sign, a)
+        }
     }
 }
 
 fn eval_at(cx: &Context, e: Id, p: [f64; 3]) -> f64 {
     let vals: Vec<(&str, f64)> = VARS.iter().copied().zip(p).collect();
     cx.eval_named(e, &vals)
+}
+
+/// Are the arguments of every |·| and sgn in `e` clearly nonzero at `p`? Where
+/// one is (nearly) zero, sgn² = 1 and |x|·sgn x = x need not hold in floating point.
+fn away_from_kinks(cx: &Context, e: Id, p: [f64; 3]) -> bool {
+    let mut stack = vec![e];
+    while let Some(x) = stack.pop() {
+        if let sym::Node::Fun(sym::Func::Abs | sym::Func::Sign, a) = cx.node(x) {
+            if eval_at(cx, *a, p).abs() < 1e-6 {
+                return false;
+            }
+        }
+        stack.extend(cx.children(x));
+    }
+    true
 }
 
 fn close(a: f64, b: f64, rel: f64, abs: f64) -> bool {
@@ -148,9 +187,10 @@ proptest! {
     }
 
     #[test]
-    fn simplify_preserves_value(g in gen(), p in point()) {
+    fn simplify_preserves_value(g in gen_with_abs(), p in point()) {
         let mut cx = Context::new();
         let e = build(&mut cx, &g);
+        prop_assume!(away_from_kinks(&cx, e, p));
         let s = cx.simplify(e);
         let (a, b) = (eval_at(&cx, e, p), eval_at(&cx, s, p));
         prop_assert!(close(a, b, 1e-9, 1e-9), "{} = {} but simplified {} = {}",
@@ -160,9 +200,10 @@ proptest! {
     }
 
     #[test]
-    fn display_form_preserves_value(g in gen(), p in point()) {
+    fn display_form_preserves_value(g in gen_with_abs(), p in point()) {
         let mut cx = Context::new();
         let e = build(&mut cx, &g);
+        prop_assume!(away_from_kinks(&cx, e, p));
         let d = cx.display_form(e);
         let (a, b) = (eval_at(&cx, e, p), eval_at(&cx, d, p));
         prop_assert!(close(a, b, 1e-9, 1e-9), "{} = {} but display form {} = {}",
@@ -170,9 +211,10 @@ proptest! {
     }
 
     #[test]
-    fn together_preserves_value_and_display_is_equivalent(g in gen(), p in point()) {
+    fn together_preserves_value_and_display_is_equivalent(g in gen_with_abs(), p in point()) {
         let mut cx = Context::new();
         let e = build(&mut cx, &g);
+        prop_assume!(away_from_kinks(&cx, e, p));
         let (n, d) = cx.together(e);
         let q = cx.div(n, d);
         let (a, b) = (eval_at(&cx, e, p), eval_at(&cx, q, p));
@@ -184,7 +226,7 @@ proptest! {
     }
 
     #[test]
-    fn print_then_parse_gives_the_same_node(g in gen()) {
+    fn print_then_parse_gives_the_same_node(g in gen_with_abs()) {
         let mut cx = Context::new();
         let e = build(&mut cx, &g);
         for x in [e, cx.simplify(e)] {
