@@ -1,16 +1,18 @@
 //! `lagrange check MODEL`: Lagrange against Newton–Euler, equation by equation.
 
-use crate::load::{derived, Failure};
+use crate::load::{derived, BudgetArgs, Failure};
 use std::process::ExitCode;
 
 /// Runs the comparison; exit 0 when everything agrees, 1 otherwise.
-pub fn run(path: &str, samples: usize, perturb_inertia: Option<&str>) -> Result<ExitCode, Failure> {
-    let (mut file, d) = derived(path)?;
+pub fn run(
+    path: &str,
+    samples: usize,
+    perturb_inertia: Option<&str>,
+    budget: BudgetArgs,
+) -> Result<ExitCode, Failure> {
+    let (mut file, d) = derived(path, budget)?;
     let model = &mut file.model;
-    let mut options = mech::CheckOptions {
-        samples,
-        ..Default::default()
-    };
+    let mut options = mech::CheckOptions::default();
     if let Some(spec) = perturb_inertia {
         let (body, expr) = spec.split_once('=').ok_or_else(|| {
             Failure::Input(format!("--perturb-inertia expects BODY=EXPR, got `{spec}`"))
@@ -48,15 +50,35 @@ pub fn run(path: &str, samples: usize, perturb_inertia: Option<&str>) -> Result<
         Some(false) => println!("  mass matrix NOT symmetric"),
         None => println!("  mass matrix symmetry not required (joint friction)"),
     }
-    if let Some((ok, n)) = r.positive_definite {
-        let verdict = if ok == n {
-            "positive definite"
+    let mut definite = true;
+    if d.frictions.is_empty() {
+        let pd =
+            sim::definiteness(model, &d, samples).map_err(|e| Failure::Input(e.to_string()))?;
+        let around = format!("each coordinate within ±{} of its initial value", pd.radius);
+        if pd.checked == 0 {
+            println!(
+                "  mass matrix not checked: it is undefined at every sampled state ({around})"
+            );
         } else {
-            "NOT positive definite"
-        };
-        println!("  mass matrix {verdict} at {ok} of {n} sampled states");
+            let verdict = if pd.holds() {
+                "positive definite"
+            } else {
+                "NOT positive definite"
+            };
+            println!(
+                "  mass matrix {verdict} at {} of {} sampled states ({around})",
+                pd.positive, pd.checked
+            );
+        }
+        if pd.undefined > 0 {
+            println!(
+                "  mass matrix not checked at {} sampled states where it is undefined",
+                pd.undefined
+            );
+        }
+        definite = pd.positive == pd.checked;
     }
-    if r.passed() {
+    if r.passed() && definite {
         println!("all checks passed");
         Ok(ExitCode::SUCCESS)
     } else {

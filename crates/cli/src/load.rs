@@ -1,6 +1,7 @@
 //! Loading and deriving a model, with errors rendered for people.
 
 use std::process::ExitCode;
+use std::time::Duration;
 
 /// A failure that ends the command: how to show it and which exit code to give.
 pub enum Failure {
@@ -24,10 +25,63 @@ impl Failure {
     }
 }
 
+/// Limits of the symbolic work, shared by every command that derives.
+#[derive(clap::Args, Clone, Copy, Debug)]
+pub struct BudgetArgs {
+    /// Most expression nodes the derivation may build (about 100 bytes each).
+    #[arg(long, default_value_t = sym::Budget::default().max_nodes, value_name = "N")]
+    pub max_nodes: usize,
+    /// Longest the derivation may take, in seconds.
+    #[arg(long, default_value_t = 300.0, value_name = "SECONDS")]
+    pub max_seconds: f64,
+}
+
+impl BudgetArgs {
+    fn budget(self) -> Result<sym::Budget, Failure> {
+        if !(self.max_seconds.is_finite() && self.max_seconds > 0.0) {
+            return Err(Failure::Input(format!(
+                "--max-seconds must be a positive number of seconds, got {}",
+                self.max_seconds
+            )));
+        }
+        Ok(sym::Budget {
+            max_nodes: self.max_nodes,
+            max_time: Some(Duration::from_secs_f64(self.max_seconds)),
+        })
+    }
+}
+
+/// Reads a model file.
+pub fn load(path: &str) -> Result<model::ModelFile, Failure> {
+    model::load(path).map_err(Failure::Model)
+}
+
+/// Derives the equations of a loaded model within `budget`; an error that
+/// concerns one statement is shown at that statement.
+pub fn derive(
+    file: &mut model::ModelFile,
+    budget: BudgetArgs,
+) -> Result<mech::Derivation, Failure> {
+    file.model.cx.set_budget(budget.budget()?);
+    let d = mech::derive(&mut file.model).map_err(|e| match file.locate(&e) {
+        Some(diagnostic) => Failure::Model(model::LoadError::Model(Box::new(diagnostic))),
+        None => Failure::Input(format!("{}: {e}", file.file)),
+    });
+    // what follows (reports, compilation) is bounded by the derivation's size
+    file.model.cx.set_budget(sym::Budget {
+        max_nodes: usize::MAX,
+        max_time: None,
+    });
+    d
+}
+
 /// Reads a model file and derives its equations.
-pub fn derived(path: &str) -> Result<(model::ModelFile, mech::Derivation), Failure> {
-    let mut file = model::load(path).map_err(Failure::Model)?;
-    let d = mech::derive(&mut file.model).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
+pub fn derived(
+    path: &str,
+    budget: BudgetArgs,
+) -> Result<(model::ModelFile, mech::Derivation), Failure> {
+    let mut file = load(path)?;
+    let d = derive(&mut file, budget)?;
     Ok((file, d))
 }
 

@@ -8,6 +8,7 @@
 mod check;
 mod derive;
 mod load;
+mod outputs;
 mod plot;
 mod simulate;
 
@@ -45,6 +46,8 @@ enum Command {
         /// Write to this file instead of standard output.
         #[arg(long, short)]
         out: Option<String>,
+        #[command(flatten)]
+        budget: load::BudgetArgs,
     },
     /// Derive the equations a second, independent way (Newton–Euler) and compare.
     Check {
@@ -57,6 +60,8 @@ enum Command {
         /// see the checker catch a wrong model.
         #[arg(long, hide = true)]
         perturb_inertia: Option<String>,
+        #[command(flatten)]
+        budget: load::BudgetArgs,
     },
     /// Write the model file of a generated example system.
     Example {
@@ -76,14 +81,18 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Derive { model, format, out } => {
-            derive::run(&model, format.into(), out.as_deref())
-        }
+        Command::Derive {
+            model,
+            format,
+            out,
+            budget,
+        } => derive::run(&model, format.into(), out.as_deref(), budget),
         Command::Check {
             model,
             samples,
             perturb_inertia,
-        } => check::run(&model, samples, perturb_inertia.as_deref()),
+            budget,
+        } => check::run(&model, samples, perturb_inertia.as_deref(), budget),
         Command::Example { family, links, out } => match family.as_str() {
             "chain" if links >= 1 => {
                 load::write_output(out.as_deref(), &model::generate::chain(links))

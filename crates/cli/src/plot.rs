@@ -2,6 +2,7 @@
 //! the energy balance, and phase portraits. PNG or SVG by the file's extension;
 //! text is drawn with an embedded font, so no system font is needed.
 
+use crate::outputs::PlotFormat;
 use plotters::prelude::*;
 use sim::{System, VecSink};
 
@@ -145,20 +146,17 @@ where
     Ok(())
 }
 
-/// Draws the plots of a trajectory to `path` (`.png` or `.svg`).
-pub fn draw(path: &str, data: &VecSink, sys: &System) -> Result<(), String> {
+/// Draws the plots of a trajectory to `path` in `format`.
+pub fn draw(path: &str, format: PlotFormat, data: &VecSink, sys: &System) -> Result<(), String> {
     register_font();
     let rows = 2 + sys.coordinates.len().div_ceil(2);
     let size = (1200, 300 * rows as u32);
-    if path.ends_with(".svg") {
-        draw_on(SVGBackend::new(path, size).into_drawing_area(), data, sys)
-    } else if path.ends_with(".png") {
-        draw_on(
+    match format {
+        PlotFormat::Svg => draw_on(SVGBackend::new(path, size).into_drawing_area(), data, sys),
+        PlotFormat::Png => draw_on(
             BitMapBackend::new(path, size).into_drawing_area(),
             data,
             sys,
-        )
-    } else {
-        Err("the plot file must end in .png or .svg".into())
+        ),
     }
 }

@@ -1,7 +1,9 @@
 //! `lagrange simulate MODEL --t-end T …`: integrates the derived equations,
-//! streams CSV rows as they are computed, draws plots, prints a summary.
+//! streams CSV rows as they are computed, draws plots, prints a summary. Every
+//! option and output path is checked before any work is done.
 
-use crate::load::{derived, Failure};
+use crate::load::{derive, load, BudgetArgs, Failure};
+use crate::outputs::{check_distinct, plot_format, PlotFormat, Role};
 use crate::plot;
 use sim::{Method, Options, Settings, Sink, VecSink};
 use std::io::Write;
@@ -13,28 +15,28 @@ pub struct Args {
     /// The model file.
     pub model: String,
     /// End time.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub t_end: f64,
     /// Sample spacing of the output.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub dt_out: f64,
-    /// Relative tolerance.
-    #[arg(long, default_value_t = 1e-8)]
+    /// Relative tolerance (0 for a purely absolute one).
+    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
     pub rtol: f64,
-    /// Absolute tolerance.
-    #[arg(long, default_value_t = 1e-10)]
+    /// Absolute tolerance (0 for a purely relative one).
+    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
     pub atol: f64,
     /// Integration method: dopri5 (default), dop853 (tight tolerances), ros2 (stiff).
     #[arg(long, default_value = "dopri5")]
     pub method: String,
     /// Override a parameter's value, e.g. `--set k=60` (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
     /// Initial value of a coordinate or rate, e.g. `--init theta=0.6` (repeatable).
-    #[arg(long, value_name = "NAME=VALUE")]
+    #[arg(long, value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub init: Vec<String>,
     /// Define an input as a function of t, e.g. `--input 'f1=2*sin(3*t)'` (repeatable).
-    #[arg(long, value_name = "NAME=EXPR")]
+    #[arg(long, value_name = "NAME=EXPR", allow_hyphen_values = true)]
     pub input: Vec<String>,
     /// CSV file (default: standard output).
     #[arg(long, short)]
@@ -46,26 +48,71 @@ pub struct Args {
     /// instead of interpreting them; falls back to the interpreter with a note.
     #[arg(long)]
     pub native: bool,
+    #[command(flatten)]
+    pub budget: BudgetArgs,
 }
 
-/// Streams rows to a CSV file (or standard output), flushing every row, and keeps
-/// them for the plots; drives the progress bar.
+/// Output rows above which a run is warned about (its CSV would be gigabytes).
+const MANY_ROWS: f64 = 1e7;
+
+/// Rows kept for the plots: at most this many, evenly thinned.
+const PLOT_ROWS: usize = 20_000;
+
+/// The rows kept for plotting: every `stride`-th row, the stride doubling (and
+/// every other kept row dropped) whenever the buffer fills, so that memory stays
+/// bounded however long the run.
+struct PlotRows {
+    data: VecSink,
+    stride: usize,
+    seen: usize,
+}
+
+impl PlotRows {
+    fn new() -> PlotRows {
+        PlotRows {
+            data: VecSink::default(),
+            stride: 1,
+            seen: 0,
+        }
+    }
+
+    fn push(&mut self, values: &[f64]) {
+        if self.seen.is_multiple_of(self.stride) {
+            if self.data.rows.len() >= PLOT_ROWS {
+                let kept: Vec<Vec<f64>> = self.data.rows.drain(..).step_by(2).collect();
+                self.data.rows = kept;
+                self.stride *= 2;
+            }
+            if self.seen.is_multiple_of(self.stride) {
+                self.data.rows.push(values.to_vec());
+            }
+        }
+        self.seen += 1;
+    }
+}
+
+/// Streams rows to a CSV file (or standard output), flushing every row, keeps a
+/// thinned copy for the plots when plots are asked for, and drives the progress bar.
 struct CsvSink {
     out: Box<dyn Write>,
-    kept: VecSink,
+    plot: Option<PlotRows>,
     progress: Option<indicatif::ProgressBar>,
     t_end: f64,
 }
 
 impl Sink for CsvSink {
     fn header(&mut self, columns: &[String]) -> Result<(), String> {
-        self.kept.header(columns)?;
+        if let Some(p) = &mut self.plot {
+            p.data.header(columns)?;
+        }
         writeln!(self.out, "{}", columns.join(",")).map_err(|e| e.to_string())?;
         self.out.flush().map_err(|e| e.to_string())
     }
 
     fn row(&mut self, values: &[f64]) -> Result<(), String> {
-        self.kept.row(values)?;
+        if let Some(p) = &mut self.plot {
+            p.push(values);
+        }
         let text: Vec<String> = values.iter().map(|v| format!("{v:.17e}")).collect();
         writeln!(self.out, "{}", text.join(",")).map_err(|e| e.to_string())?;
         self.out.flush().map_err(|e| e.to_string())?;
@@ -89,25 +136,82 @@ fn number(text: &str, flag: &str) -> Result<f64, Failure> {
         .ok_or_else(|| Failure::Input(format!("{flag}: `{text}` is not a number")))
 }
 
-/// Runs `simulate`.
-pub fn run(args: Args) -> Result<ExitCode, Failure> {
+/// The integration options, each value checked on its own.
+fn options(args: &Args) -> Result<Options, Failure> {
     let method = Method::from_name(&args.method).ok_or_else(|| {
         Failure::Input(format!(
             "unknown method `{}`: use dopri5, dop853 or ros2",
             args.method
         ))
     })?;
-    let positive = |v: f64| v.is_finite() && v > 0.0;
-    if ![args.t_end, args.dt_out, args.rtol, args.atol]
-        .into_iter()
-        .all(positive)
-    {
+    for (flag, v) in [("--t-end", args.t_end), ("--dt-out", args.dt_out)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Failure::Input(format!("{flag} must be positive, got {v}")));
+        }
+    }
+    for (flag, v) in [("--rtol", args.rtol), ("--atol", args.atol)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(Failure::Input(format!(
+                "{flag} must be zero or positive, got {v}"
+            )));
+        }
+    }
+    if args.rtol == 0.0 && args.atol == 0.0 {
         return Err(Failure::Input(
-            "--t-end, --dt-out, --rtol and --atol must be positive".into(),
+            "--rtol and --atol cannot both be zero: give at least one tolerance".into(),
         ));
     }
-    let (mut file, d) = derived(&args.model)?;
-    let model = &mut file.model;
+    let rows = args.t_end / args.dt_out;
+    if rows > MANY_ROWS {
+        eprintln!(
+            "warning: --t-end {} with --dt-out {} asks for {:.2e} rows (about {:.0} GB of CSV); a larger --dt-out gives fewer",
+            args.t_end,
+            args.dt_out,
+            rows,
+            rows * 25.0 * (1.0 + 2.0) * 8.0 / 1e9
+        );
+    }
+    Ok(Options {
+        t_end: args.t_end,
+        dt_out: args.dt_out,
+        rtol: args.rtol,
+        atol: args.atol,
+        method,
+        ..Options::default()
+    })
+}
+
+/// Every output path, before any work: distinct from the model and each other,
+/// in existing directories, plots with a known extension.
+fn check_outputs(args: &Args, model_path: &str) -> Result<Vec<PlotFormat>, Failure> {
+    let formats = args
+        .plot
+        .iter()
+        .map(|p| plot_format(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut roles = vec![Role {
+        what: "the model",
+        path: model_path,
+    }];
+    if let Some(o) = &args.out {
+        roles.push(Role {
+            what: "-o",
+            path: o,
+        });
+    }
+    roles.extend(args.plot.iter().map(|p| Role {
+        what: "--plot",
+        path: p,
+    }));
+    check_distinct(&roles)?;
+    Ok(formats)
+}
+
+/// Runs `simulate`.
+pub fn run(args: Args) -> Result<ExitCode, Failure> {
+    let options = options(&args)?;
+    let mut file = load(&args.model)?;
+    let formats = check_outputs(&args, &file.file.clone())?;
     let mut settings = Settings::default();
     for s in &args.set {
         let (k, v) = pair(s, "--set")?;
@@ -119,35 +223,17 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     }
     for s in &args.input {
         let (k, v) = pair(s, "--input")?;
-        let ast = sym::parse_expression(&v).map_err(|e| {
-            Failure::Input(format!("--input {k}: {e} (at column {})", e.column(&v)))
-        })?;
-        for (name, _) in ast.names() {
-            let known = model.cx.lookup(name).is_some_and(|s| {
-                name == "t"
-                    || name == "pi"
-                    || model.parameters.iter().any(|p| p.symbol == s)
-                    || model.definitions.iter().any(|p| p.symbol == s)
-            });
-            if !known {
-                return Err(Failure::Input(format!(
-                    "--input {k}: unknown symbol `{name}` (an input is a function of t and the parameters)"
-                )));
-            }
-        }
-        let e = model
-            .cx
-            .build(&ast, &mut |cx, name, _| {
-                Ok(cx.sym(cx.lookup(name).expect("checked above")))
-            })
-            .map_err(|e| Failure::Input(format!("--input {k}: {e}")))?;
+        let e = file.input_definition(&k, &v).map_err(Failure::Input)?;
         settings.inputs.push((k, e));
     }
+    let d = derive(&mut file, args.budget)?;
+    let model = &mut file.model;
     let mut system =
         sim::System::compile(model, &d, &settings).map_err(|e| Failure::Input(e.to_string()))?;
     if args.native {
+        eprintln!("compiling M and f to machine code…");
         match system.use_native() {
-            Ok(cc) => eprintln!("M and f compiled to machine code with `{cc}`"),
+            Ok((cc, took)) => eprintln!("compiled with `{cc}` in {:.2} s", took.as_secs_f64()),
             Err(e) => eprintln!("note: {e}; using the interpreter"),
         }
     }
@@ -170,17 +256,9 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     });
     let mut sink = CsvSink {
         out,
-        kept: VecSink::default(),
+        plot: (!args.plot.is_empty()).then(PlotRows::new),
         progress,
         t_end: args.t_end,
-    };
-    let options = Options {
-        t_end: args.t_end,
-        dt_out: args.dt_out,
-        rtol: args.rtol,
-        atol: args.atol,
-        method,
-        ..Options::default()
     };
     let result = sim::simulate(&mut system, &options, &mut sink);
     if let Some(p) = &sink.progress {
@@ -191,19 +269,25 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         Ok(s) => (s, None),
         Err(f) => (f.summary, Some(f.error)),
     };
-    for path in &args.plot {
-        plot::draw(path, &sink.kept, &system)
-            .map_err(|e| Failure::Io(format!("cannot draw `{path}`: {e}")))?;
+    if let Some(rows) = &sink.plot {
+        for (path, format) in args.plot.iter().zip(formats) {
+            plot::draw(path, format, &rows.data, &system)
+                .map_err(|e| Failure::Io(format!("cannot draw `{path}`: {e}")))?;
+        }
     }
     let st = summary.stats;
+    let balance = if summary.max_energy_balance_error.is_nan() {
+        "NaN".to_string()
+    } else {
+        format!("{:.3e}", summary.max_energy_balance_error)
+    };
     eprintln!(
-        "{} steps ({} rejected), {} right-hand-side evaluations, {} events, {} rows; max |E − E(0) − W_nc| = {:.3e}; {:.3} s",
+        "{} steps ({} rejected), {} right-hand-side evaluations, {} events, {} rows; max |E − E(0) − W_nc| = {balance}; {:.3} s",
         st.steps,
         st.rejected,
         st.evaluations,
         summary.events.len(),
         summary.rows,
-        summary.max_energy_balance_error,
         summary.wall.as_secs_f64()
     );
     for e in summary.events.iter().take(20) {

@@ -32,7 +32,7 @@ mod newton_euler;
 mod reactions;
 mod validate;
 
-pub use check::{check, parameter_values, CheckOptions, CheckReport, EquationCheck};
+pub use check::{check, CheckOptions, CheckReport, EquationCheck};
 pub use derive::{derive, eliminate_accelerations, Derivation, LagrangeTerms, Reaction};
 pub use error::DeriveError;
 pub use friction::{FrictionMode, Holding};

@@ -428,6 +428,41 @@ impl Model {
         e
     }
 
+    /// Numeric values of the parameters that have one, in their order (each
+    /// value may use earlier parameters and the definitions); `overrides` replace
+    /// the model's values. A value that cannot be evaluated (it uses a parameter
+    /// without a value) is left out.
+    ///
+    /// ```
+    /// let mut f = mech::Model::new("m");
+    /// let one = f.cx.int(1);
+    /// let a = f.parameter("a", Some(one));
+    /// let two_a = f.cx.parse("2*a").unwrap();
+    /// let b = f.parameter("b", Some(two_a));
+    /// let values = f.parameter_values(&[]);
+    /// let b = f.cx.as_symbol(b).unwrap();
+    /// assert_eq!(values[&b], 2.0);
+    /// # let _ = a;
+    /// ```
+    pub fn parameter_values(
+        &mut self,
+        overrides: &[(SymId, f64)],
+    ) -> std::collections::HashMap<SymId, f64> {
+        let mut values = std::collections::HashMap::new();
+        for p in self.parameters.clone() {
+            if let Some(&(_, v)) = overrides.iter().find(|(s, _)| *s == p.symbol) {
+                values.insert(p.symbol, v);
+            } else if let Some(v) = p.value {
+                let v = self.expand_definitions(v);
+                let x = self.cx.eval(v, &|s| values.get(&s).copied());
+                if x.is_finite() {
+                    values.insert(p.symbol, x);
+                }
+            }
+        }
+        values
+    }
+
     /// Angle of an attachment (0 for the ground).
     pub fn angle_of(&mut self, a: Attachment) -> Id {
         match a {

@@ -144,7 +144,7 @@ pub fn read_model(file: &str, text: &str) -> R<ModelFile> {
         .to_string();
     let mut model = Model::new(&name);
     let (scope, coordinate_spans) = symbols(&src, &mut model, &decls)?;
-    let values = parameter_values(&mut model);
+    let values = model.parameter_values(&[]);
     let mut builder = Builder {
         src: &src,
         scope: &scope,
@@ -463,21 +463,6 @@ fn symbol_of(model: &Model, e: Id) -> SymId {
         .cx
         .as_symbol(e)
         .unwrap_or_else(|| unreachable!("a declared name is a symbol"))
-}
-
-/// Numeric values of the parameters that have one (in their dependency order).
-fn parameter_values(model: &mut Model) -> HashMap<SymId, f64> {
-    let mut values: HashMap<SymId, f64> = HashMap::new();
-    for p in model.parameters.clone() {
-        if let Some(v) = p.value {
-            let v = model.expand_definitions(v);
-            let x = model.cx.eval(v, &|s| values.get(&s).copied());
-            if x.is_finite() {
-                values.insert(p.symbol, x);
-            }
-        }
-    }
-    values
 }
 
 /// Pass 5: checks that need the whole model.

@@ -46,13 +46,17 @@ pub fn render(model: &mut mech::Model, d: &mech::Derivation, format: Format) -> 
             s.push('\n');
             s
         }
-        _ => {
+        Format::Text => {
             let doc = document::build(model, d);
-            match format {
-                Format::Text => render::text(&model.cx, &doc),
-                Format::Latex => render::latex(&model.cx, &doc),
-                _ => render::markdown(&model.cx, &doc),
-            }
+            render::text(&model.cx, &doc)
+        }
+        Format::Latex => {
+            let doc = document::build(model, d);
+            render::latex(&model.cx, &doc)
+        }
+        Format::Markdown => {
+            let doc = document::build(model, d);
+            render::markdown(&model.cx, &doc)
         }
     }
 }

@@ -16,7 +16,7 @@ pub enum SetupError {
         name: String,
     },
     /// A `--set`, `--init` or `--input` names nothing in the model.
-    #[error("`{name}` is not a {what} of the model{hint}")]
+    #[error("`{name}` is not {what} of the model{hint}")]
     UnknownName {
         /// The name given.
         name: String,
@@ -41,6 +41,23 @@ pub enum SetupError {
     },
 }
 
+fn advice(stiff_solver: bool) -> &'static str {
+    if stiff_solver {
+        "the equations may be singular or discontinuous here"
+    } else {
+        "the problem may be stiff (try --method ros2) or singular"
+    }
+}
+
+fn stall_cause(switch: &Option<String>, stiff_solver: bool) -> String {
+    match switch {
+        Some(s) => format!(
+            ": `{s}` switches back and forth. A force written with sign(…) or abs(…) chatters where its argument stays at zero: for Coulomb friction use a `friction` statement, which models sticking, or smooth the switch (e.g. v/sqrt(v^2 + v0^2) for sign(v))"
+        ),
+        None => format!("; {}", advice(stiff_solver)),
+    }
+}
+
 /// The simulation stopped: why, at which time, in which state.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimError {
@@ -62,8 +79,17 @@ pub enum SimError {
         /// The state.
         state: String,
     },
+    /// M is not positive definite (a negative mass or inertia, or a model whose
+    /// kinetic energy can be negative).
+    #[error("the mass matrix is not positive definite at t = {t} (state {state}): the kinetic energy can be negative; check the signs of masses and inertias")]
+    NotPositiveDefinite {
+        /// Time.
+        t: f64,
+        /// The state.
+        state: String,
+    },
     /// The step size fell below its floor.
-    #[error("step size {h:e} fell below its floor at t = {t} (state {state}): the problem may be stiff (try --method ros2) or singular")]
+    #[error("step size {h:e} fell below its floor at t = {t} (state {state}): {}", advice(*.stiff_solver))]
     StepSizeTooSmall {
         /// Time.
         t: f64,
@@ -71,6 +97,34 @@ pub enum SimError {
         h: f64,
         /// The state.
         state: String,
+        /// Was the method already the stiff solver (so that it is not advised)?
+        stiff_solver: bool,
+    },
+    /// The integration stopped making progress: many steps, almost no time.
+    #[error("the integration stalls at t = {t}: {steps} steps advanced t by only {advance:.3e}{}", stall_cause(.switch, *.stiff_solver))]
+    Stalled {
+        /// Time.
+        t: f64,
+        /// Steps taken in the window that showed it.
+        steps: u64,
+        /// How far those steps advanced t.
+        advance: f64,
+        /// The discontinuous term that switches back and forth, when one does.
+        switch: Option<String>,
+        /// Was the method already the stiff solver?
+        stiff_solver: bool,
+    },
+    /// A friction joint switches mode many times in a very short time.
+    #[error("friction at `{joint}` switched between sticking and sliding {events} times within Δt = {window:.3e} before t = {t}: the motion chatters; a smaller friction coefficient or a stiffer model of the contact avoids it")]
+    Chattering {
+        /// The joint.
+        joint: String,
+        /// Time.
+        t: f64,
+        /// Events counted.
+        events: usize,
+        /// The time they spanned.
+        window: f64,
     },
     /// Too many mode switches in a short time (chattering).
     #[error("more than {limit} friction events: stopped at t = {t} (chattering?)")]

@@ -6,6 +6,7 @@
 //! adaptive method, locating stick–slip events of joint friction, and streams
 //! samples to a [`Sink`].
 
+mod definiteness;
 mod error;
 mod integrate;
 mod linalg;
@@ -14,6 +15,7 @@ mod program;
 mod simulate;
 mod system;
 
+pub use definiteness::{definiteness, Definiteness};
 pub use error::{SetupError, SimError};
 pub use integrate::{Method, OdeRhs, Stats, Stepper};
 pub use linalg::{cholesky_solve, lu_solve, Singular};

@@ -14,6 +14,18 @@
 pub struct Singular {
     /// Row of the failing pivot.
     pub row: usize,
+    /// Cholesky only: the pivot is clearly negative, so the matrix is not positive
+    /// definite (rather than singular).
+    pub negative: bool,
+}
+
+impl Singular {
+    fn at(row: usize, pivot: f64, scale: f64) -> Singular {
+        Singular {
+            row,
+            negative: pivot < -1e-14 * scale,
+        }
+    }
 }
 
 /// Solves A x = b in place (b becomes x) for symmetric positive definite A,
@@ -25,7 +37,7 @@ pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), Sing
     if n == 1 {
         let d = a[0];
         if d.is_nan() || d <= 0.0 {
-            return Err(Singular { row: 0 });
+            return Err(Singular::at(0, d, 0.0));
         }
         b[0] /= d;
         return Ok(());
@@ -35,8 +47,10 @@ pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), Sing
         let scale = a11.abs().max(a22.abs());
         let d2 = a22 - a12 * a12 / a11;
         if a11.is_nan() || a11 <= 1e-14 * scale || d2.is_nan() || d2 <= 1e-14 * scale {
-            return Err(Singular {
-                row: if a11 <= 1e-14 * scale { 0 } else { 1 },
+            return Err(if a11.is_nan() || a11 <= 1e-14 * scale {
+                Singular::at(0, a11, scale)
+            } else {
+                Singular::at(1, d2, scale)
             });
         }
         let det = a11 * a22 - a12 * a12;
@@ -66,7 +80,7 @@ pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), Sing
             d -= l * l * at(k, k);
         }
         if d.is_nan() || d <= 1e-14 * scale {
-            return Err(Singular { row: j });
+            return Err(Singular::at(j, d, scale));
         }
         set(j, j, d);
         for i in (j + 1)..n {
@@ -120,7 +134,10 @@ pub fn lu_solve(
             }
         }
         if best.is_nan() || best <= 1e-14 * scale {
-            return Err(Singular { row: k });
+            return Err(Singular {
+                row: k,
+                negative: false,
+            });
         }
         if p != k {
             for j in 0..n {
@@ -200,9 +217,27 @@ mod tests {
         let mut b = vec![1.0, 1.0];
         assert_eq!(
             lu_solve(&mut a, 2, &mut b, &mut [0, 0]),
-            Err(Singular { row: 1 })
+            Err(Singular {
+                row: 1,
+                negative: false
+            })
         );
+        // diag(1, −1) is regular but not positive definite; diag(1, 0) is singular
         let mut a = vec![1.0, 0.0, 0.0, -1.0];
-        assert_eq!(cholesky_solve(&mut a, 2, &mut b), Err(Singular { row: 1 }));
+        assert_eq!(
+            cholesky_solve(&mut a, 2, &mut b),
+            Err(Singular {
+                row: 1,
+                negative: true
+            })
+        );
+        let mut a = vec![1.0, 0.0, 0.0, 0.0];
+        assert_eq!(
+            cholesky_solve(&mut a, 2, &mut b),
+            Err(Singular {
+                row: 1,
+                negative: false
+            })
+        );
     }
 }

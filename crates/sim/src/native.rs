@@ -1,12 +1,22 @@
 //! Native code for the hot program: the register program printed as C, compiled
-//! with the system's C compiler (`cc`, or `$CC`) into a shared library and loaded.
-//! Optional: when no compiler is found the interpreter is used, with the same
-//! results up to rounding.
+//! with the system's C compiler (`cc`, or `$CC`, which may carry arguments such as
+//! `gcc -m64`) into a shared library and loaded. Optional: when no compiler is
+//! found the interpreter is used, with the same results up to rounding.
+//!
+//! The build happens in a fresh directory private to this run (mode 0700, a
+//! random name, created exclusively), its files are created exclusively and
+//! never through a symbolic link, and the directory is removed on every path —
+//! success, compiler failure, or an interrupt while the compiler runs — so that no
+//! other local user can plant, swap or read the code this process loads.
 
 use crate::program::Program;
 use std::ffi::CString;
-use std::path::PathBuf;
+use std::io::Write;
+use std::os::unix::fs::{OpenOptionsExt, PermissionsExt};
+use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::{Mutex, OnceLock};
+use std::time::{Duration, Instant};
 
 type Entry = unsafe extern "C" fn(*const f64, *mut f64);
 
@@ -15,8 +25,13 @@ pub struct NativeProgram {
     handle: *mut libc::c_void,
     first: Entry,
     all: Entry,
+    inputs: usize,
+    first_outputs: usize,
+    outputs: usize,
     /// The compiler command that built it.
     pub compiler: String,
+    /// How long the C compiler took.
+    pub compile_time: Duration,
 }
 
 // SAFETY: the loaded functions are pure (read `in`, write `out`, no globals).
@@ -31,14 +46,84 @@ impl Drop for NativeProgram {
     }
 }
 
-fn hash(text: &str) -> u64 {
-    // FNV-1a: a stable name for the cache file of this source
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0100_0000_01b3);
+/// Build directories that exist right now, removed by the interrupt handler.
+fn live_dirs() -> &'static Mutex<Vec<PathBuf>> {
+    static DIRS: OnceLock<Mutex<Vec<PathBuf>>> = OnceLock::new();
+    DIRS.get_or_init(|| {
+        // on Ctrl-C or SIGTERM while the compiler runs, remove what was written
+        let _ = ctrlc::set_handler(|| {
+            if let Ok(dirs) = live_dirs().lock() {
+                for d in dirs.iter() {
+                    let _ = std::fs::remove_dir_all(d);
+                }
+            }
+            std::process::exit(130);
+        });
+        Mutex::new(Vec::new())
+    })
+}
+
+/// A private build directory, registered for removal on interrupt and removed
+/// when dropped.
+struct BuildDir {
+    dir: Option<tempfile::TempDir>,
+}
+
+impl BuildDir {
+    fn new() -> Result<BuildDir, String> {
+        let dirs = live_dirs();
+        let dir = tempfile::Builder::new()
+            .prefix("lagrange-native-")
+            .rand_bytes(12)
+            .permissions(std::fs::Permissions::from_mode(0o700))
+            .tempdir()
+            .map_err(|e| format!("cannot create a private build directory: {e}"))?;
+        if let Ok(mut d) = dirs.lock() {
+            d.push(dir.path().to_path_buf());
+        }
+        Ok(BuildDir { dir: Some(dir) })
     }
-    h
+
+    fn path(&self) -> &Path {
+        self.dir
+            .as_ref()
+            .map_or_else(|| Path::new("/nonexistent"), |d| d.path())
+    }
+}
+
+impl Drop for BuildDir {
+    fn drop(&mut self) {
+        if let Some(d) = self.dir.take() {
+            if let Ok(mut dirs) = live_dirs().lock() {
+                dirs.retain(|p| p != d.path());
+            }
+            let _ = d.close();
+        }
+    }
+}
+
+/// Writes `text` to a new file at `path`: created exclusively, mode 0600, never
+/// through a symbolic link.
+fn write_new(path: &Path, text: &str) -> Result<(), String> {
+    let mut f = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .mode(0o600)
+        .custom_flags(libc::O_NOFOLLOW)
+        .open(path)
+        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    f.write_all(text.as_bytes())
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// The compiler and its leading arguments from `$CC` (`gcc -m64`), or `cc`.
+fn compiler_command() -> (String, Vec<String>) {
+    let cc = std::env::var("CC").unwrap_or_default();
+    let mut words = cc.split_whitespace().map(str::to_string);
+    match words.next() {
+        Some(program) => (program, words.collect()),
+        None => ("cc".to_string(), Vec::new()),
+    }
 }
 
 impl NativeProgram {
@@ -46,32 +131,34 @@ impl NativeProgram {
     /// loading failed); callers fall back to the interpreter.
     pub fn build(program: &Program) -> Result<NativeProgram, String> {
         let source = program.to_c("lg");
-        let dir: PathBuf = std::env::temp_dir().join("lagrange-native");
-        std::fs::create_dir_all(&dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-        // one file pair per program and process: concurrent runs never share a file
-        let stem = format!("m{:016x}-{}", hash(&source), std::process::id());
-        let c_path = dir.join(format!("{stem}.c"));
-        let so_path = dir.join(format!("{stem}.so"));
-        std::fs::write(&c_path, &source)
-            .map_err(|e| format!("cannot write {}: {e}", c_path.display()))?;
-        let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
+        let dir = BuildDir::new()?;
+        let c_path = dir.path().join("program.c");
+        let so_path = dir.path().join("program.so");
+        write_new(&c_path, &source)?;
+        let (cc, cc_args) = compiler_command();
         // -O1 keeps compile times reasonable for programs of 10⁵ instructions
         let opt = if program.operation_count() > 20_000 {
             "-O1"
         } else {
             "-O2"
         };
+        let started = Instant::now();
         let out = Command::new(&cc)
+            .args(&cc_args)
             .args([opt, "-shared", "-fPIC", "-fno-math-errno", "-o"])
             .arg(&so_path)
             .arg(&c_path)
             .arg("-lm")
             .output()
             .map_err(|e| format!("cannot run the C compiler `{cc}`: {e}"))?;
+        let compile_time = started.elapsed();
+        let shown = std::iter::once(cc.as_str())
+            .chain(cc_args.iter().map(String::as_str))
+            .collect::<Vec<_>>()
+            .join(" ");
         if !out.status.success() {
             return Err(format!(
-                "the C compiler `{cc}` failed: {}",
+                "the C compiler `{shown}` failed: {}",
                 String::from_utf8_lossy(&out.stderr)
                     .lines()
                     .take(5)
@@ -80,16 +167,15 @@ impl NativeProgram {
             ));
         }
         let path = CString::new(so_path.to_string_lossy().as_bytes()).map_err(|e| e.to_string())?;
-        // SAFETY: dlopen on a library we just built; symbols checked for null.
-        unsafe {
+        // SAFETY: dlopen on the library just built in our private directory;
+        // symbols checked for null before use.
+        let native = unsafe {
             let handle = libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
-            let _ = std::fs::remove_file(&so_path);
-            let _ = std::fs::remove_file(&c_path);
             if handle.is_null() {
                 return Err("cannot load the compiled library".into());
             }
             let sym = |name: &str| {
-                let c = CString::new(name).expect("no NUL in symbol names");
+                let c = CString::new(name).unwrap_or_default();
                 libc::dlsym(handle, c.as_ptr())
             };
             let (f, a) = (sym("lg_first"), sym("lg_all"));
@@ -97,27 +183,37 @@ impl NativeProgram {
                 libc::dlclose(handle);
                 return Err("the compiled library lacks its entry points".into());
             }
-            Ok(NativeProgram {
+            NativeProgram {
                 handle,
                 first: std::mem::transmute::<*mut libc::c_void, Entry>(f),
                 all: std::mem::transmute::<*mut libc::c_void, Entry>(a),
-                compiler: format!("{cc} {opt}"),
-            })
-        }
+                inputs: program.input_count(),
+                first_outputs: program.first_stage_output_count(),
+                outputs: program.output_count(),
+                compiler: format!("{shown} {opt}"),
+                compile_time,
+            }
+        };
+        // the loaded library no longer needs its files
+        drop(dir);
+        Ok(native)
     }
 
-    /// The first stage's outputs (see [`Program::eval_first`]).
+    /// The first stage's outputs (see [`Program::eval_first`]). Panics if `inputs`
+    /// or `out` is shorter than the program's input slots or outputs.
     #[inline]
     pub fn eval_first(&self, inputs: &[f64], out: &mut [f64]) {
-        // SAFETY: `out` is at least as long as the outputs written (checked by the
-        // caller's buffer sizes, fixed at compile time), `inputs` holds every slot.
+        assert!(inputs.len() >= self.inputs && out.len() >= self.first_outputs);
+        // SAFETY: the compiled code reads `self.inputs` slots and writes
+        // `self.first_outputs` values; both slices were checked to be long enough.
         unsafe { (self.first)(inputs.as_ptr(), out.as_mut_ptr()) }
     }
 
-    /// Every output.
+    /// Every output. Panics if `inputs` or `out` is too short (as above).
     #[inline]
     pub fn eval_all(&self, inputs: &[f64], out: &mut [f64]) {
-        // SAFETY: as for `eval_first`.
+        assert!(inputs.len() >= self.inputs && out.len() >= self.outputs);
+        // SAFETY: as for `eval_first`, with every output.
         unsafe { (self.all)(inputs.as_ptr(), out.as_mut_ptr()) }
     }
 }

@@ -689,6 +689,11 @@ impl Program {
         c
     }
 
+    /// Number of outputs of the first stage (see [`Program::compile_staged`]).
+    pub fn first_stage_output_count(&self) -> usize {
+        self.stage1_outputs
+    }
+
     /// Number of input slots the program reads (the first registers).
     pub fn input_count(&self) -> usize {
         self.n_inputs

@@ -186,7 +186,13 @@ impl Run<'_> {
             self.row.push(self.sys.normal_force(j));
         }
         let balance = (tk + v - self.summary.initial_energy - w).abs();
-        self.summary.max_energy_balance_error = self.summary.max_energy_balance_error.max(balance);
+        let worst = &mut self.summary.max_energy_balance_error;
+        // a NaN stays: `max` would hide it
+        *worst = if balance.is_nan() || worst.is_nan() {
+            f64::NAN
+        } else {
+            worst.max(balance)
+        };
         self.summary.rows += 1;
         self.sink.row(&self.row).map_err(SimError::Output)
     }
@@ -276,6 +282,7 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
     let mut ye = vec![0.0; dim];
     let frictions = run.sys.frictions.len();
     let mut g_start = vec![0.0; frictions];
+    let mut stall = StallWatch::new(t, opts.t_end, run.sys.switch_labels().len());
     loop {
         let remaining = opts.t_end - t;
         if remaining <= 1e-14 * t.abs().max(1.0) {
@@ -287,6 +294,7 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
                 t,
                 h,
                 state: run.sys.describe_state(y),
+                stiff_solver: opts.method == Method::Ros2,
             });
         }
         let err = {
@@ -337,6 +345,7 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
                 }
             }
         }
+        stall.accepted(run.sys, t1, &stepper.y_new, opts)?;
         let t_stop = first.map_or(t1, |(te, _)| te);
         while next_out(k_out) <= t_stop + 1e-12 * t_stop.abs().max(1.0)
             && next_out(k_out) <= opts.t_end
@@ -384,6 +393,7 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
                         limit: opts.max_events,
                     });
                 }
+                chattering(&run.summary.events, te, span)?;
                 run.sample(te, &ye)?;
                 t = te;
                 y.copy_from_slice(&ye);
@@ -403,6 +413,115 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
     run.summary.t_reached = t;
     run.summary.stats = stepper.stats;
     run.summary.stats.evaluations = run.sys.evaluations;
+    Ok(())
+}
+
+/// Accepted steps per window of the stall watch.
+const STALL_WINDOW: u64 = 2000;
+
+/// A window of steps at whose pace the rest of the run would take more steps than
+/// this is a stall (about a minute of work even for the smallest systems).
+const STALL_STEPS: f64 = 1e8;
+
+/// Friction events within this fraction of the span chatter.
+const STALL_FRACTION: f64 = 1e-6;
+
+/// Watches for integration that takes steps without getting anywhere (a
+/// discontinuous force chattering, a stiff or singular problem), so that it stops
+/// within a few thousand steps with a reason instead of running for hours: a
+/// window is stalled when, at its pace, the rest of the run would take more than
+/// [`STALL_STEPS`] steps. A first
+/// stalled window arms it; during the second it counts how often each sign(…) or
+/// abs(…) argument changes sign between steps, to name the one that chatters.
+struct StallWatch {
+    t_end: f64,
+    window_t: f64,
+    steps: u64,
+    armed: bool,
+    signs: Vec<f64>,
+    previous: Vec<f64>,
+    flips: Vec<u64>,
+}
+
+impl StallWatch {
+    fn new(t: f64, t_end: f64, switches: usize) -> StallWatch {
+        StallWatch {
+            t_end,
+            window_t: t,
+            steps: 0,
+            armed: false,
+            signs: vec![0.0; switches],
+            previous: vec![0.0; switches],
+            flips: vec![0; switches],
+        }
+    }
+
+    /// Records an accepted step ending at (t, y).
+    fn accepted(
+        &mut self,
+        sys: &mut System,
+        t: f64,
+        y: &[f64],
+        opts: &Options,
+    ) -> Result<(), SimError> {
+        self.steps += 1;
+        if self.armed && !self.signs.is_empty() {
+            sys.switch_signs(t, y, &mut self.signs);
+            for ((f, &s), &p) in self.flips.iter_mut().zip(&self.signs).zip(&self.previous) {
+                if self.steps > 1 && s != p {
+                    *f += 1;
+                }
+            }
+            std::mem::swap(&mut self.signs, &mut self.previous);
+        }
+        if self.steps < STALL_WINDOW {
+            return Ok(());
+        }
+        let advance = t - self.window_t;
+        let stalled = (self.t_end - t) * self.steps as f64 > STALL_STEPS * advance;
+        if stalled && self.armed {
+            let switch = self
+                .flips
+                .iter()
+                .enumerate()
+                .max_by_key(|&(_, &f)| f)
+                .filter(|&(_, &f)| f >= STALL_WINDOW / 10)
+                .map(|(i, _)| sys.switch_labels()[i].clone());
+            return Err(SimError::Stalled {
+                t,
+                steps: self.steps,
+                advance,
+                switch,
+                stiff_solver: opts.method == Method::Ros2,
+            });
+        }
+        self.armed = stalled;
+        self.flips.iter_mut().for_each(|f| *f = 0);
+        self.window_t = t;
+        self.steps = 0;
+        Ok(())
+    }
+}
+
+/// Events of friction joints this close together are chattering.
+const CHATTER_EVENTS: usize = 1000;
+
+/// Fails when the last [`CHATTER_EVENTS`] friction events all fell within a
+/// millionth of the simulated span.
+fn chattering(events: &[Event], t: f64, span: f64) -> Result<(), SimError> {
+    if events.len() < CHATTER_EVENTS {
+        return Ok(());
+    }
+    let first = &events[events.len() - CHATTER_EVENTS];
+    let window = t - first.t;
+    if window < STALL_FRACTION * span {
+        return Err(SimError::Chattering {
+            joint: events[events.len() - 1].joint.clone(),
+            t,
+            events: CHATTER_EVENTS,
+            window,
+        });
+    }
     Ok(())
 }
 

@@ -120,6 +120,14 @@ pub struct System {
     energy: Program,
     reactions: Program,
     locks: Program,
+    /// Mass-centre positions and angles of the bodies (x, y, φ each).
+    positions: Program,
+    positions_regs: Vec<f64>,
+    /// The arguments of the sign(…) and abs(…) terms in M and f, for telling
+    /// which one chatters when the integration stalls.
+    switches: Program,
+    switch_labels: Vec<String>,
+    switch_regs: Vec<f64>,
     // scratch, sized once
     pub(crate) inputs: Vec<f64>,
     /// The power of the nonconservative forces is the last output of `main` when it
@@ -195,29 +203,33 @@ impl System {
         known_names(
             settings.parameters.iter().map(|(n, _)| n),
             &param_names,
-            "parameter",
+            "a parameter",
         )?;
         // numeric values for evaluation, and the same values as exact numbers to
         // substitute before compiling: terms that differ only in parameters (Σ m_k)
         // then merge into one, which shrinks the programs of chains a lot
-        let mut values: HashMap<SymId, f64> = HashMap::new();
+        let overrides: Vec<(SymId, f64)> = model
+            .parameters
+            .iter()
+            .filter_map(|p| {
+                let name = &model.cx.symbol(p.symbol).name;
+                let v = settings.parameters.iter().find(|(n, _)| n == name)?.1;
+                Some((p.symbol, v))
+            })
+            .collect();
+        let values = model.parameter_values(&overrides);
         let mut exact: Vec<(SymId, Id)> = Vec::new();
         for p in model.parameters.clone() {
-            let name = model.cx.symbol(p.symbol).name.clone();
-            if let Some(&(_, v)) = settings.parameters.iter().find(|(n, _)| *n == name) {
-                values.insert(p.symbol, v);
+            if let Some(&(_, v)) = overrides.iter().find(|(s, _)| *s == p.symbol) {
                 exact.push((p.symbol, exact_number(model, v)));
-                continue;
-            }
-            if let Some(v) = p.value {
+            } else if let Some(v) = p.value {
                 let v = model.expand_definitions(v);
-                let x = model.cx.eval(v, &|s| values.get(&s).copied());
-                if !x.is_finite() {
+                if !values.contains_key(&p.symbol) {
+                    let name = model.cx.symbol(p.symbol).name.clone();
                     return Err(SetupError::MissingValue {
                         name: first_unvalued(model, v, &values).unwrap_or(name),
                     });
                 }
-                values.insert(p.symbol, x);
                 let e = model.cx.substitute(v, &exact);
                 exact.push((p.symbol, e));
             }
@@ -231,7 +243,7 @@ impl System {
         known_names(
             settings.inputs.iter().map(|(n, _)| n),
             &input_names,
-            "input",
+            "an input",
         )?;
         let mut input_map: Vec<(SymId, Id)> = Vec::new();
         for i in model.inputs.clone() {
@@ -290,6 +302,7 @@ impl System {
 
         let mut mf: Vec<Id> = d.mass_matrix.iter().flatten().copied().collect();
         mf.extend(d.forcing.iter().copied());
+        let mf_exprs = mf.clone();
         let power: Id = {
             let terms: Vec<Id> = d
                 .generalized_forces
@@ -365,6 +378,23 @@ impl System {
             lock_exprs.push(f.relative_rate);
         }
         let locks = compile(model, "the friction joints' kinematics", lock_exprs, vec![])?;
+        let placements: Vec<Id> = model
+            .bodies
+            .iter()
+            .flat_map(|b| [b.position[0], b.position[1], b.angle])
+            .collect();
+        let positions = compile(model, "the body positions", placements, vec![])?;
+        let switch_nodes = discontinuities(&model.cx, &mf_exprs);
+        let switch_labels = switch_nodes
+            .iter()
+            .map(|&(node, _)| model.cx.to_plain(node))
+            .collect();
+        let switches = compile(
+            model,
+            "the discontinuous terms",
+            switch_nodes.iter().map(|&(_, arg)| arg).collect(),
+            vec![],
+        )?;
 
         let frictions: Vec<FrictionJoint> = d
             .frictions
@@ -417,10 +447,17 @@ impl System {
             .chain(coordinate_names.iter().map(|c| format!("{c}_dot")))
             .collect();
         for (name, v) in &settings.initial {
-            let i = state_names
-                .iter()
-                .position(|s| s == name)
-                .ok_or_else(|| unknown(name, "coordinate or rate", &state_names))?;
+            let i = state_names.iter().position(|s| s == name).ok_or_else(|| {
+                if param_names.contains(name) {
+                    SetupError::UnknownName {
+                        name: name.clone(),
+                        what: "a coordinate or rate",
+                        hint: format!("; `{name}` is a parameter: set it with `--set {name}={v}`"),
+                    }
+                } else {
+                    unknown(name, "a coordinate or rate", &state_names)
+                }
+            })?;
             initial[i] = *v;
         }
 
@@ -444,6 +481,11 @@ impl System {
             energy_regs: energy.registers(),
             reactions_regs: reactions.registers(),
             locks_regs: locks.registers(),
+            positions_regs: positions.registers(),
+            positions,
+            switch_regs: switches.registers(),
+            switch_labels,
+            switches,
             power_in_main,
             solved,
             solved_in_program: false,
@@ -467,18 +509,18 @@ impl System {
     }
 
     /// Replaces the interpreter of the M-and-f program by machine code built with
-    /// the system C compiler. Returns the compiler used; on failure the interpreter
-    /// stays in use and the error says why.
-    pub fn use_native(&mut self) -> Result<String, String> {
+    /// the system C compiler. Returns the compiler command and how long it took;
+    /// on failure the interpreter stays in use and the error says why.
+    pub fn use_native(&mut self) -> Result<(String, std::time::Duration), String> {
         let (program, solved) = match &self.solved {
             Some(p) => (p, true),
             None => (&self.main, false),
         };
         let native = crate::native::NativeProgram::build(program)?;
-        let compiler = native.compiler.clone();
+        let built = (native.compiler.clone(), native.compile_time);
         self.native = Some(native);
         self.solved_in_program = solved;
-        Ok(compiler)
+        Ok(built)
     }
 
     /// Is the M-and-f program running as machine code?
@@ -502,6 +544,35 @@ impl System {
             parts.push(format!("{c}_dot = {v}"));
         }
         parts.join(", ")
+    }
+
+    /// Number of bodies (for [`System::body_positions`]: three values each).
+    pub fn body_count(&self) -> usize {
+        self.positions.output_count() / 3
+    }
+
+    /// x, y and angle of every body's mass centre at configuration `q`, time `t`.
+    pub fn body_positions(&mut self, t: f64, q: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        self.inputs[0] = t;
+        self.inputs[1..1 + n].copy_from_slice(&q[..n]);
+        self.positions
+            .eval(&self.inputs, &mut self.positions_regs, out);
+    }
+
+    /// M at configuration `q` and time `t` (row-major into `out`, n² values),
+    /// with every friction joint sliding forward.
+    pub fn mass_matrix(&mut self, t: f64, q: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        self.inputs.iter_mut().for_each(|v| *v = 0.0);
+        self.inputs[0] = t;
+        self.inputs[1..1 + n].copy_from_slice(&q[..n]);
+        for v in &mut self.inputs[1 + 3 * n..1 + 3 * n + self.frictions.len()] {
+            *v = 1.0;
+        }
+        self.main
+            .eval_first(&self.inputs, &mut self.main_regs, &mut self.mf);
+        out[..n * n].copy_from_slice(&self.mf[..n * n]);
     }
 
     fn load_state(&mut self, t: f64, y: &[f64]) {
@@ -585,20 +656,23 @@ impl System {
             .iter()
             .filter(|f| f.mode == Mode::Stick)
             .count();
-        let singular = |s: &Self| SimError::SingularMassMatrix {
-            t,
-            state: s.describe_state(y),
+        let singular = |s: &Self, negative: bool| {
+            let state = s.describe_state(y);
+            if negative {
+                SimError::NotPositiveDefinite { t, state }
+            } else {
+                SimError::SingularMassMatrix { t, state }
+            }
         };
         if self.solved_in_program {
             // pivots of the unrolled LDLᵀ against the diagonal of M
             let scale = self.mf[2 * n..3 * n]
                 .iter()
                 .fold(0.0f64, |m, v| m.max(v.abs()));
-            let bad = self.mf[n..2 * n]
-                .iter()
-                .any(|&d| d.is_nan() || d <= 1e-14 * scale);
-            if bad {
-                return Err(singular(self));
+            let pivots = &self.mf[n..2 * n];
+            if pivots.iter().any(|&d| d.is_nan() || d <= 1e-14 * scale) {
+                let negative = pivots.iter().any(|&d| d < -1e-14 * scale);
+                return Err(singular(self, negative));
             }
             self.qdd.copy_from_slice(&self.mf[..n]);
             return Ok(());
@@ -611,7 +685,7 @@ impl System {
             } else {
                 lu_solve(a, n, &mut self.qdd, &mut self.perm)
             };
-            return ok.map_err(|_| singular(self));
+            return ok.map_err(|e| singular(self, e.negative));
         }
         // locked joints: [M −Jᵀ; J 0] [q̈; τ] = [f; −c]
         self.eval_locks();
@@ -645,7 +719,7 @@ impl System {
             &mut self.rhs[..m],
             &mut self.perm[..m],
         )
-        .map_err(|_| singular(self))?;
+        .map_err(|_| singular(self, false))?;
         self.qdd.copy_from_slice(&self.rhs[..n]);
         let mut row = n;
         for (j, f) in self.frictions.iter().enumerate() {
@@ -776,10 +850,42 @@ impl System {
         Ok((self.holding[j], cap))
     }
 
+    /// The sign(…) and abs(…) terms of M and f, as text.
+    pub fn switch_labels(&self) -> &[String] {
+        &self.switch_labels
+    }
+
+    /// The signs (−1, 0, 1) of the arguments of [`System::switch_labels`] at (t, y).
+    pub fn switch_signs(&mut self, t: f64, y: &[f64], out: &mut [f64]) {
+        self.load_state(t, y);
+        self.switches.eval(&self.inputs, &mut self.switch_regs, out);
+        for v in out.iter_mut() {
+            *v = sym::sign(*v);
+        }
+    }
+
     /// The normal force of friction joint `j` at the last evaluation.
     pub fn normal_force(&self, j: usize) -> f64 {
         self.normal_out.get(j).copied().unwrap_or(0.0)
     }
+}
+
+/// The sign(…) and abs(…) nodes of `exprs` with their arguments, each once, in a
+/// deterministic order.
+fn discontinuities(cx: &sym::Context, exprs: &[Id]) -> Vec<(Id, Id)> {
+    let mut seen = std::collections::HashSet::new();
+    let mut out = Vec::new();
+    let mut stack: Vec<Id> = exprs.iter().rev().copied().collect();
+    while let Some(e) = stack.pop() {
+        if !seen.insert(e) {
+            continue;
+        }
+        if let sym::Node::Fun(sym::Func::Sign | sym::Func::Abs, arg) = cx.node(e) {
+            out.push((e, *arg));
+        }
+        stack.extend(cx.children(e).iter().rev());
+    }
+    out
 }
 
 fn first_unvalued(model: &Model, e: Id, values: &HashMap<SymId, f64>) -> Option<String> {
