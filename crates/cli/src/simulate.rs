@@ -310,3 +310,25 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plot_rows_stay_bounded_and_evenly_thinned() {
+        let mut p = PlotRows::new();
+        let n = 10 * PLOT_ROWS + 7;
+        for i in 0..n {
+            p.push(&[i as f64]);
+        }
+        let rows = &p.data.rows;
+        assert!(rows.len() <= PLOT_ROWS && rows.len() > PLOT_ROWS / 4);
+        // every kept row is a multiple of the final stride, none missing in between
+        let stride = p.stride as f64;
+        for (k, r) in rows.iter().enumerate() {
+            assert_eq!(r[0], k as f64 * stride);
+        }
+        assert!(rows.last().unwrap()[0] + stride > (n - 1) as f64 - stride);
+    }
+}

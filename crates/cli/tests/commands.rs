@@ -112,8 +112,8 @@ fn latex_compiles_with_pdflatex_when_available() {
         eprintln!("pdflatex not installed: compile test skipped");
         return;
     }
-    let dir = std::env::temp_dir().join(format!("lagrange-tex-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path();
     for ex in examples() {
         let out = lagrange(&["derive", &ex, "--format", "latex"]);
         let name = std::path::Path::new(&ex)
@@ -128,7 +128,7 @@ fn latex_compiles_with_pdflatex_when_available() {
                 "-halt-on-error",
                 &format!("{name}.tex"),
             ])
-            .current_dir(&dir)
+            .current_dir(dir)
             .output()
             .unwrap();
         assert!(
@@ -138,7 +138,6 @@ fn latex_compiles_with_pdflatex_when_available() {
         );
         assert!(dir.join(format!("{name}.pdf")).exists());
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -186,8 +185,8 @@ fn output_is_byte_identical_across_runs() {
 
 #[test]
 fn model_errors_exit_2_with_file_line_and_column() {
-    let dir = std::env::temp_dir().join(format!("lagrange-err-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path();
     let path = dir.join("typo.lag");
     std::fs::write(
         &path,
@@ -203,5 +202,4 @@ fn model_errors_exit_2_with_file_line_and_column() {
     let out = lagrange(&["check", dir.join("missing.lag").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read"));
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -6,10 +6,17 @@ use common::*;
 use std::path::PathBuf;
 use std::process::Command;
 
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lagrange-sim-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+/// A test's own temporary directory, removed when the test ends.
+struct Scratch(tempfile::TempDir);
+
+impl Scratch {
+    fn new() -> Scratch {
+        Scratch(tempfile::tempdir().expect("a temporary directory"))
+    }
+
+    fn at(&self, name: &str) -> PathBuf {
+        self.0.path().join(name)
+    }
 }
 
 fn read_csv(path: &PathBuf) -> (Vec<String>, Vec<Vec<f64>>) {
@@ -33,7 +40,8 @@ fn read_csv(path: &PathBuf) -> (Vec<String>, Vec<Vec<f64>>) {
 
 #[test]
 fn csv_has_the_documented_columns_and_samples() {
-    let out = temp("a.csv");
+    let scratch = Scratch::new();
+    let out = scratch.at("a.csv");
     let o = lagrange(&[
         "simulate",
         "examples/cart_pendulum_coulomb",
@@ -82,11 +90,12 @@ fn csv_has_the_documented_columns_and_samples() {
 
 #[test]
 fn a_failing_run_keeps_every_row_written_before_it() {
+    let scratch = Scratch::new();
     // the force √(1 − t) becomes NaN after t = 1: the run must stop there, say
     // when, and leave the rows up to that time in the file
-    let model = temp("fails.lag");
+    let model = scratch.at("fails.lag");
     std::fs::write(&model, "parameter k = 4\ncoordinate x = 1\nparticle p mass 1 at (x, 0)\nspring stiffness k on x\nforce (sqrt(1 - t), 0) on p at (x, 0)\n").unwrap();
-    let out = temp("fails.csv");
+    let out = scratch.at("fails.csv");
     let o = lagrange(&[
         "simulate",
         model.to_str().unwrap(),
@@ -138,21 +147,22 @@ fn decode_png(path: &PathBuf) -> (u32, u32, usize) {
 
 #[test]
 fn plots_of_every_seed_case_are_drawn() {
+    let scratch = Scratch::new();
     for case in [
         "cart_pendulum",
         "cart_pendulum_forced",
         "cart_pendulum_damped",
         "cart_pendulum_coulomb",
     ] {
-        let png_path = temp(&format!("{case}.png"));
-        let svg_path = temp(&format!("{case}.svg"));
+        let png_path = scratch.at(&format!("{case}.png"));
+        let svg_path = scratch.at(&format!("{case}.svg"));
         let o = lagrange(&[
             "simulate",
             &format!("examples/{case}"),
             "--t-end",
             "3",
             "-o",
-            temp(&format!("{case}.csv")).to_str().unwrap(),
+            scratch.at(&format!("{case}.csv")).to_str().unwrap(),
             "--plot",
             png_path.to_str().unwrap(),
             "--plot",
@@ -188,7 +198,8 @@ fn plots_of_every_seed_case_are_drawn() {
 
 #[test]
 fn missing_values_and_bad_options_are_input_errors() {
-    let model = temp("novalue.lag");
+    let scratch = Scratch::new();
+    let model = scratch.at("novalue.lag");
     std::fs::write(&model, "parameter m\nparameter k = 1\ncoordinate x = 1\nparticle p mass m at (x, 0)\nspring stiffness k on x\ninput f\nforce (f, 0) on p at (x, 0)\n").unwrap();
     let o = lagrange(&["simulate", model.to_str().unwrap(), "--t-end", "1"]);
     assert_eq!(o.status.code(), Some(2));
@@ -216,7 +227,7 @@ fn missing_values_and_bad_options_are_input_errors() {
         "--input",
         "f=sin(t)",
         "-o",
-        temp("ok.csv").to_str().unwrap(),
+        scratch.at("ok.csv").to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let o = lagrange(&[
@@ -242,7 +253,8 @@ fn missing_values_and_bad_options_are_input_errors() {
 
 #[test]
 fn set_and_init_override_the_model() {
-    let out = temp("override.csv");
+    let scratch = Scratch::new();
+    let out = scratch.at("override.csv");
     let o = lagrange(&[
         "simulate",
         "examples/cart_pendulum",
@@ -269,10 +281,11 @@ fn set_and_init_override_the_model() {
 
 #[test]
 fn a_singular_mass_matrix_is_reported_with_time_and_state() {
+    let scratch = Scratch::new();
     // x_p = x², so M = 4x²: singular at x = 0, where the run starts
-    let model = temp("singular.lag");
+    let model = scratch.at("singular.lag");
     std::fs::write(&model, "coordinate x = 0\nparticle p mass 1 at (x^2, 0)\n").unwrap();
-    let out = temp("singular.csv");
+    let out = scratch.at("singular.csv");
     let o = lagrange(&[
         "simulate",
         model.to_str().unwrap(),
@@ -291,7 +304,8 @@ fn a_singular_mass_matrix_is_reported_with_time_and_state() {
 
 #[test]
 fn native_falls_back_to_the_interpreter_without_a_compiler() {
-    let out = temp("fallback.csv");
+    let scratch = Scratch::new();
+    let out = scratch.at("fallback.csv");
     let o = Command::new(env!("CARGO_BIN_EXE_lagrange"))
         .args([
             "simulate",
