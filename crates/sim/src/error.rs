@@ -126,6 +126,14 @@ pub enum SimError {
         /// The time they spanned.
         window: f64,
     },
+    /// The run reached its limit of steps.
+    #[error("stopped after {limit} steps at t = {t}, the limit set for this run")]
+    TooManySteps {
+        /// Time.
+        t: f64,
+        /// The limit.
+        limit: u64,
+    },
     /// Too many mode switches in a short time (chattering).
     #[error("more than {limit} friction events: stopped at t = {t} (chattering?)")]
     TooManyEvents {

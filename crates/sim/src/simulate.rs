@@ -27,6 +27,8 @@ pub struct Options {
     pub h_min: f64,
     /// Most friction events before giving up.
     pub max_events: usize,
+    /// Most accepted steps before giving up (none: the stall watch alone).
+    pub max_steps: Option<u64>,
 }
 
 impl Default for Options {
@@ -40,6 +42,7 @@ impl Default for Options {
             method: Method::Dopri5,
             h_min: 1e-13,
             max_events: 100_000,
+            max_steps: None,
         }
     }
 }
@@ -346,6 +349,12 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
             }
         }
         stall.accepted(run.sys, t1, &stepper.y_new, opts)?;
+        if opts.max_steps.is_some_and(|m| stepper.stats.steps >= m) {
+            return Err(SimError::TooManySteps {
+                t: t1,
+                limit: stepper.stats.steps,
+            });
+        }
         let t_stop = first.map_or(t1, |(te, _)| te);
         while next_out(k_out) <= t_stop + 1e-12 * t_stop.abs().max(1.0)
             && next_out(k_out) <= opts.t_end

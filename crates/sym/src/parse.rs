@@ -110,7 +110,7 @@ pub fn unexpected_character(ch: char) -> (String, &'static str) {
 pub const MAX_NESTING: usize = 100;
 
 /// Longest number literal accepted, in characters.
-pub const MAX_NUMBER_LENGTH: usize = 100;
+pub const MAX_NUMBER_LENGTH: usize = 10_000;
 
 /// Largest numerator or denominator of a numeric exponent (`x^1000`, `x^(1/1000)`).
 pub const MAX_EXPONENT: i64 = 1000;

@@ -381,7 +381,7 @@ fn number_literals_outside_double_precision_are_errors() {
     }
     assert!(cx.parse("1.7e308").is_ok());
     assert!(cx.parse("2.3e-308").is_ok());
-    let long = "1".repeat(200);
+    let long = "1".repeat(20_000);
     assert!(cx.parse(&long).unwrap_err().message.contains("too long"));
     let err = cx.parse("x^100000").unwrap_err();
     assert!(err.message.contains("too large"), "{}", err.message);

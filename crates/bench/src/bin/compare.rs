@@ -2,8 +2,12 @@
 //! run, for the N-link pendulum on a spring-mounted cart; writes bench/RESULTS.md.
 //!
 //! cargo run --release -p lagrange-bench --bin compare -- [--sympy 1,2,4,6,8]
-//!     [--ours 1,2,4,6,8,10,20,50] [--out bench/RESULTS.md] [--peer ../shared/bench]
-//!     [--limit 300] [--no-sympy]
+//!     [--ours 1,2,4,6,8,10,20,50] [--out bench/RESULTS.md] [--peer bench/peer]
+//!     [--python python3] [--limit 300] [--no-sympy]
+//!
+//! The peer side is checked before anything runs, and RESULTS.md is replaced only
+//! when both sides ran: a missing peer, a Python without SymPy, NumPy or SciPy,
+//! or a peer run that fails leaves it as it was and exits non-zero.
 
 use lagrange_bench::{
     hand_rhs_n1, live_bytes, peak_bytes, per_call, reset_peak, CountingAllocator,
@@ -211,10 +215,32 @@ fn num(v: Option<&Value>, key: &str) -> Option<f64> {
     v?.get(key)?.as_f64()
 }
 
-fn sympy(peer: &str, n: usize, limit: f64, raw_dir: &str) -> Option<Value> {
+/// Can the peer side run at all? Its script must exist and the interpreter must
+/// import SymPy, NumPy and SciPy.
+fn peer_ready(python: &str, peer: &str) -> Result<(), String> {
+    let script = format!("{peer}/bench_one.py");
+    if !std::path::Path::new(&script).is_file() {
+        return Err(format!("the peer side `{script}` does not exist"));
+    }
+    let probe = Command::new(python)
+        .args(["-c", "import sympy, numpy, scipy"])
+        .output()
+        .map_err(|e| format!("cannot run `{python}`: {e}"))?;
+    if !probe.status.success() {
+        return Err(format!(
+            "`{python}` cannot import sympy, numpy and scipy (python3 -m pip install sympy numpy scipy): {}",
+            String::from_utf8_lossy(&probe.stderr).lines().last().unwrap_or("")
+        ));
+    }
+    Ok(())
+}
+
+/// One peer run of SymPy's LagrangesMethod; `Err` when the run failed (a stage
+/// that ran out of time is not a failure: its table cells show —).
+fn sympy(python: &str, peer: &str, n: usize, limit: f64, raw_dir: &str) -> Result<Value, String> {
     let out = format!("{raw_dir}/lm_N{n}.json");
     eprintln!("  SymPy N = {n} …");
-    let status = Command::new("python3")
+    let status = Command::new(python)
         .args([
             &format!("{peer}/bench_one.py"),
             "--mode",
@@ -225,19 +251,34 @@ fn sympy(peer: &str, n: usize, limit: f64, raw_dir: &str) -> Option<Value> {
             &out,
             "--limit",
             &limit.to_string(),
-            "--skip",
-            "solve_LU,count_ops_qdd,cse_qdd,lambdify_qdd,sim_qdd,rhs_loop_qdd,energy_conservative",
         ])
         .env("OPENBLAS_NUM_THREADS", "1")
         .env("OMP_NUM_THREADS", "1")
         .stdout(std::process::Stdio::null())
         .status()
-        .ok()?;
-    if !status.success() {
-        eprintln!("  SymPy N = {n} exited with {status}");
+        .map_err(|e| format!("cannot run the peer side: {e}"))?;
+    let text = std::fs::read_to_string(&out)
+        .map_err(|e| format!("SymPy N = {n} wrote no results ({status}): {e}"))?;
+    let json: Value =
+        serde_json::from_str(&text).map_err(|e| format!("SymPy N = {n}: bad JSON: {e}"))?;
+    let failed: Vec<String> = json
+        .get("stages")
+        .and_then(Value::as_object)
+        .map(|stages| {
+            stages
+                .iter()
+                .filter(|(_, s)| s.get("status").and_then(Value::as_str) == Some("error"))
+                .map(|(name, s)| {
+                    let why = s.get("message").and_then(Value::as_str).unwrap_or("");
+                    format!("{name}: {why}")
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    if !failed.is_empty() {
+        return Err(format!("SymPy N = {n} failed in {}", failed.join("; ")));
     }
-    let text = std::fs::read_to_string(&out).ok()?;
-    serde_json::from_str(&text).ok()
+    Ok(json)
 }
 
 fn fmt_s(s: f64) -> String {
@@ -261,7 +302,8 @@ fn main() {
     let mut sympy_ns: Vec<usize> = vec![1, 2, 4, 6, 8];
     let mut our_ns: Vec<usize> = vec![1, 2, 4, 6, 8, 10, 20, 50];
     let mut out = "bench/RESULTS.md".to_string();
-    let mut peer = "../shared/bench".to_string();
+    let mut peer = "bench/peer".to_string();
+    let mut python = "python3".to_string();
     let mut limit = 300.0;
     let mut with_sympy = true;
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -278,6 +320,7 @@ fn main() {
             "--ours" => our_ns = list(&v),
             "--out" => out = v,
             "--peer" => peer = v,
+            "--python" => python = v,
             "--limit" => limit = v.parse().unwrap_or(limit),
             "--no-sympy" => {
                 with_sympy = false;
@@ -291,6 +334,12 @@ fn main() {
         }
         i += 2;
     }
+    if with_sympy {
+        if let Err(e) = peer_ready(&python, &peer) {
+            eprintln!("error: {e}; {out} is left as it was");
+            std::process::exit(2);
+        }
+    }
     let raw_dir = "bench/raw";
     let _ = std::fs::create_dir_all(raw_dir);
     let started = Instant::now();
@@ -299,7 +348,13 @@ fn main() {
         eprintln!("lagrange N = {n} …");
         let o = ours(n);
         let peer_json = if with_sympy && sympy_ns.contains(&n) {
-            sympy(&peer, n, limit, raw_dir)
+            match sympy(&python, &peer, n, limit, raw_dir) {
+                Ok(j) => Some(j),
+                Err(e) => {
+                    eprintln!("error: {e}; {out} is left as it was");
+                    std::process::exit(1);
+                }
+            }
         } else {
             None
         };
@@ -317,7 +372,7 @@ fn main() {
     );
     let _ = writeln!(
         md,
-        "Regenerated by `bench/compare` (one run, both sides on this machine: {} cores; SymPy {}, SciPy {}). System: the N-link pendulum on a spring-mounted, damped, driven cart of `../shared/bench` (`lagrange example chain --links N`). Simulation: 10 s, Dormand–Prince 5(4) (`solve_ivp` RK45 for SciPy) at rtol 1e-8, atol 1e-10, our runs also integrating the work of the nonconservative forces. \"Interpreter\": the register program (the default); \"native\": the same program compiled by the system C compiler (`simulate --native`). Times are medians of repeated runs on our side, single runs on SymPy's (`bench/raw/`).\n",
+        "Regenerated by `bench/compare` (one run, both sides on this machine: {} cores; SymPy {}, SciPy {}). System: the N-link pendulum on a spring-mounted, damped, driven cart (`lagrange example chain --links N`; the peer side is `bench/peer/`). Simulation: 10 s, Dormand–Prince 5(4) (`solve_ivp` RK45 for SciPy) at rtol 1e-8, atol 1e-10, our runs also integrating the work of the nonconservative forces. \"Interpreter\": the register program (the default); \"native\": the same program compiled by the system C compiler (`simulate --native`). Times are medians of repeated runs on our side, single runs on SymPy's (`bench/raw/`).\n",
         std::thread::available_parallelism().map_or(1, |n| n.get()),
         rows.iter().find_map(|r| r.1.as_ref()?.get("sympy")?.as_str().map(String::from)).unwrap_or_else(|| "—".into()),
         rows.iter().find_map(|r| r.1.as_ref()?.get("scipy")?.as_str().map(String::from)).unwrap_or_else(|| "—".into()),
@@ -441,13 +496,16 @@ fn main() {
         "\nTotal benchmark wall time: {:.0} s.",
         started.elapsed().as_secs_f64()
     );
-    if let Err(e) = std::fs::write(&out, &md) {
-        eprintln!("cannot write {out}: {e}");
-        std::process::exit(2);
-    }
     print!("{md}");
     if !all_agree {
-        eprintln!("the two sides disagree");
+        eprintln!("the two sides disagree; {out} is left as it was");
         std::process::exit(1);
+    }
+    // replaced in one step: a reader never sees half a file
+    let tmp = format!("{out}.new");
+    if let Err(e) = std::fs::write(&tmp, &md).and_then(|_| std::fs::rename(&tmp, &out)) {
+        eprintln!("cannot write {out}: {e}");
+        let _ = std::fs::remove_file(&tmp);
+        std::process::exit(2);
     }
 }
