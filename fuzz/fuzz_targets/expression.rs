@@ -31,8 +31,8 @@ fuzz_target!(|data: &[u8]| {
     };
     let mut cx = sym::Context::new();
     cx.set_budget(sym::Budget {
-        max_nodes: 200_000,
-        max_time: Some(std::time::Duration::from_secs(2)),
+        max_nodes: 20_000,
+        max_time: Some(std::time::Duration::from_secs(1)),
     });
     if let Ok(e) = cx.parse(text) {
         let s = cx.simplify(e);

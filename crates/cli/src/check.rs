@@ -3,17 +3,22 @@
 use crate::load::{derived, BudgetArgs, Failure};
 use std::process::ExitCode;
 
-/// Runs the comparison; exit 0 when everything agrees, 1 otherwise.
-pub fn run(
-    path: &str,
-    samples: usize,
-    perturb_inertia: Option<&str>,
-    budget: BudgetArgs,
-) -> Result<ExitCode, Failure> {
-    let (mut file, d) = derived(path, budget)?;
-    let model = &mut file.model;
-    let mut options = mech::CheckOptions::default();
-    if let Some(spec) = perturb_inertia {
+/// The hidden options of `check` that perturb the Newton–Euler side, so that a
+/// test can see the checker catch a wrong model.
+#[derive(Clone, Debug, Default)]
+pub struct Perturb {
+    /// `BODY=EXPR`: replace a body's I_zz.
+    pub inertia: Option<String>,
+    /// `INDEX=FACTOR`: scale the loads of element number INDEX (from 0, in the
+    /// order of the model file).
+    pub element: Option<String>,
+}
+
+fn perturbation(
+    model: &mut mech::Model,
+    p: &Perturb,
+) -> Result<Option<mech::Perturbation>, Failure> {
+    if let Some(spec) = &p.inertia {
         let (body, expr) = spec.split_once('=').ok_or_else(|| {
             Failure::Input(format!("--perturb-inertia expects BODY=EXPR, got `{spec}`"))
         })?;
@@ -22,12 +27,48 @@ pub fn run(
             .iter()
             .position(|x| x.name == body)
             .ok_or_else(|| Failure::Input(format!("no body named `{body}`")))?;
-        let e = model
+        let izz = model
             .cx
             .parse(expr)
             .map_err(|e| Failure::Input(format!("--perturb-inertia: {e}")))?;
-        options.inertia_override.push((b, e));
+        return Ok(Some(mech::Perturbation::Inertia { body: b, izz }));
     }
+    if let Some(spec) = &p.element {
+        let parsed = spec
+            .split_once('=')
+            .and_then(|(i, f)| Some((i.trim().parse::<usize>().ok()?, f)));
+        let (index, factor) = parsed.ok_or_else(|| {
+            Failure::Input(format!(
+                "--perturb-element expects INDEX=FACTOR, got `{spec}`"
+            ))
+        })?;
+        if index >= model.elements.len() {
+            return Err(Failure::Input(format!(
+                "--perturb-element: the model has {} elements",
+                model.elements.len()
+            )));
+        }
+        let factor = model
+            .cx
+            .parse(factor)
+            .map_err(|e| Failure::Input(format!("--perturb-element: {e}")))?;
+        return Ok(Some(mech::Perturbation::Element { index, factor }));
+    }
+    Ok(None)
+}
+
+/// Runs the comparison; exit 0 when everything agrees, 1 otherwise.
+pub fn run(
+    path: &str,
+    samples: usize,
+    perturb: &Perturb,
+    budget: BudgetArgs,
+) -> Result<ExitCode, Failure> {
+    let (mut file, d) = derived(path, budget)?;
+    let model = &mut file.model;
+    let options = mech::CheckOptions {
+        perturbation: perturbation(model, perturb)?,
+    };
     let r = mech::check(model, &d, &options);
     println!(
         "Checking `{}`: Lagrange's equations against Newton–Euler (Kane's partial velocities)",

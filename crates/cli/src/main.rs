@@ -60,6 +60,9 @@ enum Command {
         /// see the checker catch a wrong model.
         #[arg(long, hide = true)]
         perturb_inertia: Option<String>,
+        /// Scale one element's loads in the Newton–Euler path only (`INDEX=FACTOR`).
+        #[arg(long, hide = true)]
+        perturb_element: Option<String>,
         #[command(flatten)]
         budget: load::BudgetArgs,
     },
@@ -91,8 +94,17 @@ fn main() -> ExitCode {
             model,
             samples,
             perturb_inertia,
+            perturb_element,
             budget,
-        } => check::run(&model, samples, perturb_inertia.as_deref(), budget),
+        } => check::run(
+            &model,
+            samples,
+            &check::Perturb {
+                inertia: perturb_inertia,
+                element: perturb_element,
+            },
+            budget,
+        ),
         Command::Example { family, links, out } => match family.as_str() {
             "chain" if links >= 1 => {
                 load::write_output(out.as_deref(), &model::generate::chain(links))

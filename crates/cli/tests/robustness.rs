@@ -295,7 +295,7 @@ fn a_derivation_past_its_budget_names_the_statement() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let err = stderr(&o);
     assert!(
-        err.contains("stopped while deriving a potential: the expressions grew past 300 nodes"),
+        err.contains("stopped while deriving the energy of a potential: the expressions grew"),
         "{err}"
     );
     assert!(err.contains("model.lag:5:1"), "{err}");

@@ -1,7 +1,7 @@
 //! `check`: the Lagrange equations against the independent Newton–Euler ones, and
-//! properties the mass matrix must have.
+//! the symmetry the mass matrix must have.
 
-use crate::derive::Derivation;
+use crate::derivation::Derivation;
 use crate::model::Model;
 use crate::newton_euler::newton_euler_equations;
 use sym::Id;
@@ -36,16 +36,36 @@ impl CheckReport {
     }
 }
 
-/// Options of [`check`] (perturbations exist to test the checker itself).
+/// A change made to the Newton–Euler side only, so that a test can see the
+/// checker catch a wrong model.
+#[derive(Clone, Copy, Debug)]
+pub enum Perturbation {
+    /// Replace a body's I_zz.
+    Inertia {
+        /// Index into the model's bodies.
+        body: usize,
+        /// The replacement.
+        izz: Id,
+    },
+    /// Scale one element's loads (or, for a potential, its energy).
+    Element {
+        /// Index into the model's elements.
+        index: usize,
+        /// The factor.
+        factor: Id,
+    },
+}
+
+/// Options of [`check`].
 #[derive(Clone, Debug, Default)]
 pub struct CheckOptions {
-    /// Replace bodies' inertias in the Newton–Euler path only.
-    pub inertia_override: Vec<(usize, Id)>,
+    /// A perturbation of the Newton–Euler side, to test the checker itself.
+    pub perturbation: Option<Perturbation>,
 }
 
 /// Compares `derivation` with an independent Newton–Euler derivation of `model`.
 pub fn check(model: &mut Model, derivation: &Derivation, options: &CheckOptions) -> CheckReport {
-    let ne = newton_euler_equations(model, derivation, &options.inertia_override);
+    let ne = newton_euler_equations(model, derivation, options);
     let equations = derivation
         .equations
         .iter()

@@ -30,17 +30,11 @@ pub enum DeriveError {
         /// How.
         problem: JointProblem,
     },
-    /// Friction in a joint whose relative angle is constant.
-    #[error("joint `{joint}` does not rotate (its relative angle is constant): there is no motion for its friction to resist")]
-    FrictionWithoutRotation {
+    /// Friction in a joint whose relative motion is identically zero.
+    #[error("joint `{joint}` does not move (its relative rate is identically zero): there is no motion for its friction to resist")]
+    FrictionWithoutMotion {
         /// The joint.
         joint: String,
-    },
-    /// A spring or damper between two points that always coincide.
-    #[error("a {what} joins two points that are always at the same place: the direction of its force is undefined")]
-    CoincidentPoints {
-        /// `spring` or `damper`.
-        what: &'static str,
     },
     /// A coordinate carries no inertia: its row of M is identically zero.
     #[error("coordinate `{coordinate}` moves nothing that has inertia: its row of the mass matrix is zero")]
@@ -92,4 +86,29 @@ fn describe_joint_problem(p: &JointProblem) -> &'static str {
         JointProblem::TwoParents { .. } => "its child already hangs from another joint",
         JointProblem::Cycle { .. } => "following parents from it leads back to its child",
     }
+}
+
+/// Fails with [`DeriveError::Budget`] when the symbolic work has stopped on its
+/// budget, or [`DeriveError::Undefined`] when one of `values` is undefined,
+/// naming `what`.
+pub(crate) fn settled(
+    cx: &sym::Context,
+    values: &[sym::Id],
+    what: impl FnOnce() -> String,
+    origin: Option<Origin>,
+) -> Result<(), DeriveError> {
+    if let Some(reason) = cx.stop_reason() {
+        return Err(DeriveError::Budget {
+            what: what(),
+            origin,
+            reason,
+        });
+    }
+    if values.iter().any(|&v| cx.is_undefined(v)) {
+        return Err(DeriveError::Undefined {
+            what: what(),
+            origin,
+        });
+    }
+    Ok(())
 }

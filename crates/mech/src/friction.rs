@@ -1,118 +1,98 @@
-//! Coulomb friction in pin joints.
+//! Coulomb friction in joints.
 //!
-//! The friction moment on the child has magnitude μ e |N| and opposes the relative
-//! rotation ω_rel = φ̇_child − φ̇_parent. N comes from the joint reaction, so it
+//! In a pin the friction moment on the child has magnitude μ e |N| and opposes the
+//! relative rotation; in a slider the friction force has magnitude μ |N| and
+//! opposes the relative sliding. Either is an effort −μ e s N on the joint's
+//! relative rate w (e = 1 for a slider). N comes from the joint reaction, so it
 //! depends on q̈: in a sliding mode (sign s fixed) the generalized force
-//! −μ e s N ∂φ_rel/∂q is moved to the left-hand side, where it changes the mass
-//! matrix. `s` stands for sgn(ω_rel)·sgn(N), i.e. sgn ω_rel while N > 0 (the
-//! lecture's case). While stuck (ω_rel = 0) the joint holds a moment τ; it stays
-//! stuck while |τ| ≤ μ e |N|.
+//! −μ e s N ∂w/∂q̇ is moved to the left-hand side, where it changes the mass
+//! matrix. `s` stands for sgn(w)·sgn(N), i.e. sgn w while N > 0 (the lecture's
+//! case). While stuck (w = 0) the joint holds an effort τ; it stays stuck while
+//! |τ| ≤ μ_s e |N|.
 
-use crate::derive::mass_matrix_form;
-use crate::kinematics::dot;
+use crate::derivation::{FrictionMode, Holding};
+use crate::element::Scene;
+use crate::geometry::{vector, Vec3};
+use crate::kinematics::BodyKinematics;
 use crate::linsolve;
-use crate::loads::{rate, relative_angle};
-use crate::model::{Model, NormalForce, Vec2};
+use crate::mass_matrix::mass_matrix_form;
+use crate::model::{Model, NormalForce};
 use sym::{Id, SymId};
 
-/// The sticking condition of one friction joint.
-#[derive(Clone, Debug)]
-pub struct Holding {
-    /// τ: the moment the locked joint must transmit to the child.
-    pub moment: Id,
-    /// N while locked.
-    pub normal: Id,
-    /// q̈ while locked.
-    pub accelerations: Vec<Id>,
-}
-
-/// One friction joint in its sliding modes.
-#[derive(Clone, Debug)]
-pub struct FrictionMode {
-    /// Index into the model's frictions.
-    pub friction: usize,
-    /// Index into the model's joints.
-    pub joint: usize,
-    /// The symbol s of the sliding direction.
-    pub direction: SymId,
-    /// φ_child − φ_parent.
-    pub relative_angle: Id,
-    /// ω_rel.
-    pub relative_rate: Id,
-    /// N in (q, q̇, q̈, t): R·u for the lecture's model, |R| for the journal bearing.
-    pub normal: Id,
-    /// For the journal-bearing model, the symbol standing for |R| in the equations
-    /// (|R| is not linear in q̈, so it stays an unknown solved with them).
-    pub normal_symbol: Option<SymId>,
-    /// The friction moment on the child in a sliding mode: −μ e s N.
-    pub moment: Id,
-    /// Its generalized force on each coordinate.
-    pub generalized_force: Vec<Id>,
-    /// Sticking condition, when small enough to solve symbolically.
-    pub holding: Option<Holding>,
-}
-
 /// The friction joints of `model`, with N taken from `reactions`.
-pub fn friction_modes(model: &mut Model, reactions: &[Vec2]) -> Vec<FrictionMode> {
+pub fn friction_modes(
+    model: &mut Model,
+    kin: &[BodyKinematics],
+    reactions: &[Vec3],
+) -> Vec<FrictionMode> {
     (0..model.frictions.len())
-        .map(|k| {
+        .filter_map(|k| {
             let fr = model.frictions[k].clone();
+            let mut s = Scene {
+                cx: &mut model.cx,
+                bodies: &model.bodies,
+                kinematics: kin,
+                joints: &model.joints,
+            };
+            let axis = crate::joints::axis(&mut s, fr.joint)?;
+            let relative_rate = crate::joints::relative_rate(&mut s, fr.joint)?;
+            let cx = &mut model.cx;
             let r = reactions[fr.joint];
             let (normal, normal_symbol) = match fr.normal {
                 NormalForce::Along(u) => {
-                    let n = dot(model, r, u);
-                    (model.cx.simplify(n), None)
+                    let n = vector::dot(cx, r, u);
+                    (cx.simplify(n), None)
                 }
                 NormalForce::Resultant => {
-                    let rr = dot(model, r, r);
-                    let rr = model.cx.simplify(rr);
-                    let n = model.cx.sqrt(rr);
+                    // the part of R perpendicular to the axis: |R − (R·u) u|
+                    let along = vector::dot(cx, r, axis);
+                    let axial = vector::scale(cx, along, axis);
+                    let perp = vector::sub(cx, r, axial);
+                    let rr = vector::dot(cx, perp, perp);
+                    let rr = cx.simplify(rr);
+                    let n = cx.sqrt(rr);
                     let name = format!("N_{}", model.joints[fr.joint].name);
-                    let sym = model.cx.parameter(&name);
-                    (n, model.cx.as_symbol(sym))
+                    let sym = cx.parameter(&name);
+                    (n, cx.as_symbol(sym))
                 }
             };
             let n_in_equations = match normal_symbol {
-                Some(s) => model.cx.sym(s),
+                Some(s) => cx.sym(s),
                 None => normal,
             };
-            let s = model.cx.sym(fr.direction);
-            let m = model
-                .cx
-                .mul(&[fr.coefficient, fr.radius, s, n_in_equations]);
-            let moment = model.cx.neg(m);
-            let moment = model.cx.simplify(moment);
-            let relative_angle = relative_angle(model, fr.joint);
-            let relative_rate = rate(model, relative_angle);
-            let coords: Vec<SymId> = model.coordinates.iter().map(|c| c.symbol).collect();
-            let generalized_force = coords
+            let s = cx.sym(fr.direction);
+            let lever = fr.lever(cx);
+            let m = cx.mul(&[fr.coefficient, lever, s, n_in_equations]);
+            let moment = cx.neg(m);
+            let moment = cx.simplify(moment);
+            let rates: Vec<SymId> = model.coordinates.iter().map(|c| c.velocity).collect();
+            let generalized_force = rates
                 .iter()
-                .map(|&q| {
-                    let d = model.cx.diff(relative_angle, q);
-                    let g = model.cx.mul2(moment, d);
-                    model.cx.simplify(g)
+                .map(|&qd| {
+                    let d = cx.diff(relative_rate, qd);
+                    let g = cx.mul2(moment, d);
+                    cx.simplify(g)
                 })
                 .collect();
-            FrictionMode {
+            Some(FrictionMode {
                 friction: k,
                 joint: fr.joint,
                 direction: fr.direction,
-                relative_angle,
                 relative_rate,
                 normal,
                 normal_symbol,
                 moment,
                 generalized_force,
                 holding: None,
-            }
+            })
         })
         .collect()
 }
 
 /// Adds the sticking condition to each friction joint: with the joint locked
-/// (φ̈_rel = 0) and its friction replaced by an unknown holding moment τ,
-/// solves [M₀ −J; Jᵀ 0] [q̈; τ] = [f₀; −c] where M₀, f₀ are the equations without
-/// this joint's friction and φ̈_rel = J·q̈ + c.
+/// (ẇ = 0) and its friction replaced by an unknown holding effort τ, solves
+/// [M₀ −J; Jᵀ 0] [q̈; τ] = [f₀; −c] where M₀, f₀ are the equations without this
+/// joint's friction and ẇ = J·q̈ + c.
 pub fn with_holding(
     model: &mut Model,
     mut frictions: Vec<FrictionMode>,
@@ -139,15 +119,16 @@ pub fn with_holding(
         let Ok((m0, f0)) = mass_matrix_form(model, &e0) else {
             continue;
         };
-        let coords: Vec<SymId> = model.coordinates.iter().map(|c| c.symbol).collect();
-        let jac: Vec<Id> = coords
+        let rates: Vec<SymId> = model.coordinates.iter().map(|c| c.velocity).collect();
+        let jac: Vec<Id> = rates
             .iter()
-            .map(|&q| {
-                let d = model.cx.diff(f.relative_angle, q);
+            .map(|&qd| {
+                let d = model.cx.diff(f.relative_rate, qd);
                 model.cx.simplify(d)
             })
             .collect();
-        let alpha = rate(model, f.relative_rate);
+        let alpha = model.cx.time_derivative(f.relative_rate);
+        let alpha = model.cx.simplify(alpha);
         let Ok(lf) = model.cx.linear_coefficients(alpha, &acc) else {
             continue;
         };

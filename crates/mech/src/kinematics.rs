@@ -1,78 +1,90 @@
 //! Kinematics of every body: positions, velocities and accelerations of mass
-//! centres, angles and their rates, by the chain rule on the coordinates.
+//! centres, orientations, angular velocities (from ω̃ = Rᵀ Ṙ) and angular
+//! accelerations, by the chain rule on the coordinates.
 
-use crate::model::{Model, Vec2};
-use sym::Id;
+use crate::geometry::{vector, Mat3, Vec3};
+use crate::model::{Attachment, Model};
+use sym::{Context, Id};
 
 /// Motion of one body, every entry simplified.
 #[derive(Clone, Debug)]
 pub struct BodyKinematics {
     /// Mass-centre position r_G.
-    pub position: Vec2,
+    pub position: Vec3,
     /// ṙ_G.
-    pub velocity: Vec2,
+    pub velocity: Vec3,
     /// r̈_G (contains q̈).
-    pub acceleration: Vec2,
-    /// Orientation angle φ.
-    pub angle: Id,
-    /// ω = φ̇.
-    pub angular_velocity: Id,
-    /// α = φ̈.
-    pub angular_acceleration: Id,
-}
-
-/// Time derivative of a vector, simplified.
-pub fn vector_rate(model: &mut Model, v: Vec2) -> Vec2 {
-    let cx = &mut model.cx;
-    let a = cx.time_derivative(v[0]);
-    let b = cx.time_derivative(v[1]);
-    [cx.simplify(a), cx.simplify(b)]
+    pub acceleration: Vec3,
+    /// The rotation matrix (body frame to ground), for rigid bodies.
+    pub rotation: Option<Mat3>,
+    /// The angle about z, for a rigid body turning in the plane.
+    pub angle: Option<Id>,
+    /// ω in ground-frame components.
+    pub angular_velocity: Vec3,
+    /// ω in body-frame components.
+    pub angular_velocity_body: Vec3,
+    /// ω̇ in body-frame components (the angular acceleration, in body axes).
+    pub angular_acceleration_body: Vec3,
 }
 
 /// The kinematics of every body, in body order.
 pub fn body_kinematics(model: &mut Model) -> Vec<BodyKinematics> {
     (0..model.bodies.len())
         .map(|b| {
-            let position = model.bodies[b].position;
-            let position = [
-                model.cx.simplify(position[0]),
-                model.cx.simplify(position[1]),
-            ];
-            let velocity = vector_rate(model, position);
-            let acceleration = vector_rate(model, velocity);
-            let angle = model.bodies[b].angle;
-            let w = model.cx.time_derivative(angle);
-            let angular_velocity = model.cx.simplify(w);
-            let a = model.cx.time_derivative(angular_velocity);
-            let angular_acceleration = model.cx.simplify(a);
+            let cx = &mut model.cx;
+            let body = &model.bodies[b];
+            let position = vector::simplified(cx, body.position);
+            let velocity = vector::rate(cx, position);
+            let acceleration = vector::rate(cx, velocity);
+            let (rotation, angle, w, wb) = match &body.rotation {
+                None => {
+                    let z = vector::zero(cx);
+                    (None, None, z, z)
+                }
+                Some(r) => {
+                    let wb = r.angular_velocity_body(cx);
+                    let w = r.angular_velocity(cx);
+                    (Some(r.matrix), r.planar_angle(), w, wb)
+                }
+            };
+            let alpha = vector::rate(cx, wb);
             BodyKinematics {
                 position,
                 velocity,
                 acceleration,
+                rotation,
                 angle,
-                angular_velocity,
-                angular_acceleration,
+                angular_velocity: w,
+                angular_velocity_body: wb,
+                angular_acceleration_body: alpha,
             }
         })
         .collect()
 }
 
-/// a · b for 2-vectors.
-pub fn dot(model: &mut Model, a: Vec2, b: Vec2) -> Id {
-    let cx = &mut model.cx;
-    let x = cx.mul2(a[0], b[0]);
-    let y = cx.mul2(a[1], b[1]);
-    cx.add2(x, y)
+/// The velocity of the material point of `body` that is at `point` now:
+/// v_G + ω × (r − r_G) for a rigid body, v_G for a particle, 0 for the ground.
+pub fn material_velocity(
+    cx: &mut Context,
+    kin: &[BodyKinematics],
+    body: Attachment,
+    point: Vec3,
+) -> Vec3 {
+    match body {
+        Attachment::Ground => vector::zero(cx),
+        Attachment::Body(b) => {
+            let k = &kin[b];
+            let arm = vector::sub(cx, point, k.position);
+            let spin = vector::cross(cx, k.angular_velocity, arm);
+            vector::add(cx, k.velocity, spin)
+        }
+    }
 }
 
-/// a − b for 2-vectors.
-pub fn sub(model: &mut Model, a: Vec2, b: Vec2) -> Vec2 {
-    let cx = &mut model.cx;
-    [cx.sub(a[0], b[0]), cx.sub(a[1], b[1])]
-}
-
-/// s · v.
-pub fn scale(model: &mut Model, s: Id, v: Vec2) -> Vec2 {
-    let cx = &mut model.cx;
-    [cx.mul2(s, v[0]), cx.mul2(s, v[1])]
+/// The angular velocity of an attachment (0 for the ground), ground frame.
+pub fn angular_velocity(cx: &mut Context, kin: &[BodyKinematics], a: Attachment) -> Vec3 {
+    match a {
+        Attachment::Ground => vector::zero(cx),
+        Attachment::Body(b) => kin[b].angular_velocity,
+    }
 }

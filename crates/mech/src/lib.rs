@@ -1,9 +1,11 @@
-//! # mech — planar mechanical models and their equations of motion
+//! # mech — mechanical models and their equations of motion
 //!
-//! A [`Model`] lists bodies, points, joints, potentials and loads as symbolic
-//! expressions of the generalized coordinates. [`derive`] applies Lagrange's
-//! equations step by step; [`check`] derives the same equations again by
-//! Newton–Euler (Kane's partial velocities) and compares them symbolically.
+//! A [`Model`] lists bodies, points, joints and [`Element`]s (gravity, springs,
+//! dampers, forces, moments, potentials) as symbolic expressions of the
+//! generalized coordinates, in three dimensions (a planar model is the case
+//! z = 0, rotation about z). [`derive`] applies Lagrange's equations step by step;
+//! [`check`] derives the same equations again by Newton–Euler (Kane's partial
+//! velocities) and compares them symbolically.
 //!
 //! ```
 //! let mut model = mech::Model::new("spring-mass");
@@ -12,38 +14,52 @@
 //! let zero = model.cx.zero();
 //! model.add_particle("mass", m, [x, zero]);
 //! let k = model.cx.parse("k").unwrap();
-//! let l0 = model.cx.zero();
-//! model.springs.push(mech::Spring { stiffness: k, free_length: l0, kind: mech::SpringKind::On(x), origin: None });
+//! model.elements.push(Box::new(mech::elements::Spring {
+//!     stiffness: k,
+//!     free_length: zero,
+//!     target: mech::elements::SpringTarget::Measure(x),
+//!     origin: None,
+//! }));
 //! let d = mech::derive(&mut model).unwrap();
 //! assert_eq!(model.cx.to_plain(d.forcing[0]), "-k*x");
 //! let report = mech::check(&mut model, &d, &Default::default());
 //! assert!(report.passed());
 //! ```
+//!
+//! Layers, each using only those above it: `geometry` (vectors, rotations) and
+//! `model`; `kinematics` and `joints`; `element` and `elements`; `lagrange`,
+//! `reactions`, `friction`, `mass_matrix`, `newton_euler`; `derive`, `check`.
 
 mod check;
+mod derivation;
 mod derive;
+mod element;
+pub mod elements;
 mod error;
 mod friction;
+pub mod geometry;
+pub mod joints;
 mod kinematics;
+mod lagrange;
 pub mod linsolve;
-mod loads;
+mod mass_matrix;
 mod model;
 mod newton_euler;
 mod reactions;
 mod validate;
 
-pub use check::{check, CheckOptions, CheckReport, EquationCheck};
-pub use derive::{derive, eliminate_accelerations, Derivation, LagrangeTerms, Reaction};
+pub use check::{check, CheckOptions, CheckReport, EquationCheck, Perturbation};
+pub use derivation::{Derivation, FrictionMode, Holding, LagrangeTerms, Reaction};
+pub use derive::{derive, eliminate_accelerations};
+pub use element::{Anchor, Element, Load, Scene};
 pub use error::DeriveError;
-pub use friction::{FrictionMode, Holding};
-pub use kinematics::BodyKinematics;
+pub use geometry::{Mat3, Rotation, Vec3};
+pub use kinematics::{body_kinematics, BodyKinematics};
 pub use model::{
-    Attachment, Body, Coordinate, Damper, DamperKind, Definition, Force, Friction, Gravity, Input,
-    Joint, JointKind, Model, Moment, NormalForce, Origin, Parameter, Point, Potential, Spring,
-    SpringKind, Vec2,
+    Attachment, Body, Coordinate, Definition, Friction, Inertia, Input, Joint, JointKind, Model,
+    NormalForce, Origin, Parameter, Point,
 };
 pub use newton_euler::newton_euler_equations;
 pub use validate::{
-    coincident_points, friction_without_rotation, joint_problem, massless_body, unused_coordinate,
-    CoincidentPoints, JointProblem,
+    friction_without_motion, joint_problem, massless_body, unused_coordinate, JointProblem,
 };

@@ -1,12 +1,13 @@
 //! The mechanical model: what a system is made of, as symbolic expressions.
 //!
 //! A [`Model`] owns the expression [`Context`] in which every position, mass and
-//! force is written. It is built by the model-file reader or directly from Rust.
+//! load is written. It is built by the model-file reader or directly from Rust.
+//! Vectors have three components in the ground frame (x right, y up, z out of the
+//! plane); a planar model is one whose bodies move in z = 0 and turn about z.
 
+use crate::element::Element;
+use crate::geometry::{vector, Mat3, Rotation, Vec3};
 use sym::{Context, Id, SymId};
-
-/// A 2-vector of expressions (x, y) in the ground frame (y up).
-pub type Vec2 = [Id; 2];
 
 /// Where a part of a model was declared: the index of its statement in the model
 /// file, which the model crate maps back to file, line and column. Parts built
@@ -59,23 +60,78 @@ pub struct Input {
     pub definition: Option<Id>,
 }
 
-/// A particle or a planar rigid body.
+/// The inertia tensor of a body about its mass centre, in body axes.
+#[derive(Clone, Copy, Debug)]
+pub struct Inertia {
+    /// I_xx, I_yy, I_zz.
+    pub moments: Vec3,
+    /// I_xy, I_xz, I_yz (the tensor's off-diagonal entries; 0 for principal axes).
+    pub products: Vec3,
+}
+
+impl Inertia {
+    /// The inertia of a planar body turning about z: only I_zz matters.
+    pub fn planar(cx: &mut Context, izz: Id) -> Inertia {
+        let z = cx.zero();
+        Inertia {
+            moments: [z, z, izz],
+            products: [z, z, z],
+        }
+    }
+
+    /// Principal moments about the body axes.
+    pub fn principal(cx: &mut Context, moments: Vec3) -> Inertia {
+        Inertia {
+            moments,
+            products: vector::zero(cx),
+        }
+    }
+
+    /// The tensor as a matrix.
+    pub fn matrix(&self) -> Mat3 {
+        let [a, b, c] = self.moments;
+        let [xy, xz, yz] = self.products;
+        [[a, xy, xz], [xy, b, yz], [xz, yz, c]]
+    }
+
+    /// I ω.
+    pub fn apply(&self, cx: &mut Context, w: Vec3) -> Vec3 {
+        vector::apply(cx, &self.matrix(), w)
+    }
+
+    /// I_zz, the moment of inertia of planar motion.
+    pub fn izz(&self) -> Id {
+        self.moments[2]
+    }
+}
+
+/// A particle or a rigid body.
 #[derive(Clone, Debug)]
 pub struct Body {
     /// Name, unique among bodies.
     pub name: String,
     /// Mass.
     pub mass: Id,
-    /// Centroidal moment of inertia (0 for a particle).
-    pub inertia: Id,
+    /// Inertia about the mass centre in body axes (zero for a particle).
+    pub inertia: Inertia,
     /// Mass-centre position.
-    pub position: Vec2,
-    /// Orientation angle from the ground frame, counter-clockwise (0 for a particle).
-    pub angle: Id,
-    /// A particle has no rotational inertia and no orientation.
-    pub is_particle: bool,
+    pub position: Vec3,
+    /// Orientation; `None` for a particle.
+    pub rotation: Option<Rotation>,
     /// Its declaration.
     pub origin: Option<Origin>,
+}
+
+impl Body {
+    /// A particle has no orientation and no rotational inertia.
+    pub fn is_particle(&self) -> bool {
+        self.rotation.is_none()
+    }
+
+    /// The angle about z of a body that turns in the plane.
+    pub fn planar_angle(&self) -> Option<Id> {
+        self.rotation.as_ref().and_then(Rotation::planar_angle)
+    }
 }
 
 /// Where something is attached: a body or the ground.
@@ -95,7 +151,7 @@ pub struct Point {
     /// The body it moves with.
     pub body: Attachment,
     /// Its position in the ground frame.
-    pub position: Vec2,
+    pub position: Vec3,
     /// Its declaration.
     pub origin: Option<Origin>,
 }
@@ -103,13 +159,18 @@ pub struct Point {
 /// Kind of a joint.
 #[derive(Clone, Debug)]
 pub enum JointKind {
-    /// A revolute pin.
-    Pin,
-    /// A prismatic slider along a direction.
-    Slider {
-        /// Direction of sliding (need not be unit length).
-        axis: Vec2,
+    /// A revolute pin turning about an axis fixed in the parent (z for planar models).
+    Pin {
+        /// The axis in the parent's frame.
+        axis: Vec3,
     },
+    /// A prismatic slider along a direction fixed in the parent.
+    Slider {
+        /// Direction of sliding in the parent's frame (need not be unit length).
+        axis: Vec3,
+    },
+    /// A ball joint: the child turns freely about the joint point.
+    Ball,
 }
 
 /// A joint between a parent (towards the ground) and a child body. The reaction
@@ -118,107 +179,15 @@ pub enum JointKind {
 pub struct Joint {
     /// Name, unique among joints.
     pub name: String,
-    /// Pin or slider.
+    /// Pin, slider or ball.
     pub kind: JointKind,
     /// The side towards the ground.
     pub parent: Attachment,
     /// The side away from the ground: the reaction is computed on the subtree
     /// hanging from this body.
     pub child: usize,
-    /// Location of the joint.
-    pub position: Vec2,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// Uniform gravity acting on every body.
-#[derive(Clone, Debug)]
-pub struct Gravity {
-    /// Field strength g.
-    pub g: Id,
-    /// Unit direction of the field (default (0, −1)).
-    pub direction: Vec2,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// A linear spring.
-#[derive(Clone, Debug)]
-pub struct Spring {
-    /// Stiffness k.
-    pub stiffness: Id,
-    /// Free length (0 when not given).
-    pub free_length: Id,
-    /// What it stretches.
-    pub kind: SpringKind,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// What a spring or a linear damper acts on.
-#[derive(Clone, Debug)]
-pub enum SpringKind {
-    /// A scalar expression of the coordinates (V = k (s − L₀)²/2); it has no place
-    /// in space, so it adds nothing to joint reactions.
-    On(Id),
-    /// Two points (indices into [`Model::points`]): stretches their distance.
-    Between(usize, usize),
-}
-
-/// An extra potential energy V(q).
-#[derive(Clone, Debug)]
-pub struct Potential {
-    /// V.
-    pub energy: Id,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// A viscous damper.
-#[derive(Clone, Debug)]
-pub struct Damper {
-    /// Coefficient c.
-    pub coefficient: Id,
-    /// What it acts on.
-    pub kind: DamperKind,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// What a damper resists.
-#[derive(Clone, Debug)]
-pub enum DamperKind {
-    /// The rate of a scalar expression s: generalized force −c ṡ ∂s/∂q.
-    On(Id),
-    /// The rate of change of the distance between two points.
-    Between(usize, usize),
-    /// The relative rotation rate at a joint (index into [`Model::joints`]):
-    /// moment −c ω_rel on the child, the reaction on the parent.
-    Joint(usize),
-}
-
-/// A force applied at a point.
-#[derive(Clone, Debug)]
-pub struct Force {
-    /// The body it acts on (for reactions), if known.
-    pub body: Option<Attachment>,
-    /// Point of application in the ground frame.
-    pub position: Vec2,
-    /// The force vector (may depend on q, q̇, t and inputs).
-    pub vector: Vec2,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// A moment (torque) applied to a body.
-#[derive(Clone, Debug)]
-pub struct Moment {
-    /// The body it turns.
-    pub body: usize,
-    /// The body that takes the equal and opposite moment, if any.
-    pub reaction: Option<Attachment>,
-    /// Counter-clockwise moment.
-    pub value: Id,
+    /// Location of the joint in the ground frame.
+    pub position: Vec3,
     /// Its declaration.
     pub origin: Option<Origin>,
 }
@@ -226,39 +195,50 @@ pub struct Moment {
 /// How the normal force of joint friction is taken from the joint reaction.
 #[derive(Clone, Debug)]
 pub enum NormalForce {
-    /// N = R · u, the reaction's component along a direction (the lecture's model:
-    /// along the rod, from its mass centre to the pivot).
-    Along(Vec2),
-    /// N = |R|, the journal-bearing model.
+    /// N = R · u, the reaction's component along a direction (the lecture's model
+    /// for a pin: along the rod, from its mass centre to the pivot; for a slider
+    /// in the plane, perpendicular to the sliding direction).
+    Along(Vec3),
+    /// N = |R⊥|, the reaction's part perpendicular to the joint's axis (a journal
+    /// bearing, or a slider in space).
     Resultant,
 }
 
-/// Coulomb friction in a pin joint: a moment of magnitude μ e |N| opposing the
-/// relative rotation, with N from the joint reaction.
+/// Coulomb friction in a joint: for a pin, a moment of magnitude μ e |N| opposing
+/// the relative rotation; for a slider, a force of magnitude μ |N| opposing the
+/// relative sliding; N from the joint reaction.
 #[derive(Clone, Debug)]
 pub struct Friction {
     /// Index into [`Model::joints`].
     pub joint: usize,
-    /// Friction coefficient μ.
+    /// Kinetic friction coefficient μ (μ_k).
     pub coefficient: Id,
-    /// Pin radius e.
-    pub radius: Id,
+    /// Static coefficient μ_s ≥ μ_k, when it differs from μ.
+    pub static_coefficient: Option<Id>,
+    /// Pin radius e (pins only).
+    pub radius: Option<Id>,
     /// How N is found.
     pub normal: NormalForce,
-    /// Symbol standing for the sliding direction sgn(ω_rel) in the sliding-mode equations.
+    /// Symbol standing for the sliding direction in the sliding-mode equations.
     pub direction: SymId,
     /// Its declaration.
     pub origin: Option<Origin>,
 }
 
-/// A planar mechanical system.
+impl Friction {
+    /// The lever of the friction effort: e for a pin, 1 for a slider.
+    pub fn lever(&self, cx: &mut Context) -> Id {
+        self.radius.unwrap_or_else(|| cx.one())
+    }
+}
+
+/// A mechanical system.
 ///
 /// ```
-/// use mech::{Model, Body};
+/// use mech::Model;
 /// let mut model = Model::new("pendulum");
 /// let theta = model.coordinate("theta");
-/// let text = "l*sin(theta)";
-/// let x = model.cx.parse(text).unwrap();
+/// let x = model.cx.parse("l*sin(theta)").unwrap();
 /// let y = model.cx.parse("-l*cos(theta)").unwrap();
 /// let m = model.cx.parse("m").unwrap();
 /// model.add_particle("bob", m, [x, y]);
@@ -274,9 +254,9 @@ pub struct Model {
     pub cx: Context,
     /// Name of the system.
     pub name: String,
-    /// Parameters, in declaration order.
+    /// Parameters, in dependency order (each after the ones its value uses).
     pub parameters: Vec<Parameter>,
-    /// Derived quantities, in declaration order (later ones may use earlier ones).
+    /// Derived quantities, in dependency order (later ones may use earlier ones).
     pub definitions: Vec<Definition>,
     /// Generalized coordinates, in declaration order.
     pub coordinates: Vec<Coordinate>,
@@ -288,19 +268,11 @@ pub struct Model {
     pub points: Vec<Point>,
     /// Joints.
     pub joints: Vec<Joint>,
-    /// Gravity, if any.
-    pub gravity: Option<Gravity>,
-    /// Springs.
-    pub springs: Vec<Spring>,
-    /// Extra potential energies.
-    pub potentials: Vec<Potential>,
-    /// Dampers.
-    pub dampers: Vec<Damper>,
-    /// Applied forces.
-    pub forces: Vec<Force>,
-    /// Applied moments.
-    pub moments: Vec<Moment>,
-    /// Joint friction.
+    /// Gravity, springs, dampers, forces, moments, potentials: everything that
+    /// stores energy or does work, each through the one [`Element`] interface.
+    pub elements: Vec<Box<dyn Element>>,
+    /// Joint friction (its effort depends on the reactions, so it is derived with
+    /// them rather than as an element).
     pub frictions: Vec<Friction>,
 }
 
@@ -317,12 +289,7 @@ impl Model {
             bodies: Vec::new(),
             points: Vec::new(),
             joints: Vec::new(),
-            gravity: None,
-            springs: Vec::new(),
-            potentials: Vec::new(),
-            dampers: Vec::new(),
-            forces: Vec::new(),
-            moments: Vec::new(),
+            elements: Vec::new(),
             frictions: Vec::new(),
         }
     }
@@ -330,15 +297,18 @@ impl Model {
     /// Declares a generalized coordinate (with its `_dot` and `_ddot` symbols).
     pub fn coordinate(&mut self, name: &str) -> Id {
         let q = self.cx.coordinate(name);
-        let symbol = self.cx.as_symbol(q).expect("coordinate is a symbol");
+        let symbol = self
+            .cx
+            .as_symbol(q)
+            .unwrap_or_else(|| unreachable!("a coordinate is a symbol"));
         let velocity = self
             .cx
             .derivative_symbol_of(symbol)
-            .expect("coordinates have rates");
+            .unwrap_or_else(|| unreachable!("coordinates have rates"));
         let acceleration = self
             .cx
             .derivative_symbol_of(velocity)
-            .expect("and accelerations");
+            .unwrap_or_else(|| unreachable!("and accelerations"));
         self.coordinates.push(Coordinate {
             symbol,
             velocity,
@@ -352,7 +322,10 @@ impl Model {
     /// Declares a parameter with an optional value.
     pub fn parameter(&mut self, name: &str, value: Option<Id>) -> Id {
         let p = self.cx.parameter(name);
-        let symbol = self.cx.as_symbol(p).expect("parameter is a symbol");
+        let symbol = self
+            .cx
+            .as_symbol(p)
+            .unwrap_or_else(|| unreachable!("a parameter is a symbol"));
         self.parameters.push(Parameter {
             symbol,
             value,
@@ -361,51 +334,54 @@ impl Model {
         p
     }
 
-    /// Adds a particle; returns its index.
-    pub fn add_particle(&mut self, name: &str, mass: Id, position: Vec2) -> usize {
-        let zero = self.cx.zero();
+    /// Adds a particle in the plane at (x, y); returns its index.
+    pub fn add_particle(&mut self, name: &str, mass: Id, position: [Id; 2]) -> usize {
+        let p = vector::planar(&mut self.cx, position[0], position[1]);
+        let none = vector::zero(&mut self.cx);
+        let inertia = Inertia::principal(&mut self.cx, none);
         self.bodies.push(Body {
             name: name.to_string(),
             mass,
-            inertia: zero,
-            position,
-            angle: zero,
-            is_particle: true,
+            inertia,
+            position: p,
+            rotation: None,
             origin: None,
         });
         self.bodies.len() - 1
     }
 
-    /// Adds a rigid body; returns its index.
+    /// Adds a planar rigid body at (x, y) turned by `angle` about z; returns its index.
     pub fn add_rigid_body(
         &mut self,
         name: &str,
         mass: Id,
         inertia: Id,
-        position: Vec2,
+        position: [Id; 2],
         angle: Id,
     ) -> usize {
+        let p = vector::planar(&mut self.cx, position[0], position[1]);
+        let inertia = Inertia::planar(&mut self.cx, inertia);
+        let rotation = Rotation::about(&mut self.cx, crate::geometry::Axis::Z, angle);
         self.bodies.push(Body {
             name: name.to_string(),
             mass,
             inertia,
-            position,
-            angle,
-            is_particle: false,
+            position: p,
+            rotation: Some(rotation),
             origin: None,
         });
         self.bodies.len() - 1
     }
 
-    /// Sets gravity g along (0, −1).
+    /// Sets gravity g along (0, −1, 0).
     pub fn set_gravity(&mut self, g: Id) {
         let zero = self.cx.zero();
         let down = self.cx.int(-1);
-        self.gravity = Some(Gravity {
+        self.elements.push(Box::new(crate::elements::Gravity {
             g,
-            direction: [zero, down],
+            direction: [zero, down, zero],
             origin: None,
-        });
+        }));
     }
 
     /// Velocity symbols q̇, in coordinate order.
@@ -463,12 +439,20 @@ impl Model {
         values
     }
 
-    /// Angle of an attachment (0 for the ground).
-    pub fn angle_of(&mut self, a: Attachment) -> Id {
-        match a {
-            Attachment::Ground => self.cx.zero(),
-            Attachment::Body(b) => self.bodies[b].angle,
-        }
+    /// Does every body move in the plane z = 0 and turn about z only?
+    pub fn is_planar(&self) -> bool {
+        self.bodies.iter().all(|b| {
+            self.cx
+                .as_number(b.position[2])
+                .is_some_and(|q| q.is_zero())
+                && b.rotation
+                    .as_ref()
+                    .is_none_or(|r| r.planar_angle().is_some())
+        }) && self.points.iter().all(|p| {
+            self.cx
+                .as_number(p.position[2])
+                .is_some_and(|q| q.is_zero())
+        })
     }
 
     /// The bodies of the subtree hanging from `body` through joints (itself included).

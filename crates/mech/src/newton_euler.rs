@@ -1,138 +1,169 @@
 //! The independent derivation used by `check`: Newton–Euler / d'Alembert in
 //! Kane's form. For every coordinate qᵢ,
 //!
-//! Σ_b (m_b r̈_b − F_b)·∂ṙ/∂q̇ᵢ + (I_b φ̈_b − M_b) ∂φ̇_b/∂q̇ᵢ = 0,
+//! Σ_b (m_b a_b − F_b)·∂v_b/∂q̇ᵢ + (I_b α_b + ω_b × I_b ω_b − M_b)·∂ω_b/∂q̇ᵢ = 0,
 //!
-//! with accelerations differentiated directly from positions, forces applied as
-//! vectors at their points (gravity at mass centres, springs and dampers at their
-//! end points) and projected on partial velocities ∂ṙ/∂q̇ᵢ — no energy function,
-//! no ∂/∂q. Only extra potentials (which have no force form) enter as −∂V/∂qᵢ.
+//! with Newton's law for each mass centre and Euler's equations in body axes,
+//! accelerations differentiated directly from positions, every load applied as
+//! what it is — a force at a material point, a moment on a body, an effort on a
+//! measure — and projected on partial velocities: no energy function, no ∂/∂q.
+//! Only potentials written by the user (which have no force form) enter as −∂V/∂qᵢ.
 
-use crate::derive::Derivation;
-use crate::kinematics::{body_kinematics, dot, scale, sub};
-use crate::loads::{
-    nonconservative_loads, point_velocity, rate, spring_scalar_loads, PointDampers,
-};
-use crate::model::{DamperKind, Model, SpringKind, Vec2};
-use sym::{Id, SymId};
+use crate::check::{CheckOptions, Perturbation};
+use crate::derivation::Derivation;
+use crate::element::{Load, Scene};
+use crate::geometry::vector;
+use crate::kinematics::{angular_velocity, body_kinematics, material_velocity, BodyKinematics};
+use crate::model::{Inertia, Model};
+use sym::{Context, Id};
 
-/// A force applied at a point, for projection on partial velocities.
-struct PointForce {
-    position: Vec2,
-    force: Vec2,
+/// The loads of every element as Newton–Euler applies them, with the
+/// perturbation of the options (if any) made: every load with its value, and the
+/// user potentials (which have no loads).
+fn applied(
+    model: &mut Model,
+    kin: &[BodyKinematics],
+    options: &CheckOptions,
+) -> (Vec<Load>, Vec<Id>) {
+    let mut loads = Vec::new();
+    let mut potentials = Vec::new();
+    for (i, e) in model.elements.iter().enumerate() {
+        let mut s = Scene {
+            cx: &mut model.cx,
+            bodies: &model.bodies,
+            kinematics: kin,
+            joints: &model.joints,
+        };
+        let factor = match options.perturbation {
+            Some(Perturbation::Element { index, factor }) if index == i => Some(factor),
+            _ => None,
+        };
+        let mine = e.loads(&mut s);
+        if mine.is_empty() {
+            if let Some(v) = e.potential_energy(&mut s) {
+                potentials.push(match factor {
+                    Some(f) => s.cx.mul2(f, v),
+                    None => v,
+                });
+            }
+            continue;
+        }
+        loads.extend(mine.into_iter().map(|l| match factor {
+            Some(f) => scaled(s.cx, l, f),
+            None => l,
+        }));
+    }
+    (loads, potentials)
 }
 
-fn point_forces(model: &mut Model) -> Vec<PointForce> {
-    let mut out = Vec::new();
-    if let Some(g) = model.gravity.clone() {
-        for b in 0..model.bodies.len() {
-            let mg = model.cx.mul2(model.bodies[b].mass, g.g);
-            let force = scale(model, mg, g.direction);
-            out.push(PointForce {
-                position: model.bodies[b].position,
-                force,
-            });
-        }
+fn scaled(cx: &mut Context, l: Load, f: Id) -> Load {
+    match l {
+        Load::Force { body, point, force } => Load::Force {
+            body,
+            point,
+            force: vector::scale(cx, f, force),
+        },
+        Load::Moment { body, moment } => Load::Moment {
+            body,
+            moment: vector::scale(cx, f, moment),
+        },
+        Load::Effort {
+            measure,
+            rate,
+            value,
+        } => Load::Effort {
+            measure,
+            rate,
+            value: cx.mul2(f, value),
+        },
     }
-    let mut pair =
-        |model: &mut Model, p1: usize, p2: usize, tension_of: &dyn Fn(&mut Model, Id) -> Id| {
-            let (r1, r2) = (model.points[p1].position, model.points[p2].position);
-            let d = sub(model, r2, r1);
-            let dd = dot(model, d, d);
-            let len = model.cx.sqrt(dd);
-            let tension = tension_of(model, len);
-            let inv = model.cx.powi(len, -1);
-            let u = scale(model, inv, d);
-            let neg = model.cx.neg(tension);
-            let f2 = scale(model, neg, u);
-            let f1 = scale(model, tension, u);
-            out.push(PointForce {
-                position: r2,
-                force: f2,
-            });
-            out.push(PointForce {
-                position: r1,
-                force: f1,
-            });
-        };
-    for i in 0..model.springs.len() {
-        let s = model.springs[i].clone();
-        if let SpringKind::Between(p1, p2) = s.kind {
-            pair(model, p1, p2, &|model, len| {
-                let stretch = model.cx.sub(len, s.free_length);
-                model.cx.mul2(s.stiffness, stretch)
-            });
-        }
-    }
-    for i in 0..model.dampers.len() {
-        let d = model.dampers[i].clone();
-        if let DamperKind::Between(p1, p2) = d.kind {
-            pair(model, p1, p2, &|model, len| {
-                let r = rate(model, len);
-                model.cx.mul2(d.coefficient, r)
-            });
-        }
-    }
-    out
 }
 
 /// The Newton–Euler equations Eᵢ (same sign convention as the Lagrange ones:
-/// inertia minus applied), simplified. `inertia_override` replaces the centroidal
-/// inertia of the given bodies in this path only (to test the checker itself).
+/// inertia minus applied), simplified. `options` may perturb one side of the
+/// comparison (a body's inertia, an element's loads) to test the checker itself.
 pub fn newton_euler_equations(
     model: &mut Model,
     derivation: &Derivation,
-    inertia_override: &[(usize, Id)],
+    options: &CheckOptions,
 ) -> Vec<Id> {
     let kin = body_kinematics(model);
-    let point_forces = point_forces(model);
-    // dampers between points act as the point forces above, not as scalar loads too
-    let mut scalar_loads = nonconservative_loads(model, PointDampers::AsForces);
-    scalar_loads.extend(spring_scalar_loads(model));
-    let coords: Vec<(SymId, SymId)> = model
+    let (loads, potentials) = applied(model, &kin, options);
+    let extra_v = model.cx.add(&potentials);
+    let coords: Vec<(sym::SymId, sym::SymId)> = model
         .coordinates
         .iter()
         .map(|c| (c.symbol, c.velocity))
         .collect();
-    let potentials: Vec<Id> = model.potentials.iter().map(|p| p.energy).collect();
-    let extra_v = model.cx.add(&potentials);
+    let inertias: Vec<Inertia> = model
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(b, body)| match options.perturbation {
+            Some(Perturbation::Inertia { body: pb, izz }) if pb == b => {
+                let mut i = body.inertia;
+                i.moments[2] = izz;
+                i
+            }
+            _ => body.inertia,
+        })
+        .collect();
+    let cx = &mut model.cx;
+    // inertia of each body: m a_G (ground frame) and I α + ω × I ω (body frame)
+    let euler: Vec<_> = kin
+        .iter()
+        .zip(&inertias)
+        .map(|(k, inertia)| {
+            let ia = inertia.apply(cx, k.angular_acceleration_body);
+            let iw = inertia.apply(cx, k.angular_velocity_body);
+            let gyro = vector::cross(cx, k.angular_velocity_body, iw);
+            vector::add(cx, ia, gyro)
+        })
+        .collect();
+    // the velocity each load's work is done through
+    let load_rates: Vec<vector::Vec3> = loads
+        .iter()
+        .map(|l| match *l {
+            Load::Force {
+                body: Some(b),
+                point,
+                ..
+            } => material_velocity(cx, &kin, b, point),
+            Load::Force {
+                body: None, point, ..
+            } => vector::rate(cx, point),
+            Load::Moment { body, .. } => angular_velocity(cx, &kin, body),
+            Load::Effort { rate, .. } => [rate, cx.zero(), cx.zero()],
+        })
+        .collect();
     let mut out = Vec::with_capacity(coords.len());
     for &(q, qd) in &coords {
         let mut terms: Vec<Id> = Vec::new();
         for (b, k) in kin.iter().enumerate() {
-            let partial = [
-                model.cx.diff(k.velocity[0], qd),
-                model.cx.diff(k.velocity[1], qd),
-            ];
-            let ma = scale(model, model.bodies[b].mass, k.acceleration);
-            terms.push(dot(model, ma, partial));
-            let inertia = inertia_override
-                .iter()
-                .find(|(ob, _)| *ob == b)
-                .map_or(model.bodies[b].inertia, |&(_, i)| i);
-            let pw = model.cx.diff(k.angular_velocity, qd);
-            terms.push(model.cx.mul(&[inertia, k.angular_acceleration, pw]));
+            let dv = vector::partial(cx, k.velocity, qd);
+            let ma = vector::scale(cx, model.bodies[b].mass, k.acceleration);
+            terms.push(vector::dot(cx, ma, dv));
+            let dw = vector::partial(cx, k.angular_velocity_body, qd);
+            terms.push(vector::dot(cx, euler[b], dw));
         }
-        for pf in &point_forces {
-            let v = point_velocity(model, pf.position);
-            let partial = [model.cx.diff(v[0], qd), model.cx.diff(v[1], qd)];
-            let w = dot(model, pf.force, partial);
-            terms.push(model.cx.neg(w));
-        }
-        for l in &scalar_loads {
-            let p = model.cx.diff(l.rate, qd);
-            let w = model.cx.mul2(l.value, p);
-            terms.push(model.cx.neg(w));
+        for (l, &rate) in loads.iter().zip(&load_rates) {
+            let partial = vector::partial(cx, rate, qd);
+            let work = match *l {
+                Load::Force { force, .. } => vector::dot(cx, force, partial),
+                Load::Moment { moment, .. } => vector::dot(cx, moment, partial),
+                Load::Effort { value, .. } => cx.mul2(value, partial[0]),
+            };
+            terms.push(cx.neg(work));
         }
         for f in &derivation.frictions {
-            // the friction moment acts on the relative angle of its joint
-            let p = model.cx.diff(f.relative_rate, qd);
-            let w = model.cx.mul2(f.moment, p);
-            terms.push(model.cx.neg(w));
+            // the friction effort acts on the relative rate of its joint
+            let p = cx.diff(f.relative_rate, qd);
+            let w = cx.mul2(f.moment, p);
+            terms.push(cx.neg(w));
         }
-        terms.push(model.cx.diff(extra_v, q));
-        let e = model.cx.add(&terms);
-        out.push(model.cx.simplify(e));
+        terms.push(cx.diff(extra_v, q));
+        let e = cx.add(&terms);
+        out.push(cx.simplify(e));
     }
     out
 }

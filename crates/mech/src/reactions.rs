@@ -2,38 +2,45 @@
 //! R = Σ_{b ∈ subtree} m_b r̈_b − Σ (external forces on the subtree).
 //!
 //! The subtree must connect to the rest of the system only through that joint.
-//! Loads without a place (springs and dampers on a coordinate expression, extra
-//! potentials) contribute no force here.
+//! Loads without a place (efforts on scalar measures, user potentials) contribute
+//! no force here; forces transmitted through the joint itself (its damper, its
+//! friction) are part of R.
 
-use crate::kinematics::{scale, BodyKinematics};
-use crate::loads::BodyForce;
-use crate::model::{Model, Vec2};
+use crate::element::Load;
+use crate::geometry::{vector, Vec3};
+use crate::kinematics::BodyKinematics;
+use crate::model::{Attachment, Model};
 
 /// The force the parent exerts on the child at every joint, in (q, q̇, q̈, t),
 /// simplified, in joint order.
-pub fn joint_reactions(
-    model: &mut Model,
-    kin: &[BodyKinematics],
-    forces: &[BodyForce],
-) -> Vec<Vec2> {
+pub fn joint_reactions(model: &mut Model, kin: &[BodyKinematics], loads: &[Load]) -> Vec<Vec3> {
     (0..model.joints.len())
         .map(|j| {
-            let child = model.joints[j].child;
-            let subtree = model.subtree(child);
-            let mut rx = Vec::new();
-            let mut ry = Vec::new();
+            let subtree = model.subtree(model.joints[j].child);
+            let cx = &mut model.cx;
+            let mut parts: [Vec<sym::Id>; 3] = Default::default();
             for &b in &subtree {
-                let ma = scale(model, model.bodies[b].mass, kin[b].acceleration);
-                rx.push(ma[0]);
-                ry.push(ma[1]);
+                let ma = vector::scale(cx, model.bodies[b].mass, kin[b].acceleration);
+                for k in 0..3 {
+                    parts[k].push(ma[k]);
+                }
             }
-            for f in forces.iter().filter(|f| subtree.contains(&f.body)) {
-                rx.push(model.cx.neg(f.force[0]));
-                ry.push(model.cx.neg(f.force[1]));
+            for l in loads {
+                if let Load::Force {
+                    body: Some(Attachment::Body(b)),
+                    force,
+                    ..
+                } = l
+                {
+                    if subtree.contains(b) {
+                        for k in 0..3 {
+                            parts[k].push(cx.neg(force[k]));
+                        }
+                    }
+                }
             }
-            let x = model.cx.add(&rx);
-            let y = model.cx.add(&ry);
-            [model.cx.simplify(x), model.cx.simplify(y)]
+            let sum = parts.map(|p| cx.add(&p));
+            vector::simplified(cx, sum)
         })
         .collect()
 }

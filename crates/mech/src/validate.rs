@@ -1,22 +1,26 @@
 //! Checks a model before deriving: every coordinate moves some body, every body
-//! has mass, the joints form a tree, friction sits in joints that move, springs
-//! and dampers join points that can separate. Each check returns indices, so that
-//! the model-file reader can point at the statement and [`derive`](crate::derive)
-//! can refuse a model built in Rust.
+//! has mass, the joints form a tree, friction sits in joints that move. Each
+//! check returns indices, so that the model-file reader can point at the
+//! statement and [`derive`](crate::derive) can refuse a model built in Rust.
 
+use crate::element::Scene;
 use crate::error::DeriveError;
-use crate::loads::relative_angle;
-use crate::model::{Attachment, DamperKind, Model, SpringKind};
+use crate::kinematics::{body_kinematics, BodyKinematics};
+use crate::model::{Attachment, Model};
 
-/// Index of the first coordinate that no body's position or angle depends on.
+/// Index of the first coordinate that no body's position or orientation depends on.
 pub fn unused_coordinate(model: &Model) -> Option<usize> {
     (0..model.coordinates.len()).find(|&i| {
         let q = model.coordinates[i].symbol;
         !model.bodies.iter().any(|b| {
-            b.position
+            let rotation = b
+                .rotation
                 .iter()
-                .chain(std::iter::once(&b.angle))
-                .any(|&e| model.cx.depends_on(e, q))
+                .flat_map(|r| r.matrix.into_iter().flatten());
+            b.position
+                .into_iter()
+                .chain(rotation)
+                .any(|e| model.cx.depends_on(e, q))
         })
     })
 }
@@ -83,59 +87,36 @@ pub fn joint_problem(model: &Model) -> Option<JointProblem> {
 }
 
 /// Index (into the frictions) of the first friction in a joint whose relative
-/// angle never changes: there is nothing for it to resist.
-pub fn friction_without_rotation(model: &mut Model) -> Option<usize> {
+/// motion is identically zero (or that has no single relative rate, a ball
+/// joint): there is nothing for it to resist.
+pub fn friction_without_motion(model: &mut Model, kin: Option<&[BodyKinematics]>) -> Option<usize> {
+    if model.frictions.is_empty() {
+        return None;
+    }
+    let owned;
+    let kin = match kin {
+        Some(k) => k,
+        None => {
+            owned = body_kinematics(model);
+            &owned
+        }
+    };
     (0..model.frictions.len()).find(|&k| {
         let j = model.frictions[k].joint;
-        let phi = relative_angle(model, j);
-        let coords: Vec<_> = model.coordinates.iter().map(|c| c.symbol).collect();
-        let t = model.cx.time();
-        !coords
-            .iter()
-            .chain(std::iter::once(&t))
-            .any(|&q| model.cx.depends_on(phi, q))
+        let mut s = Scene {
+            cx: &mut model.cx,
+            bodies: &model.bodies,
+            kinematics: kin,
+            joints: &model.joints,
+        };
+        match crate::joints::relative_rate(&mut s, j) {
+            Some(w) => model.cx.is_zero(w),
+            None => true,
+        }
     })
 }
 
-/// A spring or damper whose two points are always at the same place (so that the
-/// direction of its force is undefined).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CoincidentPoints {
-    /// Index into the springs.
-    Spring(usize),
-    /// Index into the dampers.
-    Damper(usize),
-}
-
-/// The first spring or damper `between` two points that coincide identically.
-pub fn coincident_points(model: &mut Model) -> Option<CoincidentPoints> {
-    let pairs: Vec<(CoincidentPoints, usize, usize)> = model
-        .springs
-        .iter()
-        .enumerate()
-        .filter_map(|(i, s)| match s.kind {
-            SpringKind::Between(a, b) => Some((CoincidentPoints::Spring(i), a, b)),
-            SpringKind::On(_) => None,
-        })
-        .chain(
-            model
-                .dampers
-                .iter()
-                .enumerate()
-                .filter_map(|(i, d)| match d.kind {
-                    DamperKind::Between(a, b) => Some((CoincidentPoints::Damper(i), a, b)),
-                    _ => None,
-                }),
-        )
-        .collect();
-    pairs.into_iter().find_map(|(what, a, b)| {
-        let (pa, pb) = (model.points[a].position, model.points[b].position);
-        let same = (0..2).all(|k| model.cx.equivalent(pa[k], pb[k]));
-        same.then_some(what)
-    })
-}
-
-/// Runs every check.
+/// Runs the checks that need no kinematics.
 pub fn validate(model: &mut Model) -> Result<(), DeriveError> {
     if model.coordinates.is_empty() {
         return Err(DeriveError::NoCoordinates);
@@ -160,19 +141,6 @@ pub fn validate(model: &mut Model) -> Result<(), DeriveError> {
             joint: model.joints[joint].name.clone(),
             problem: p,
         });
-    }
-    if let Some(k) = friction_without_rotation(model) {
-        let j = model.frictions[k].joint;
-        return Err(DeriveError::FrictionWithoutRotation {
-            joint: model.joints[j].name.clone(),
-        });
-    }
-    if let Some(c) = coincident_points(model) {
-        let what = match c {
-            CoincidentPoints::Spring(_) => "spring",
-            CoincidentPoints::Damper(_) => "damper",
-        };
-        return Err(DeriveError::CoincidentPoints { what });
     }
     Ok(())
 }

@@ -1,16 +1,19 @@
 //! Typed statements into a [`mech::Model`]: bodies first, then points, joints and
 //! the elements that refer to them, each expression built against the role it
-//! plays; then the checks that need the whole model (the joint tree, friction in
-//! joints that move, springs between points that separate), reported at the
-//! statement they concern.
+//! plays, one method per statement kind.
 
 use crate::clauses::{Expr, NameRef, Vector};
 use crate::scope::{self, Role, Scope};
 use crate::source::{Source, R};
 use crate::statements::{Decl, JointSpec, Kind, Normal, Place, Target};
+use mech::elements::{
+    AppliedForce, AppliedMoment, Damper, DamperTarget, GeneralizedForce, Gravity, Potential,
+    Spring, SpringTarget,
+};
+use mech::geometry::{vector, Axis, Rotation};
 use mech::{
-    Attachment, Body, Damper, DamperKind, Force, Friction, Gravity, Joint, JointKind, Model,
-    Moment, NormalForce, Origin, Point, Potential, Spring, SpringKind, Vec2,
+    Anchor, Attachment, Body, Friction, Inertia, Joint, JointKind, Model, NormalForce, Origin,
+    Point, Vec3,
 };
 use std::collections::HashMap;
 use std::ops::Range;
@@ -22,6 +25,8 @@ pub(crate) struct Tables {
     pub bodies: HashMap<String, usize>,
     pub points: HashMap<String, usize>,
     pub joints: HashMap<String, usize>,
+    /// Coordinates by name, for loads that act on a coordinate.
+    pub coordinates: HashMap<String, SymId>,
 }
 
 pub(crate) struct Builder<'a> {
@@ -31,6 +36,8 @@ pub(crate) struct Builder<'a> {
     pub model: &'a mut Model,
     /// Numeric values of the parameters that have one, for sign checks.
     pub values: HashMap<SymId, f64>,
+    /// The statement that declared gravity, once one has.
+    pub gravity: Option<Range<usize>>,
 }
 
 impl Builder<'_> {
@@ -38,25 +45,28 @@ impl Builder<'_> {
         self.scope.build(self.src, &mut self.model.cx, e, role)
     }
 
-    fn vector2(&mut self, v: &Vector, role: &Role) -> R<Vec2> {
-        if v.parts.len() != 2 {
+    /// A vector of two components (z = 0) or three.
+    fn vector(&mut self, v: &Vector, role: &Role) -> R<Vec3> {
+        if !(2..=3).contains(&v.parts.len()) {
             return Err(self.src.err(
                 v.span.clone(),
                 format!(
-                    "expected a 2-vector `(x, y)`: found {} components",
+                    "expected a vector `(x, y)` or `(x, y, z)`: found {} components",
                     v.parts.len()
                 ),
-                "not a 2-vector",
-                Some("models are planar: vectors have two components, x and y".into()),
+                "not a vector",
+                Some("a vector has two components (in the plane) or three".into()),
             ));
         }
-        let x = self.expr(&v.parts[0], role)?;
-        let y = self.expr(&v.parts[1], role)?;
+        let mut out = vector::zero(&mut self.model.cx);
+        for (k, p) in v.parts.iter().enumerate() {
+            out[k] = self.expr(p, role)?;
+        }
         match &v.scale {
-            None => Ok([x, y]),
+            None => Ok(out),
             Some(s) => {
                 let s = self.expr(s, role)?;
-                Ok([self.model.cx.mul2(s, x), self.model.cx.mul2(s, y)])
+                Ok(vector::scale(&mut self.model.cx, s, out))
             }
         }
     }
@@ -87,18 +97,6 @@ impl Builder<'_> {
                     Some(hint),
                 )
             })
-    }
-
-    fn moving_body(&self, n: &NameRef, what: &str) -> R<usize> {
-        match self.body_ref(n)? {
-            Attachment::Body(b) => Ok(b),
-            Attachment::Ground => Err(self.src.err(
-                n.span.clone(),
-                format!("{what} must be a body, not the ground"),
-                "is the ground",
-                None,
-            )),
-        }
     }
 
     fn point_ref(&self, n: &NameRef) -> R<usize> {
@@ -136,6 +134,14 @@ impl Builder<'_> {
         })
     }
 
+    fn anchor(&self, p: usize) -> Anchor {
+        let p = &self.model.points[p];
+        Anchor {
+            body: p.body,
+            position: p.position,
+        }
+    }
+
     /// The value of a constant expression with the model's parameter values, when
     /// every parameter in it has one.
     fn numeric(&mut self, e: Id) -> Option<f64> {
@@ -144,16 +150,17 @@ impl Builder<'_> {
         v.is_finite().then_some(v)
     }
 
-    /// A quantity that cannot be negative (a mass, a stiffness, a coefficient).
-    fn not_negative(&mut self, e: Id, span: Range<usize>, what: &str) -> R<()> {
-        match self.numeric(e) {
-            Some(v) if v < 0.0 => Err(self.src.err(
-                span,
-                format!("{what} is negative ({v} with the parameter values given)"),
+    /// A quantity that cannot be negative (a stiffness, a coefficient).
+    fn not_negative(&mut self, e: &Expr, role: &Role, what: &str) -> R<Id> {
+        let v = self.expr(e, role)?;
+        match self.numeric(v) {
+            Some(x) if x < 0.0 => Err(self.src.err(
+                e.span.clone(),
+                format!("{what} is negative ({x} with the parameter values given)"),
                 "negative",
                 Some(format!("{what} must be zero or positive")),
             )),
-            _ => Ok(()),
+            _ => Ok(v),
         }
     }
 
@@ -162,229 +169,339 @@ impl Builder<'_> {
         let origin = Some(Origin(index as u32));
         let name = d.name.as_ref().map(|n| n.name.clone()).unwrap_or_default();
         match &d.kind {
-            Kind::Particle { mass, at } => {
-                let mass = self.mass(mass, &name)?;
-                let position = self.vector2(at, &scope::POSITION)?;
-                let zero = self.model.cx.zero();
-                self.model.bodies.push(Body {
-                    name,
-                    mass,
-                    inertia: zero,
-                    position,
-                    angle: zero,
-                    is_particle: true,
-                    origin,
-                });
-            }
+            Kind::Particle { mass, at } => self.particle(name, mass, at, origin),
             Kind::Body {
                 mass,
                 inertia,
                 at,
                 angle,
-            } => {
-                let mass = self.mass(mass, &name)?;
-                let i = self.expr(inertia, &scope::INERTIA)?;
-                self.not_negative(i, inertia.span.clone(), &format!("the inertia of `{name}`"))?;
-                let position = self.vector2(at, &scope::POSITION)?;
-                let angle = self.expr(angle, &scope::ANGLE)?;
-                self.model.bodies.push(Body {
-                    name,
-                    mass,
-                    inertia: i,
-                    position,
-                    angle,
-                    is_particle: false,
-                    origin,
-                });
-            }
-            Kind::Point { on, at } => {
-                let body = self.body_ref(on)?;
-                let position = self.vector2(at, &scope::POSITION)?;
-                self.model.points.push(Point {
-                    name,
-                    body,
-                    position,
-                    origin,
-                });
-            }
+            } => self.body(name, mass, inertia, at, angle, origin),
+            Kind::Point { on, at } => self.point(name, on, at, origin),
             Kind::Joint {
                 spec,
                 parent,
                 child,
                 at,
-            } => {
-                let parent = self.body_ref(parent)?;
-                let child = match self.body_ref(child)? {
-                    Attachment::Body(b) => b,
-                    Attachment::Ground => {
-                        return Err(self.src.err(
-                            child.span.clone(),
-                            "the child of a joint must be a body",
-                            "is the ground",
-                            Some("list the parent (towards the ground) first".into()),
-                        ))
-                    }
-                };
-                let position = self.vector2(at, &scope::POSITION)?;
-                let kind = match spec {
-                    JointSpec::Pin => JointKind::Pin,
-                    JointSpec::Slider { along } => {
-                        let axis = self.vector2(along, &scope::DIRECTION)?;
-                        self.nonzero_direction(axis, along.span.clone())?;
-                        JointKind::Slider { axis }
-                    }
-                };
-                self.model.joints.push(Joint {
-                    name,
-                    kind,
-                    parent,
-                    child,
-                    position,
-                    origin,
-                });
-            }
-            Kind::Gravity { g, along } => self.gravity(d, g, along.as_ref(), origin)?,
+            } => self.joint(name, spec, parent, child, at, origin),
+            Kind::Gravity { g, along } => self.gravity(d, g, along.as_ref(), origin),
             Kind::Spring {
                 stiffness,
                 length,
                 target,
-            } => {
-                let k = self.expr(stiffness, &scope::STIFFNESS)?;
-                self.not_negative(k, stiffness.span.clone(), "a stiffness")?;
-                let free_length = match length {
-                    Some(l) => {
-                        let v = self.expr(l, &scope::FREE_LENGTH)?;
-                        self.not_negative(v, l.span.clone(), "a free length")?;
-                        v
-                    }
-                    None => self.model.cx.zero(),
-                };
-                let kind = match target {
-                    Target::On(e) => SpringKind::On(self.expr(e, &scope::SPRING_MEASURE)?),
-                    Target::Between(a, b) => {
-                        let (a, b) = self.point_pair(a, b, "spring")?;
-                        SpringKind::Between(a, b)
-                    }
-                    Target::At(_) => unreachable!("springs are read without `at`"),
-                };
-                self.model.springs.push(Spring {
-                    stiffness: k,
-                    free_length,
-                    kind,
-                    origin,
-                });
-            }
+            } => self.spring(stiffness, length.as_ref(), target, origin),
             Kind::Damper {
                 coefficient,
                 target,
-            } => {
-                let c = self.expr(coefficient, &scope::DAMPING)?;
-                self.not_negative(c, coefficient.span.clone(), "a damping coefficient")?;
-                let kind = match target {
-                    Target::On(e) => DamperKind::On(self.expr(e, &scope::DAMPER_MEASURE)?),
-                    Target::Between(a, b) => {
-                        let (a, b) = self.point_pair(a, b, "damper")?;
-                        DamperKind::Between(a, b)
-                    }
-                    Target::At(j) => DamperKind::Joint(self.joint_ref(j)?),
-                };
-                self.model.dampers.push(Damper {
-                    coefficient: c,
-                    kind,
-                    origin,
-                });
-            }
+            } => self.damper(coefficient, target, origin),
             Kind::Potential { energy } => {
                 let energy = self.expr(energy, &scope::POTENTIAL)?;
-                self.model.potentials.push(Potential { energy, origin });
+                self.model
+                    .elements
+                    .push(Box::new(Potential { energy, origin }));
+                Ok(())
             }
-            Kind::Force { vector, place } => {
-                let vector = self.vector2(vector, &scope::FORCE)?;
-                let (body, position) = match place {
-                    Place::Point(p) => {
-                        let p = self.point_ref(p)?;
-                        (
-                            Some(self.model.points[p].body),
-                            self.model.points[p].position,
-                        )
-                    }
-                    Place::Position { at, on } => {
-                        let position = self.vector2(at, &scope::POSITION)?;
-                        let body = on.as_ref().map(|b| self.body_ref(b)).transpose()?;
-                        (body, position)
-                    }
-                };
-                self.model.forces.push(Force {
-                    body,
-                    position,
-                    vector,
-                    origin,
-                });
-            }
+            Kind::Force { vector, place } => self.force(vector, place, origin),
             Kind::Moment {
                 value,
                 on,
                 reaction,
-            } => {
-                let value = self.expr(value, &scope::MOMENT)?;
-                let body = self.moving_body(on, "what a moment turns")?;
-                let reaction = reaction.as_ref().map(|b| self.body_ref(b)).transpose()?;
-                self.model.moments.push(Moment {
-                    body,
-                    reaction,
-                    value,
-                    origin,
-                });
-            }
+            } => self.moment(value, on, reaction.as_ref(), origin),
             Kind::Friction {
                 joint,
                 coefficient,
                 radius,
                 normal,
-            } => {
-                let j = self.joint_ref(joint)?;
-                if !matches!(self.model.joints[j].kind, JointKind::Pin) {
-                    return Err(self.src.err(
-                        joint.span.clone(),
-                        "joint friction is modelled for pin joints",
-                        "not a pin",
-                        None,
-                    ));
-                }
-                let mu = self.expr(coefficient, &scope::FRICTION_COEFFICIENT)?;
-                self.not_negative(mu, coefficient.span.clone(), "a friction coefficient")?;
-                let e = self.expr(radius, &scope::RADIUS)?;
-                self.not_negative(e, radius.span.clone(), "a pin radius")?;
-                let normal = match normal {
-                    Normal::Resultant => NormalForce::Resultant,
-                    Normal::Along(u) => {
-                        let u2 = self.vector2(u, &scope::DIRECTION)?;
-                        self.nonzero_direction(u2, u.span.clone())?;
-                        NormalForce::Along(u2)
-                    }
-                };
-                let s = format!("s_{}", self.model.joints[j].name);
-                let s = self.model.cx.parameter(&s);
-                let direction = self
-                    .model
-                    .cx
-                    .as_symbol(s)
-                    .unwrap_or_else(|| unreachable!("a parameter is a symbol"));
-                self.model.frictions.push(Friction {
-                    joint: j,
-                    coefficient: mu,
-                    radius: e,
-                    normal,
-                    direction,
-                    origin,
-                });
-            }
+            } => self.friction(joint, coefficient, radius, normal, origin),
             // symbols are built by the scope
             Kind::Parameter { .. }
             | Kind::Let { .. }
             | Kind::Coordinate { .. }
-            | Kind::Input { .. } => {}
+            | Kind::Input { .. } => Ok(()),
         }
+    }
+
+    fn particle(
+        &mut self,
+        name: String,
+        mass: &Expr,
+        at: &Vector,
+        origin: Option<Origin>,
+    ) -> R<()> {
+        let mass = self.mass(mass, &name)?;
+        let position = self.vector(at, &scope::POSITION)?;
+        let none = vector::zero(&mut self.model.cx);
+        let inertia = Inertia::principal(&mut self.model.cx, none);
+        self.model.bodies.push(Body {
+            name,
+            mass,
+            inertia,
+            position,
+            rotation: None,
+            origin,
+        });
+        Ok(())
+    }
+
+    fn body(
+        &mut self,
+        name: String,
+        mass: &Expr,
+        inertia: &Expr,
+        at: &Vector,
+        angle: &Expr,
+        origin: Option<Origin>,
+    ) -> R<()> {
+        let mass = self.mass(mass, &name)?;
+        let izz = self.not_negative(
+            inertia,
+            &scope::INERTIA,
+            &format!("the inertia of `{name}`"),
+        )?;
+        let position = self.vector(at, &scope::POSITION)?;
+        let angle = self.expr(angle, &scope::ANGLE)?;
+        let rotation = Rotation::about(&mut self.model.cx, Axis::Z, angle);
+        let inertia = Inertia::planar(&mut self.model.cx, izz);
+        self.model.bodies.push(Body {
+            name,
+            mass,
+            inertia,
+            position,
+            rotation: Some(rotation),
+            origin,
+        });
+        Ok(())
+    }
+
+    fn point(&mut self, name: String, on: &NameRef, at: &Vector, origin: Option<Origin>) -> R<()> {
+        let body = self.body_ref(on)?;
+        let position = self.vector(at, &scope::POSITION)?;
+        self.model.points.push(Point {
+            name,
+            body,
+            position,
+            origin,
+        });
+        Ok(())
+    }
+
+    fn joint(
+        &mut self,
+        name: String,
+        spec: &JointSpec,
+        parent: &NameRef,
+        child: &NameRef,
+        at: &Vector,
+        origin: Option<Origin>,
+    ) -> R<()> {
+        let parent = self.body_ref(parent)?;
+        let child = match self.body_ref(child)? {
+            Attachment::Body(b) => b,
+            Attachment::Ground => {
+                return Err(self.src.err(
+                    child.span.clone(),
+                    "the child of a joint must be a body",
+                    "is the ground",
+                    Some("list the parent (towards the ground) first".into()),
+                ))
+            }
+        };
+        let position = self.vector(at, &scope::POSITION)?;
+        let kind = match spec {
+            JointSpec::Pin => {
+                let (z, o) = (self.model.cx.zero(), self.model.cx.one());
+                JointKind::Pin { axis: [z, z, o] }
+            }
+            JointSpec::Slider { along } => {
+                let axis = self.vector(along, &scope::DIRECTION)?;
+                self.nonzero_direction(axis, along.span.clone())?;
+                JointKind::Slider { axis }
+            }
+        };
+        self.model.joints.push(Joint {
+            name,
+            kind,
+            parent,
+            child,
+            position,
+            origin,
+        });
+        Ok(())
+    }
+
+    fn spring(
+        &mut self,
+        stiffness: &Expr,
+        length: Option<&Expr>,
+        target: &Target,
+        origin: Option<Origin>,
+    ) -> R<()> {
+        let k = self.not_negative(stiffness, &scope::STIFFNESS, "a stiffness")?;
+        let free_length = match length {
+            Some(l) => self.not_negative(l, &scope::FREE_LENGTH, "a free length")?,
+            None => self.model.cx.zero(),
+        };
+        let target = match target {
+            Target::On(e) => SpringTarget::Measure(self.expr(e, &scope::SPRING_MEASURE)?),
+            Target::Between(a, b) => {
+                let (a, b) = self.point_pair(a, b, "spring")?;
+                SpringTarget::Between(a, b)
+            }
+            Target::At(j) => {
+                return Err(self.src.err(
+                    j.span.clone(),
+                    "a spring takes `on EXPR` or `between P1 P2`",
+                    "not for a spring",
+                    None,
+                ))
+            }
+        };
+        self.model.elements.push(Box::new(Spring {
+            stiffness: k,
+            free_length,
+            target,
+            origin,
+        }));
+        Ok(())
+    }
+
+    fn damper(&mut self, coefficient: &Expr, target: &Target, origin: Option<Origin>) -> R<()> {
+        let c = self.not_negative(coefficient, &scope::DAMPING, "a damping coefficient")?;
+        let target = match target {
+            Target::On(e) => DamperTarget::Measure(self.expr(e, &scope::DAMPER_MEASURE)?),
+            Target::Between(a, b) => {
+                let (a, b) = self.point_pair(a, b, "damper")?;
+                DamperTarget::Between(a, b)
+            }
+            Target::At(j) => {
+                let j = self.joint_ref(j)?;
+                DamperTarget::Joint(j)
+            }
+        };
+        self.model.elements.push(Box::new(Damper {
+            coefficient: c,
+            target,
+            origin,
+        }));
+        Ok(())
+    }
+
+    fn force(&mut self, vector: &Vector, place: &Place, origin: Option<Origin>) -> R<()> {
+        let v = self.vector(vector, &scope::FORCE)?;
+        let (body, position) = match place {
+            Place::Point(p) => {
+                let p = self.point_ref(p)?;
+                let a = self.anchor(p);
+                (Some(a.body), a.position)
+            }
+            Place::Position { at, on } => {
+                let position = self.vector(at, &scope::POSITION)?;
+                let body = on.as_ref().map(|b| self.body_ref(b)).transpose()?;
+                (body, position)
+            }
+        };
+        self.model.elements.push(Box::new(AppliedForce {
+            body,
+            position,
+            vector: v,
+            origin,
+        }));
+        Ok(())
+    }
+
+    fn moment(
+        &mut self,
+        value: &Expr,
+        on: &NameRef,
+        reaction: Option<&NameRef>,
+        origin: Option<Origin>,
+    ) -> R<()> {
+        let value = self.expr(value, &scope::MOMENT)?;
+        // a moment on a coordinate is its generalized force
+        if let Some(&q) = self.tables.coordinates.get(&on.name) {
+            if let Some(r) = reaction {
+                return Err(self.src.err(
+                    r.span.clone(),
+                    "a moment on a coordinate takes no `reaction`",
+                    "not for a coordinate",
+                    None,
+                ));
+            }
+            self.model.elements.push(Box::new(GeneralizedForce {
+                coordinate: q,
+                value,
+                origin,
+            }));
+            return Ok(());
+        }
+        let body = match self.body_ref(on)? {
+            Attachment::Body(b) => b,
+            Attachment::Ground => {
+                return Err(self.src.err(
+                    on.span.clone(),
+                    "a moment acts on a body, not on the ground",
+                    "is the ground",
+                    None,
+                ))
+            }
+        };
+        let reaction = reaction.map(|b| self.body_ref(b)).transpose()?;
+        let z = self.model.cx.zero();
+        self.model.elements.push(Box::new(AppliedMoment {
+            body,
+            reaction,
+            value: [z, z, value],
+            origin,
+        }));
+        Ok(())
+    }
+
+    fn friction(
+        &mut self,
+        joint: &NameRef,
+        coefficient: &Expr,
+        radius: &Expr,
+        normal: &Normal,
+        origin: Option<Origin>,
+    ) -> R<()> {
+        let j = self.joint_ref(joint)?;
+        if !matches!(self.model.joints[j].kind, JointKind::Pin { .. }) {
+            return Err(self.src.err(
+                joint.span.clone(),
+                "joint friction is modelled for pin joints",
+                "not a pin",
+                None,
+            ));
+        }
+        let mu = self.not_negative(
+            coefficient,
+            &scope::FRICTION_COEFFICIENT,
+            "a friction coefficient",
+        )?;
+        let e = self.not_negative(radius, &scope::RADIUS, "a pin radius")?;
+        let normal = match normal {
+            Normal::Resultant => NormalForce::Resultant,
+            Normal::Along(u) => {
+                let u3 = self.vector(u, &scope::DIRECTION)?;
+                self.nonzero_direction(u3, u.span.clone())?;
+                NormalForce::Along(u3)
+            }
+        };
+        let s = format!("s_{}", self.model.joints[j].name);
+        let s = self.model.cx.parameter(&s);
+        let direction = self
+            .model
+            .cx
+            .as_symbol(s)
+            .unwrap_or_else(|| unreachable!("a parameter is a symbol"));
+        self.model.frictions.push(Friction {
+            joint: j,
+            coefficient: mu,
+            static_coefficient: None,
+            radius: Some(e),
+            normal,
+            direction,
+            origin,
+        });
         Ok(())
     }
 
@@ -412,10 +529,8 @@ impl Builder<'_> {
         }
     }
 
-    fn nonzero_direction(&mut self, u: Vec2, span: Range<usize>) -> R<()> {
-        let (a, b) = (self.model.cx.powi(u[0], 2), self.model.cx.powi(u[1], 2));
-        let n2 = self.model.cx.add2(a, b);
-        if self.model.cx.is_zero(n2) {
+    fn nonzero_direction(&mut self, u: Vec3, span: Range<usize>) -> R<()> {
+        if vector::is_zero(&mut self.model.cx, u) {
             return Err(self.src.err(
                 span,
                 "a direction of zero length",
@@ -426,7 +541,8 @@ impl Builder<'_> {
         Ok(())
     }
 
-    fn point_pair(&self, a: &NameRef, b: &NameRef, what: &str) -> R<(usize, usize)> {
+    /// Two different points that can separate, as anchors.
+    fn point_pair(&mut self, a: &NameRef, b: &NameRef, what: &str) -> R<(Anchor, Anchor)> {
         let (pa, pb) = (self.point_ref(a)?, self.point_ref(b)?);
         if pa == pb {
             return Err(self.src.err(
@@ -436,7 +552,19 @@ impl Builder<'_> {
                 Some(format!("a {what} joins two different points")),
             ));
         }
-        Ok((pa, pb))
+        let (aa, ab) = (self.anchor(pa), self.anchor(pb));
+        let apart = vector::sub(&mut self.model.cx, ab.position, aa.position);
+        if vector::is_zero(&mut self.model.cx, apart) {
+            return Err(self.src.err(
+                a.span.start..b.span.end,
+                format!("this {what} joins two points that are always at the same place"),
+                "zero length",
+                Some(format!(
+                    "the direction of a {what}'s force needs points that can separate"
+                )),
+            ));
+        }
+        Ok((aa, ab))
     }
 
     fn gravity(
@@ -446,7 +574,7 @@ impl Builder<'_> {
         along: Option<&Vector>,
         origin: Option<Origin>,
     ) -> R<()> {
-        if self.model.gravity.is_some() {
+        if self.gravity.is_some() {
             return Err(self.src.err(
                 d.keyword.clone(),
                 "gravity is given twice",
@@ -454,25 +582,28 @@ impl Builder<'_> {
                 None,
             ));
         }
+        self.gravity = Some(d.span.clone());
         let g = self.expr(g, &scope::GRAVITY)?;
         let direction = match along {
             Some(v) => {
-                let u = self.vector2(v, &scope::GRAVITY)?;
+                let u = self.vector(v, &scope::GRAVITY)?;
                 self.nonzero_direction(u, v.span.clone())?;
                 let cx = &mut self.model.cx;
-                let (a, b) = (cx.powi(u[0], 2), cx.powi(u[1], 2));
-                let n2 = cx.add2(a, b);
+                let n2 = vector::dot(cx, u, u);
                 let n2 = cx.simplify(n2);
                 let inv = cx.pow(n2, sym::Rational::new(-1, 2));
-                [cx.mul2(u[0], inv), cx.mul2(u[1], inv)]
+                vector::scale(cx, inv, u)
             }
-            None => [self.model.cx.zero(), self.model.cx.int(-1)],
+            None => {
+                let (z, down) = (self.model.cx.zero(), self.model.cx.int(-1));
+                [z, down, z]
+            }
         };
-        self.model.gravity = Some(Gravity {
+        self.model.elements.push(Box::new(Gravity {
             g,
             direction,
             origin,
-        });
+        }));
         Ok(())
     }
 }

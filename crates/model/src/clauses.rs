@@ -279,7 +279,7 @@ impl ClauseReader<'_> {
         if toks.is_empty() {
             return Err(self.src.err(
                 missing_at,
-                "expected a 2-vector `(x, y)`",
+                "expected a vector `(x, y)` or `(x, y, z)`",
                 "nothing here",
                 None,
             ));
@@ -287,8 +287,8 @@ impl ClauseReader<'_> {
         let not_vector = || {
             self.src.err(
                 span_of(toks),
-                "expected a 2-vector `(x, y)`",
-                "not a 2-vector",
+                "expected a vector `(x, y)` or `(x, y, z)`",
+                "not a vector",
                 Some("write positions and forces as `(x, y)`, optionally scaled: `f*(cos(a), sin(a))`".into()),
             )
         };
@@ -321,8 +321,8 @@ impl ClauseReader<'_> {
         if commas.is_empty() {
             return Err(self.src.err(
                 span_of(toks),
-                "expected a 2-vector `(x, y)`: found one component",
-                "not a 2-vector",
+                "expected a vector `(x, y)` or `(x, y, z)`: found one component",
+                "not a vector",
                 Some("separate the components with commas".into()),
             ));
         }

@@ -145,12 +145,19 @@ pub fn read_model(file: &str, text: &str) -> R<ModelFile> {
     let mut model = Model::new(&name);
     let (scope, coordinate_spans) = symbols(&src, &mut model, &decls)?;
     let values = model.parameter_values(&[]);
+    let mut tables = declared.tables.clone();
+    for c in &model.coordinates {
+        tables
+            .coordinates
+            .insert(model.cx.symbol(c.symbol).name.clone(), c.symbol);
+    }
     let mut builder = Builder {
         src: &src,
         scope: &scope,
-        tables: &declared.tables,
+        tables: &tables,
         model: &mut model,
         values,
+        gravity: None,
     };
     // bodies, then what stands on bodies, then joints, then what acts at points and joints
     let phase = |k: &Kind| match k {
@@ -535,30 +542,16 @@ fn whole_model_checks(src: &Source, mut f: ModelFile, decls: &[Decl]) -> R<Model
         };
         return Err(src.err(at(model.joints[j].origin), message, "here", Some(hint)));
     }
-    if let Some(k) = mech::friction_without_rotation(model) {
+    if let Some(k) = mech::friction_without_motion(model, None) {
         let j = model.frictions[k].joint;
         return Err(src.err(
             at(model.frictions[k].origin),
             format!(
-                "joint `{}` does not rotate: the relative angle of its bodies is constant, so there is no motion for friction to resist",
+                "joint `{}` does not move: the relative motion of its bodies is identically zero, so there is nothing for friction to resist",
                 model.joints[j].name
             ),
-            "no relative rotation",
-            Some("joint friction acts in a pin whose child turns relative to its parent".into()),
-        ));
-    }
-    if let Some(c) = mech::coincident_points(model) {
-        let (what, origin) = match c {
-            mech::CoincidentPoints::Spring(i) => ("spring", model.springs[i].origin),
-            mech::CoincidentPoints::Damper(i) => ("damper", model.dampers[i].origin),
-        };
-        return Err(src.err(
-            at(origin),
-            format!("this {what} joins two points that are always at the same place"),
-            "zero length",
-            Some(format!(
-                "the direction of a {what}'s force needs points that can separate"
-            )),
+            "no relative motion",
+            Some("joint friction acts in a pin whose child turns relative to its parent, or a slider whose child slides".into()),
         ));
     }
     Ok(f)

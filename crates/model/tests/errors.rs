@@ -61,17 +61,17 @@ fn body_without_mass() {
 }
 
 #[test]
-fn position_that_is_not_a_two_vector() {
+fn position_that_is_not_a_vector() {
     let e = error(&format!("{HEAD}particle bob mass m at l*sin(theta)\n"));
-    assert_eq!(e.message, "expected a 2-vector `(x, y)`");
+    assert_eq!(e.message, "expected a vector `(x, y)` or `(x, y, z)`");
     assert_eq!((e.line, e.column), (5, 24));
     assert_eq!(e.snippet, "l*sin(theta)");
     let e = error(&format!(
-        "{HEAD}body rod mass m inertia m*l^2/12 angle theta at (l*sin(theta), -l*cos(theta), 0)\n"
+        "{HEAD}body rod mass m inertia m*l^2/12 angle theta at (l*sin(theta), -l*cos(theta), 0, 1)\n"
     ));
     assert_eq!(
         e.message,
-        "expected a 2-vector `(x, y)`: found 3 components"
+        "expected a vector `(x, y)` or `(x, y, z)`: found 4 components"
     );
     assert_eq!((e.line, e.column), (5, 49));
 }

@@ -258,7 +258,7 @@ fn degenerate_directions_and_springs_are_errors() {
         &format!("{BASE}point o on p at (x, 0)\npoint o2 on p at (x, 0)\ndamper coefficient 1 between o o2\n"),
         "this damper joins two points that are always at the same place",
         7,
-        1,
+        30,
     );
 }
 
@@ -266,7 +266,7 @@ fn degenerate_directions_and_springs_are_errors() {
 fn friction_in_a_joint_that_does_not_rotate_is_an_error() {
     fails_at(
         &format!("{BASE}joint j slider ground p at (x, 0) along (1, 0)\nbody r mass 1 inertia 1 angle 0 at (x, 1)\njoint k pin p r at (x, 0)\nfriction at k coefficient 0.2 radius 0.01 normal resultant\n"),
-        "joint `k` does not rotate",
+        "joint `k` does not move",
         8,
         1,
     );

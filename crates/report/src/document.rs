@@ -27,8 +27,10 @@ impl Label {
 pub enum Item {
     /// `label = expression`.
     Scalar(Label, Id),
-    /// `label = (x, y)`.
-    Vector(Label, [Id; 2]),
+    /// `label = (x, y)` or `(x, y, z)`.
+    Vector(Label, Vec<Id>),
+    /// `label = ` a 3×3 matrix (a rotation).
+    Matrix(Label, [[Id; 3]; 3]),
     /// `lhs = rhs`, both expressions.
     Relation(Id, Id),
     /// A sentence of explanation.
@@ -101,13 +103,26 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
             .collect::<Vec<_>>()
             .join(", ")
     ))];
+    let planar = model.is_planar();
+    // the components shown: (x, y) in a planar model, (x, y, z) otherwise
+    let shown = |model: &mut Model, v: [Id; 3]| -> Vec<Id> {
+        let n = if planar { 2 } else { 3 };
+        v[..n].iter().map(|&x| show(model, x)).collect()
+    };
     for (b, k) in d.kinematics.iter().enumerate() {
         let bname = model.bodies[b].name.clone();
-        let p = [show(model, k.position[0]), show(model, k.position[1])];
+        let p = shown(model, k.position);
         items.push(Item::Vector(body_label("r", "\\mathbf{r}", &bname), p));
-        if !model.bodies[b].is_particle {
-            let a = show(model, k.angle);
-            items.push(Item::Scalar(body_label("φ", "\\varphi", &bname), a));
+        match (k.angle, k.rotation) {
+            (Some(a), _) => {
+                let a = show(model, a);
+                items.push(Item::Scalar(body_label("φ", "\\varphi", &bname), a));
+            }
+            (None, Some(r)) => {
+                let r = r.map(|row| row.map(|x| show(model, x)));
+                items.push(Item::Matrix(body_label("R", "R", &bname), r));
+            }
+            (None, None) => {}
         }
     }
     sections.push(Section {
@@ -118,11 +133,21 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
     let mut items = Vec::new();
     for (b, k) in d.kinematics.iter().enumerate() {
         let bname = model.bodies[b].name.clone();
-        let v = [show(model, k.velocity[0]), show(model, k.velocity[1])];
+        let v = shown(model, k.velocity);
         items.push(Item::Vector(body_label("v", "\\mathbf{v}", &bname), v));
-        if !model.bodies[b].is_particle {
-            let w = show(model, k.angular_velocity);
+        if model.bodies[b].is_particle() {
+            continue;
+        }
+        if planar {
+            let w = show(model, k.angular_velocity[2]);
             items.push(Item::Scalar(body_label("ω", "\\omega", &bname), w));
+        } else {
+            // ω from ω̃ = Rᵀ Ṙ, in body axes
+            let w = k.angular_velocity_body.map(|x| show(model, x)).to_vec();
+            items.push(Item::Vector(
+                body_label("ω_body", "\\boldsymbol{\\omega}^{b}", &bname),
+                w,
+            ));
         }
     }
     sections.push(Section {
@@ -130,9 +155,11 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
         items,
     });
 
-    let mut items = vec![Item::Note(
-        "T = Σ ½ m |v_G|² + ½ I_G ω² over the bodies.".into(),
-    )];
+    let mut items = vec![Item::Note(if planar {
+        "T = Σ ½ m |v_G|² + ½ I_G ω² over the bodies.".into()
+    } else {
+        "T = Σ ½ m |v_G|² + ½ ω·I_G ω over the bodies, ω and I_G in body axes (ω̃ = Rᵀ Ṙ).".into()
+    })];
     for (b, &t) in d.body_kinetic_energies.iter().enumerate() {
         let bname = model.bodies[b].name.clone();
         let t = show(model, t);
@@ -184,10 +211,13 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
         });
     }
 
-    let mut items = vec![Item::Note(
+    let mut items = vec![Item::Note(if planar {
         "Qᵢ = Σ F·∂r/∂qᵢ + Σ M·∂φ/∂qᵢ, by virtual work of the nonconservative forces and moments."
-            .into(),
-    )];
+            .into()
+    } else {
+        "Qᵢ = Σ F·∂r/∂qᵢ + Σ M·∂ω/∂q̇ᵢ, by virtual work of the nonconservative forces and moments."
+            .into()
+    })];
     for (i, c) in coords.iter().enumerate() {
         let q = show(model, d.generalized_forces[i]);
         items.push(Item::Scalar(
@@ -255,10 +285,10 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
                 "Joint {}: {} on {}.",
                 j.name, parent, model.bodies[j.child].name
             )));
-            let f = [show(model, r.force[0]), show(model, r.force[1])];
+            let f = shown(model, r.force);
             items.push(Item::Vector(body_label("R", "\\mathbf{R}", &j.name), f));
             if let Some(e) = r.eliminated {
-                let f = [show(model, e[0]), show(model, e[1])];
+                let f = shown(model, e);
                 items.push(Item::Note("With the accelerations eliminated:".into()));
                 items.push(Item::Vector(body_label("R", "\\mathbf{R}", &j.name), f));
             }

@@ -13,8 +13,18 @@ fn e(model: &mut Model, x: Id) -> Value {
     Value::String(model.cx.to_plain(d))
 }
 
-fn v2(model: &mut Model, v: [Id; 2]) -> Value {
-    json!([e(model, v[0]), e(model, v[1])])
+/// A vector: (x, y) in a planar model, (x, y, z) otherwise.
+fn vector(model: &mut Model, v: [Id; 3], planar: bool) -> Value {
+    let n = if planar { 2 } else { 3 };
+    Value::Array(v[..n].iter().map(|&x| e(model, x)).collect())
+}
+
+fn matrix(model: &mut Model, m: [[Id; 3]; 3]) -> Value {
+    Value::Array(
+        m.iter()
+            .map(|row| Value::Array(row.iter().map(|&x| e(model, x)).collect()))
+            .collect(),
+    )
 }
 
 fn name(model: &Model, s: sym::SymId) -> String {
@@ -67,21 +77,39 @@ pub fn to_json(model: &mut Model, d: &Derivation) -> Value {
         .iter()
         .map(|i| json!({"name": name(model, i.symbol), "definition": i.definition.map(|x| e(model, x))}))
         .collect();
+    let planar = model.is_planar();
     let bodies: Vec<Value> = (0..model.bodies.len())
         .map(|b| {
             let k = d.kinematics[b].clone();
-            json!({
-                "name": model.bodies[b].name,
-                "kind": if model.bodies[b].is_particle { "particle" } else { "rigid" },
-                "mass": e(model, model.bodies[b].mass),
-                "inertia": e(model, model.bodies[b].inertia),
-                "position": v2(model, k.position),
-                "velocity": v2(model, k.velocity),
-                "acceleration": v2(model, k.acceleration),
-                "angle": e(model, k.angle),
-                "angular_velocity": e(model, k.angular_velocity),
+            let body = model.bodies[b].clone();
+            let zero = model.cx.zero();
+            let mut v = json!({
+                "name": body.name,
+                "kind": if body.is_particle() { "particle" } else { "rigid" },
+                "mass": e(model, body.mass),
+                "inertia": e(model, body.inertia.izz()),
+                "position": vector(model, k.position, planar),
+                "velocity": vector(model, k.velocity, planar),
+                "acceleration": vector(model, k.acceleration, planar),
+                "angle": e(model, k.angle.unwrap_or(zero)),
+                "angular_velocity": if planar {
+                    e(model, k.angular_velocity[2])
+                } else {
+                    vector(model, k.angular_velocity, false)
+                },
                 "kinetic_energy": e(model, d.body_kinetic_energies[b]),
-            })
+            });
+            if !planar {
+                let extra = json!({
+                    "inertia_tensor": matrix(model, body.inertia.matrix()),
+                    "rotation": k.rotation.map(|r| matrix(model, r)),
+                    "angular_velocity_body": vector(model, k.angular_velocity_body, false),
+                });
+                if let (Value::Object(o), Value::Object(x)) = (&mut v, extra) {
+                    o.extend(x);
+                }
+            }
+            v
         })
         .collect();
     let mut terms = Map::new();
@@ -121,8 +149,8 @@ pub fn to_json(model: &mut Model, d: &Derivation) -> Value {
                 "joint": j.name,
                 "parent": attachment(model, j.parent),
                 "child": model.bodies[j.child].name,
-                "force": v2(model, r.force),
-                "force_eliminated": r.eliminated.map(|f| v2(model, f)),
+                "force": vector(model, r.force, planar),
+                "force_eliminated": r.eliminated.map(|f| vector(model, f, planar)),
             })
         })
         .collect();
@@ -135,7 +163,7 @@ pub fn to_json(model: &mut Model, d: &Derivation) -> Value {
                 "joint": model.joints[f.joint].name,
                 "model": match fr.normal { NormalForce::Along(_) => "along", NormalForce::Resultant => "resultant" },
                 "coefficient": e(model, fr.coefficient),
-                "radius": e(model, fr.radius),
+                "radius": fr.radius.map(|r| e(model, r)),
                 "direction": name(model, f.direction),
                 "normal": e(model, f.normal),
                 "normal_symbol": f.normal_symbol.map(|s| name(model, s)),
@@ -166,5 +194,6 @@ pub fn to_json(model: &mut Model, d: &Derivation) -> Value {
         "mass_matrix_symmetric": d.symmetric,
         "reactions": reactions,
         "frictions": frictions,
+        "planar": planar,
     })
 }

@@ -31,12 +31,17 @@ pub fn text(cx: &Context, doc: &Document) -> String {
                 Item::Scalar(l, e) => {
                     out.push_str(&format!("  {} = {}\n", l.text, cx.to_unicode(*e)))
                 }
-                Item::Vector(l, v) => out.push_str(&format!(
-                    "  {} = ({}, {})\n",
-                    l.text,
-                    cx.to_unicode(v[0]),
-                    cx.to_unicode(v[1])
-                )),
+                Item::Vector(l, v) => {
+                    let parts: Vec<String> = v.iter().map(|&e| cx.to_unicode(e)).collect();
+                    out.push_str(&format!("  {} = ({})\n", l.text, parts.join(", ")))
+                }
+                Item::Matrix(l, m) => {
+                    out.push_str(&format!("  {} =\n", l.text));
+                    for row in m {
+                        let r: Vec<String> = row.iter().map(|&e| cx.to_unicode(e)).collect();
+                        out.push_str(&format!("    [ {} ]\n", r.join(",  ")));
+                    }
+                }
                 Item::Relation(a, b) => out.push_str(&format!(
                     "  {} = {}\n",
                     cx.to_unicode(*a),
@@ -186,11 +191,28 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
             }
             Item::Vector(l, v) => {
                 open(out, &mut in_align);
+                let parts: Vec<String> = v.iter().map(|&e| cx.to_latex(e)).collect();
                 out.push_str(&format!(
-                    "{} &= \\begin{{pmatrix}} {} \\\\ {} \\end{{pmatrix}} \\\\\n",
+                    "{} &= \\begin{{pmatrix}} {} \\end{{pmatrix}} \\\\\n",
                     l.latex,
-                    cx.to_latex(v[0]),
-                    cx.to_latex(v[1])
+                    parts.join(" \\\\ ")
+                ));
+            }
+            Item::Matrix(l, m) => {
+                open(out, &mut in_align);
+                let rows: Vec<String> = m
+                    .iter()
+                    .map(|row| {
+                        row.iter()
+                            .map(|&e| cx.to_latex(e))
+                            .collect::<Vec<_>>()
+                            .join(" & ")
+                    })
+                    .collect();
+                out.push_str(&format!(
+                    "{} &= \\begin{{pmatrix}} {} \\end{{pmatrix}} \\\\\n",
+                    l.latex,
+                    rows.join(" \\\\ ")
                 ));
             }
             Item::Relation(a, b) => {

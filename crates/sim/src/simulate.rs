@@ -151,8 +151,9 @@ pub fn columns(sys: &System) -> Vec<String> {
     c.extend(sys.coordinates.iter().map(|q| format!("{q}_dot")));
     c.extend(["T", "V", "E", "W_nc"].map(String::from));
     for j in &sys.joints {
-        c.push(format!("R_{j}_x"));
-        c.push(format!("R_{j}_y"));
+        for axis in ["x", "y", "z"].iter().take(sys.reaction_components) {
+            c.push(format!("R_{j}_{axis}"));
+        }
     }
     for f in &sys.frictions {
         c.push(format!("mode_{}", f.joint));
@@ -233,7 +234,7 @@ pub fn simulate(
     let started = Instant::now();
     let mut y = sys.initial.clone();
     y.push(0.0);
-    let reactions = vec![0.0; 2 * sys.joints.len()];
+    let reactions = vec![0.0; sys.reaction_components * sys.joints.len()];
     let mut run = Run {
         sys,
         sink,

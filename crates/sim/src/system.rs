@@ -88,8 +88,10 @@ impl Mode {
 pub struct FrictionJoint {
     /// Joint name.
     pub joint: String,
-    /// μ e.
+    /// μ e (μ for a slider): the effort per unit normal force while sliding.
     pub capacity: f64,
+    /// μ_s e: the most effort per unit normal force the joint holds while stuck.
+    pub static_capacity: f64,
     /// Journal-bearing model (N = |R|, solved by fixed point).
     pub resultant: bool,
     /// Current mode.
@@ -108,6 +110,8 @@ pub struct System {
     pub coordinates: Vec<String>,
     /// Joint names (two reaction columns each).
     pub joints: Vec<String>,
+    /// Components of each reaction: 2 (x, y) in a planar model, 3 otherwise.
+    pub reaction_components: usize,
     /// Friction joints.
     pub frictions: Vec<FrictionJoint>,
     /// Initial state (q, q̇).
@@ -120,7 +124,7 @@ pub struct System {
     energy: Program,
     reactions: Program,
     locks: Program,
-    /// Mass-centre positions and angles of the bodies (x, y, φ each).
+    /// Mass-centre positions of the bodies (x, y, z each).
     positions: Program,
     positions_regs: Vec<f64>,
     /// The arguments of the sign(…) and abs(…) terms in M and f, for telling
@@ -360,17 +364,22 @@ impl System {
             vec![d.kinetic_energy, d.potential_energy],
             vec![],
         )?;
+        // (x, y) per joint in a planar model, (x, y, z) otherwise
+        let reaction_components = if model.is_planar() { 2 } else { 3 };
         let reactions = compile(
             model,
             "the joint reactions",
-            d.reactions.iter().flat_map(|r| r.force).collect(),
+            d.reactions
+                .iter()
+                .flat_map(|r| r.force[..reaction_components].to_vec())
+                .collect(),
             vec![],
         )?;
         // for each friction joint: J (∂φ_rel/∂q), φ̈_rel (affine in q̈), ω_rel
         let mut lock_exprs = Vec::new();
         for f in &d.frictions {
             for c in model.coordinates.clone() {
-                let j = model.cx.diff(f.relative_angle, c.symbol);
+                let j = model.cx.diff(f.relative_rate, c.velocity);
                 lock_exprs.push(model.cx.simplify(j));
             }
             let acc = model.cx.time_derivative(f.relative_rate);
@@ -378,11 +387,7 @@ impl System {
             lock_exprs.push(f.relative_rate);
         }
         let locks = compile(model, "the friction joints' kinematics", lock_exprs, vec![])?;
-        let placements: Vec<Id> = model
-            .bodies
-            .iter()
-            .flat_map(|b| [b.position[0], b.position[1], b.angle])
-            .collect();
+        let placements: Vec<Id> = model.bodies.iter().flat_map(|b| b.position).collect();
         let positions = compile(model, "the body positions", placements, vec![])?;
         let switch_nodes = discontinuities(&model.cx, &mf_exprs);
         let switch_labels = switch_nodes
@@ -401,12 +406,18 @@ impl System {
             .iter()
             .map(|f| {
                 let fr = model.frictions[f.friction].clone();
-                let cap = model.cx.mul2(fr.coefficient, fr.radius);
+                let lever = fr.lever(&mut model.cx);
+                let cap = model.cx.mul2(fr.coefficient, lever);
                 let cap = prepare(model, cap);
                 let capacity = model.cx.eval(cap, &|s| values.get(&s).copied());
+                let mu_s = fr.static_coefficient.unwrap_or(fr.coefficient);
+                let cap = model.cx.mul2(mu_s, lever);
+                let cap = prepare(model, cap);
+                let static_capacity = model.cx.eval(cap, &|s| values.get(&s).copied());
                 FrictionJoint {
                     joint: model.joints[f.joint].name.clone(),
                     capacity,
+                    static_capacity,
                     resultant: matches!(fr.normal, NormalForce::Resultant),
                     mode: Mode::Stick,
                     sigma: 1.0,
@@ -414,7 +425,10 @@ impl System {
                 }
             })
             .collect();
-        if let Some(f) = frictions.iter().find(|f| !f.capacity.is_finite()) {
+        if let Some(f) = frictions
+            .iter()
+            .find(|f| !(f.capacity.is_finite() && f.static_capacity.is_finite()))
+        {
             return Err(SetupError::NotFinite {
                 what: format!("the friction capacity μ·e at `{}`", f.joint),
             });
@@ -471,6 +485,7 @@ impl System {
                 .iter()
                 .map(|r| model.joints[r.joint].name.clone())
                 .collect(),
+            reaction_components,
             frictions,
             initial,
             symmetric,
@@ -551,7 +566,7 @@ impl System {
         self.positions.output_count() / 3
     }
 
-    /// x, y and angle of every body's mass centre at configuration `q`, time `t`.
+    /// x, y and z of every body's mass centre at configuration `q`, time `t`.
     pub fn body_positions(&mut self, t: f64, q: &[f64], out: &mut [f64]) {
         let n = self.n;
         self.inputs[0] = t;
@@ -829,7 +844,8 @@ impl System {
         (out[0], out[1])
     }
 
-    /// Joint reactions (x, y per joint) for the last solved q̈ at (t, y).
+    /// Joint reactions ([`System::reaction_components`] per joint) for the last
+    /// solved q̈ at (t, y).
     pub fn reaction_forces(&mut self, t: f64, y: &[f64], out: &mut [f64]) {
         let n = self.n;
         self.load_state(t, y);
@@ -846,7 +862,7 @@ impl System {
         self.frictions[j].mode = saved;
         r?;
         let f = &self.frictions[j];
-        let cap = f.capacity * self.normal_out[j].abs();
+        let cap = f.static_capacity * self.normal_out[j].abs();
         Ok((self.holding[j], cap))
     }
 

@@ -263,10 +263,7 @@ fn number_literal(lit: &str, span: Span) -> Result<Rational, ParseError> {
         )));
     }
     let q = Rational::parse_decimal(lit);
-    let in_range = q.as_ref().is_some_and(|q| {
-        let v = q.to_f64();
-        q.is_zero() || (v.is_finite() && v.abs() >= f64::MIN_POSITIVE)
-    });
+    let in_range = q.as_ref().is_some_and(in_double_range);
     match q {
         Some(q) if in_range => Ok(q),
         Some(_) | None if lit.bytes().filter(|&b| b == b'.').count() < 2 && looks_scaled(lit) => {
@@ -278,6 +275,12 @@ fn number_literal(lit: &str, span: Span) -> Result<Rational, ParseError> {
         }
         _ => Err(ParseError::new(span, format!("malformed number `{lit}`"))),
     }
+}
+
+/// Is `q` a number double precision represents without overflow or underflow?
+fn in_double_range(q: &Rational) -> bool {
+    let v = q.to_f64();
+    q.is_zero() || (v.is_finite() && v.abs() >= f64::MIN_POSITIVE)
 }
 
 /// Is `lit` a well-formed literal (digits, at most one point, an exponent)?
@@ -576,11 +579,39 @@ impl Context {
         ast: &Ast,
         resolve: &mut dyn FnMut(&mut Context, &str, &Span) -> Result<Id, ParseError>,
     ) -> Result<Id, ParseError> {
+        let e = self.build_node(ast, resolve)?;
+        // constant folding may leave the range the simulation computes in
+        // (1e300*1e300): such a number would silently become infinite
+        let mut stack = vec![e];
+        let mut seen = std::collections::HashSet::new();
+        while let Some(x) = stack.pop() {
+            if !seen.insert(x) {
+                continue;
+            }
+            if let Node::Num(q) = self.node(x) {
+                if !in_double_range(q) {
+                    return Err(ParseError::new(
+                        ast.span.clone(),
+                        format!("the constant {q} in this expression is outside the range of double precision"),
+                    )
+                    .with_hint("numbers must lie between about 2.2e-308 and 1.8e308 in magnitude"));
+                }
+            }
+            stack.extend(self.children(x));
+        }
+        Ok(e)
+    }
+
+    fn build_node(
+        &mut self,
+        ast: &Ast,
+        resolve: &mut dyn FnMut(&mut Context, &str, &Span) -> Result<Id, ParseError>,
+    ) -> Result<Id, ParseError> {
         let e = match &ast.kind {
             AstKind::Number(q) => self.num(q.clone()),
             AstKind::Name(n) => resolve(self, n, &ast.span)?,
             AstKind::Neg(a) => {
-                let x = self.build(a, resolve)?;
+                let x = self.build_node(a, resolve)?;
                 self.neg(x)
             }
             AstKind::Call {
@@ -602,7 +633,7 @@ impl Context {
                         format!("`{name}` takes 1 argument, {} given", args.len()),
                     ));
                 }
-                let x = self.build(&args[0], resolve)?;
+                let x = self.build_node(&args[0], resolve)?;
                 match f {
                     Some(f) => self.fun(f, x),
                     None => self.sqrt(x),
@@ -611,7 +642,7 @@ impl Context {
             AstKind::Sum(terms) => {
                 let mut xs = Vec::with_capacity(terms.len());
                 for (negated, t) in terms {
-                    let x = self.build(t, resolve)?;
+                    let x = self.build_node(t, resolve)?;
                     xs.push(if *negated { self.neg(x) } else { x });
                 }
                 self.add(&xs)
@@ -619,7 +650,7 @@ impl Context {
             AstKind::Product(factors) => {
                 let mut xs = Vec::with_capacity(factors.len());
                 for (divides, f) in factors {
-                    let x = self.build(f, resolve)?;
+                    let x = self.build_node(f, resolve)?;
                     if *divides {
                         if matches!(self.node(x), Node::Num(q) if q.is_zero()) {
                             return Err(ParseError::new(f.span.clone(), "division by zero"));
@@ -632,8 +663,8 @@ impl Context {
                 self.mul(&xs)
             }
             AstKind::Pow(a, b) => {
-                let x = self.build(a, resolve)?;
-                let y = self.build(b, resolve)?;
+                let x = self.build_node(a, resolve)?;
+                let y = self.build_node(b, resolve)?;
                 let Node::Num(q) = self.node(y) else {
                     return Err(ParseError::new(b.span.clone(), "exponent must be a number")
                         .with_hint("for a variable exponent write exp(b*ln(a))"));
@@ -644,6 +675,19 @@ impl Context {
                     num_traits::ToPrimitive::to_i64(v)
                         .is_some_and(|v| v.unsigned_abs() <= MAX_EXPONENT as u64)
                 };
+                if let Some(b) = self.as_number(x) {
+                    // b^q computed exactly would be a number of |q|·log10|b| digits
+                    let digits = q.to_f64().abs() * b.to_f64().abs().log10();
+                    if !b.is_zero() && digits.abs() > 308.2 {
+                        return Err(ParseError::new(
+                            ast.span.clone(),
+                            format!("{b}^{q} is outside the range of double precision"),
+                        )
+                        .with_hint(
+                            "numbers must lie between about 2.2e-308 and 1.8e308 in magnitude",
+                        ));
+                    }
+                }
                 if !(small(&p) && small(&r)) {
                     return Err(ParseError::new(
                         b.span.clone(),

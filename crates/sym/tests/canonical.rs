@@ -385,6 +385,20 @@ fn number_literals_outside_double_precision_are_errors() {
     assert!(cx.parse(&long).unwrap_err().message.contains("too long"));
     let err = cx.parse("x^100000").unwrap_err();
     assert!(err.message.contains("too large"), "{}", err.message);
+    // folded constants leave the range too: refused before the exact power is computed
+    let err = cx.parse("l - 9999^999*x").unwrap_err();
+    assert_eq!(
+        err.message,
+        "9999^999 is outside the range of double precision"
+    );
+    let err = cx.parse("1e300*1e300*x").unwrap_err();
+    assert!(
+        err.message
+            .contains("outside the range of double precision"),
+        "{}",
+        err.message
+    );
+    assert!(cx.parse("1e300*1e-300*x").is_ok());
 }
 
 #[test]

@@ -1,0 +1,28 @@
+//! The planar examples derive exactly as they did before the mechanics core
+//! became spatial: `planar_before_3d/*.json` are the `derive --format json`
+//! outputs of the planar-only engine (whose seed cases were checked against the
+//! hand derivation of the lecture), kept byte for byte.
+
+mod common;
+use common::*;
+
+#[test]
+fn planar_examples_derive_the_same_equations_as_before() {
+    let dir = format!("{ROOT}/crates/cli/tests/planar_before_3d");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).expect("the saved outputs") {
+        let path = e.unwrap().path();
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        let before: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let o = lagrange(&["derive", &format!("examples/{name}.lag"), "--format", "json"]);
+        assert_eq!(o.status.code(), Some(0), "{name}");
+        let mut now: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        // added since: a flag, not part of the equations
+        assert_eq!(now["planar"], serde_json::Value::Bool(true), "{name}");
+        now.as_object_mut().unwrap().remove("planar");
+        assert_eq!(now, before, "{name} derives differently");
+        n += 1;
+    }
+    assert_eq!(n, 7);
+}

@@ -1,0 +1,98 @@
+//! What a derivation produces, in the order a textbook shows it.
+
+use crate::geometry::Vec3;
+use crate::kinematics::BodyKinematics;
+use sym::{Id, SymId};
+
+/// The three Lagrange terms of one coordinate.
+#[derive(Clone, Debug)]
+pub struct LagrangeTerms {
+    /// ∂L/∂q̇ᵢ
+    pub momentum: Id,
+    /// d/dt ∂L/∂q̇ᵢ
+    pub momentum_rate: Id,
+    /// ∂L/∂qᵢ
+    pub coordinate_derivative: Id,
+}
+
+/// The reaction at a joint: the force its parent exerts on its child.
+#[derive(Clone, Debug)]
+pub struct Reaction {
+    /// Index into the model's joints.
+    pub joint: usize,
+    /// In (q, q̇, q̈, t).
+    pub force: Vec3,
+    /// In (q, q̇, t) after eliminating q̈ with the equations of motion; filled by
+    /// [`eliminate_accelerations`](crate::eliminate_accelerations) for systems of
+    /// at most [`MAX_SYMBOLIC_SOLVE`](crate::linsolve::MAX_SYMBOLIC_SOLVE)
+    /// coordinates.
+    pub eliminated: Option<Vec3>,
+}
+
+/// The sticking condition of one friction joint.
+#[derive(Clone, Debug)]
+pub struct Holding {
+    /// τ: the effort (moment in a pin, force in a slider) the locked joint must
+    /// transmit to the child.
+    pub moment: Id,
+    /// N while locked.
+    pub normal: Id,
+    /// q̈ while locked.
+    pub accelerations: Vec<Id>,
+}
+
+/// One friction joint in its sliding modes.
+#[derive(Clone, Debug)]
+pub struct FrictionMode {
+    /// Index into the model's frictions.
+    pub friction: usize,
+    /// Index into the model's joints.
+    pub joint: usize,
+    /// The symbol s of the sliding direction.
+    pub direction: SymId,
+    /// w: the joint's relative rate (ω_rel in a pin, the sliding speed in a slider).
+    pub relative_rate: Id,
+    /// N in (q, q̇, q̈, t): R·u, or |R⊥| for the resultant models.
+    pub normal: Id,
+    /// For the resultant models, the symbol standing for |R⊥| in the equations
+    /// (it is not linear in q̈, so it stays an unknown solved with them).
+    pub normal_symbol: Option<SymId>,
+    /// The friction effort on the relative motion in a sliding mode: −μ e s N (pin)
+    /// or −μ s N (slider).
+    pub moment: Id,
+    /// Its generalized force on each coordinate.
+    pub generalized_force: Vec<Id>,
+    /// Sticking condition, when small enough to solve symbolically.
+    pub holding: Option<Holding>,
+}
+
+/// Everything the derivation produced, in the order a textbook shows it.
+#[derive(Clone, Debug)]
+pub struct Derivation {
+    /// Positions, velocities and accelerations of every body.
+    pub kinematics: Vec<BodyKinematics>,
+    /// Kinetic energy of each body.
+    pub body_kinetic_energies: Vec<Id>,
+    /// T.
+    pub kinetic_energy: Id,
+    /// V.
+    pub potential_energy: Id,
+    /// L = T − V.
+    pub lagrangian: Id,
+    /// Lagrange terms per coordinate.
+    pub terms: Vec<LagrangeTerms>,
+    /// Qᵢ per coordinate (friction included; may contain q̈ through a reaction).
+    pub generalized_forces: Vec<Id>,
+    /// Eᵢ = d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ − Qᵢ; the equations of motion are Eᵢ = 0.
+    pub equations: Vec<Id>,
+    /// M(q) in M q̈ = f.
+    pub mass_matrix: Vec<Vec<Id>>,
+    /// f(q, q̇, t).
+    pub forcing: Vec<Id>,
+    /// Reactions at every joint.
+    pub reactions: Vec<Reaction>,
+    /// Coulomb friction at joints, in sliding modes, with the sticking condition.
+    pub frictions: Vec<FrictionMode>,
+    /// Is M symmetric (it is without friction)?
+    pub symmetric: bool,
+}
