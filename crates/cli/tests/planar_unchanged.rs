@@ -15,7 +15,12 @@ fn planar_examples_derive_the_same_equations_as_before() {
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
         let before: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-        let o = lagrange(&["derive", &format!("examples/{name}.lag"), "--format", "json"]);
+        let o = lagrange(&[
+            "derive",
+            &format!("examples/{name}.lag"),
+            "--format",
+            "json",
+        ]);
         assert_eq!(o.status.code(), Some(0), "{name}");
         let mut now: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         // added since: a flag, not part of the equations

@@ -3,14 +3,17 @@
 //! plays, one method per statement kind.
 
 use crate::clauses::{Expr, NameRef, Vector};
+use crate::placement::JointFrame;
 use crate::scope::{self, Role, Scope};
 use crate::source::{Source, R};
-use crate::statements::{Decl, JointSpec, Kind, Normal, Place, Target};
+use crate::statements::{
+    Decl, InertiaSpec, JointSpec, Kind, MomentValue, Moments, Normal, Place, PointPlace, Target,
+};
 use mech::elements::{
     AppliedForce, AppliedMoment, Damper, DamperTarget, GeneralizedForce, Gravity, Potential,
     Spring, SpringTarget,
 };
-use mech::geometry::{vector, Axis, Rotation};
+use mech::geometry::{vector, Rotation};
 use mech::{
     Anchor, Attachment, Body, Friction, Inertia, Joint, JointKind, Model, NormalForce, Origin,
     Point, Vec3,
@@ -41,12 +44,12 @@ pub(crate) struct Builder<'a> {
 }
 
 impl Builder<'_> {
-    fn expr(&mut self, e: &Expr, role: &Role) -> R<Id> {
+    pub(crate) fn expr_of(&mut self, e: &Expr, role: &Role) -> R<Id> {
         self.scope.build(self.src, &mut self.model.cx, e, role)
     }
 
     /// A vector of two components (z = 0) or three.
-    fn vector(&mut self, v: &Vector, role: &Role) -> R<Vec3> {
+    pub(crate) fn vector_of(&mut self, v: &Vector, role: &Role) -> R<Vec3> {
         if !(2..=3).contains(&v.parts.len()) {
             return Err(self.src.err(
                 v.span.clone(),
@@ -60,18 +63,18 @@ impl Builder<'_> {
         }
         let mut out = vector::zero(&mut self.model.cx);
         for (k, p) in v.parts.iter().enumerate() {
-            out[k] = self.expr(p, role)?;
+            out[k] = self.expr_of(p, role)?;
         }
         match &v.scale {
             None => Ok(out),
             Some(s) => {
-                let s = self.expr(s, role)?;
+                let s = self.expr_of(s, role)?;
                 Ok(vector::scale(&mut self.model.cx, s, out))
             }
         }
     }
 
-    fn body_ref(&self, n: &NameRef) -> R<Attachment> {
+    pub(crate) fn body_ref(&self, n: &NameRef) -> R<Attachment> {
         if n.name == "ground" {
             return Ok(Attachment::Ground);
         }
@@ -152,7 +155,7 @@ impl Builder<'_> {
 
     /// A quantity that cannot be negative (a stiffness, a coefficient).
     fn not_negative(&mut self, e: &Expr, role: &Role, what: &str) -> R<Id> {
-        let v = self.expr(e, role)?;
+        let v = self.expr_of(e, role)?;
         match self.numeric(v) {
             Some(x) if x < 0.0 => Err(self.src.err(
                 e.span.clone(),
@@ -164,25 +167,35 @@ impl Builder<'_> {
         }
     }
 
-    /// Builds the statement `d` (number `index` in the file).
-    pub fn statement(&mut self, d: &Decl, index: usize) -> R<()> {
+    /// Builds the statement `d` (number `index` in the file); `frames` holds what
+    /// the placing joints found.
+    pub fn statement(
+        &mut self,
+        d: &Decl,
+        index: usize,
+        frames: &HashMap<usize, JointFrame>,
+    ) -> R<()> {
         let origin = Some(Origin(index as u32));
         let name = d.name.as_ref().map(|n| n.name.clone()).unwrap_or_default();
         match &d.kind {
-            Kind::Particle { mass, at } => self.particle(name, mass, at, origin),
-            Kind::Body {
-                mass,
-                inertia,
-                at,
-                angle,
-            } => self.body(name, mass, inertia, at, angle, origin),
-            Kind::Point { on, at } => self.point(name, on, at, origin),
+            Kind::Particle { mass, .. } => self.particle(name, mass, origin),
+            Kind::Body { mass, inertia, .. } => self.body(name, mass, inertia, origin),
+            Kind::Point { on, place } => self.point(name, on, place, origin),
             Kind::Joint {
                 spec,
                 parent,
                 child,
                 at,
-            } => self.joint(name, spec, parent, child, at, origin),
+                ..
+            } => self.joint(
+                name,
+                spec,
+                parent,
+                child,
+                at.as_ref(),
+                frames.get(&index),
+                origin,
+            ),
             Kind::Gravity { g, along } => self.gravity(d, g, along.as_ref(), origin),
             Kind::Spring {
                 stiffness,
@@ -194,7 +207,7 @@ impl Builder<'_> {
                 target,
             } => self.damper(coefficient, target, origin),
             Kind::Potential { energy } => {
-                let energy = self.expr(energy, &scope::POTENTIAL)?;
+                let energy = self.expr_of(energy, &scope::POTENTIAL)?;
                 self.model
                     .elements
                     .push(Box::new(Potential { energy, origin }));
@@ -209,9 +222,17 @@ impl Builder<'_> {
             Kind::Friction {
                 joint,
                 coefficient,
+                static_coefficient,
                 radius,
                 normal,
-            } => self.friction(joint, coefficient, radius, normal, origin),
+            } => self.friction(
+                joint,
+                coefficient,
+                static_coefficient.as_ref(),
+                radius.as_ref(),
+                normal.as_ref(),
+                origin,
+            ),
             // symbols are built by the scope
             Kind::Parameter { .. }
             | Kind::Let { .. }
@@ -220,15 +241,10 @@ impl Builder<'_> {
         }
     }
 
-    fn particle(
-        &mut self,
-        name: String,
-        mass: &Expr,
-        at: &Vector,
-        origin: Option<Origin>,
-    ) -> R<()> {
+    /// A particle, at the origin until [`Builder::place_bodies`] places it.
+    fn particle(&mut self, name: String, mass: &Expr, origin: Option<Origin>) -> R<()> {
         let mass = self.mass(mass, &name)?;
-        let position = self.vector(at, &scope::POSITION)?;
+        let position = vector::zero(&mut self.model.cx);
         let none = vector::zero(&mut self.model.cx);
         let inertia = Inertia::principal(&mut self.model.cx, none);
         self.model.bodies.push(Body {
@@ -242,25 +258,59 @@ impl Builder<'_> {
         Ok(())
     }
 
+    /// A rigid body, at the origin until [`Builder::place_bodies`] places it.
     fn body(
         &mut self,
         name: String,
         mass: &Expr,
-        inertia: &Expr,
-        at: &Vector,
-        angle: &Expr,
+        inertia: &InertiaSpec,
         origin: Option<Origin>,
     ) -> R<()> {
         let mass = self.mass(mass, &name)?;
-        let izz = self.not_negative(
-            inertia,
-            &scope::INERTIA,
-            &format!("the inertia of `{name}`"),
-        )?;
-        let position = self.vector(at, &scope::POSITION)?;
-        let angle = self.expr(angle, &scope::ANGLE)?;
-        let rotation = Rotation::about(&mut self.model.cx, Axis::Z, angle);
-        let inertia = Inertia::planar(&mut self.model.cx, izz);
+        let what = format!("the inertia of `{name}`");
+        let inertia = match &inertia.moments {
+            Moments::Scalar(i) => {
+                if let Some(p) = &inertia.products {
+                    return Err(self.src.err(
+                        p.span.clone(),
+                        "products of inertia go with principal moments `inertia (Ixx, Iyy, Izz)`",
+                        "without a tensor",
+                        None,
+                    ));
+                }
+                let izz = self.not_negative(i, &scope::INERTIA, &what)?;
+                Inertia::planar(&mut self.model.cx, izz)
+            }
+            Moments::Principal(v) => {
+                if v.parts.len() != 3 {
+                    return Err(self.src.err(
+                        v.span.clone(),
+                        "principal moments of inertia are three: `(Ixx, Iyy, Izz)`",
+                        "not three",
+                        None,
+                    ));
+                }
+                let mut moments = vector::zero(&mut self.model.cx);
+                for (k, e) in v.parts.iter().enumerate() {
+                    moments[k] = self.not_negative(e, &scope::INERTIA, &what)?;
+                }
+                let mut i = Inertia::principal(&mut self.model.cx, moments);
+                if let Some(p) = &inertia.products {
+                    if p.parts.len() != 3 {
+                        return Err(self.src.err(
+                            p.span.clone(),
+                            "products of inertia are three: `(Ixy, Ixz, Iyz)`",
+                            "not three",
+                            None,
+                        ));
+                    }
+                    i.products = self.vector_of(p, &scope::INERTIA)?;
+                }
+                i
+            }
+        };
+        let position = vector::zero(&mut self.model.cx);
+        let rotation = Rotation::identity(&mut self.model.cx);
         self.model.bodies.push(Body {
             name,
             mass,
@@ -272,9 +322,32 @@ impl Builder<'_> {
         Ok(())
     }
 
-    fn point(&mut self, name: String, on: &NameRef, at: &Vector, origin: Option<Origin>) -> R<()> {
+    fn point(
+        &mut self,
+        name: String,
+        on: &NameRef,
+        place: &PointPlace,
+        origin: Option<Origin>,
+    ) -> R<()> {
         let body = self.body_ref(on)?;
-        let position = self.vector(at, &scope::POSITION)?;
+        let position = match place {
+            PointPlace::At(v) => self.vector_of(v, &scope::POSITION)?,
+            PointPlace::Offset(v) => {
+                let offset = self.vector_of(v, &scope::POSITION)?;
+                match body {
+                    Attachment::Ground => offset,
+                    Attachment::Body(b) => {
+                        let body = self.model.bodies[b].clone();
+                        let arm = match &body.rotation {
+                            Some(r) => r.to_ground(&mut self.model.cx, offset),
+                            None => offset,
+                        };
+                        let p = vector::add(&mut self.model.cx, body.position, arm);
+                        vector::simplified(&mut self.model.cx, p)
+                    }
+                }
+            }
+        };
         self.model.points.push(Point {
             name,
             body,
@@ -284,13 +357,15 @@ impl Builder<'_> {
         Ok(())
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn joint(
         &mut self,
         name: String,
         spec: &JointSpec,
         parent: &NameRef,
         child: &NameRef,
-        at: &Vector,
+        at: Option<&Vector>,
+        frame: Option<&JointFrame>,
         origin: Option<Origin>,
     ) -> R<()> {
         let parent = self.body_ref(parent)?;
@@ -305,17 +380,39 @@ impl Builder<'_> {
                 ))
             }
         };
-        let position = self.vector(at, &scope::POSITION)?;
+        let (position, placed_axis) = match (frame, at) {
+            (Some(f), _) => (f.point, Some(f.axis)),
+            (None, Some(at)) => (self.vector_of(at, &scope::POSITION)?, None),
+            (None, None) => unreachable!("a joint has `at` or places its child"),
+        };
         let kind = match spec {
-            JointSpec::Pin => {
-                let (z, o) = (self.model.cx.zero(), self.model.cx.one());
-                JointKind::Pin { axis: [z, z, o] }
+            JointSpec::Pin { axis } => {
+                let axis = match (placed_axis, axis) {
+                    (Some(a), _) => a,
+                    (None, Some(v)) => {
+                        let a = self.vector_of(v, &scope::DIRECTION)?;
+                        self.nonzero_direction(a, v.span.clone())?;
+                        a
+                    }
+                    (None, None) => {
+                        let (z, o) = (self.model.cx.zero(), self.model.cx.one());
+                        [z, z, o]
+                    }
+                };
+                JointKind::Pin { axis }
             }
             JointSpec::Slider { along } => {
-                let axis = self.vector(along, &scope::DIRECTION)?;
-                self.nonzero_direction(axis, along.span.clone())?;
+                let axis = match placed_axis {
+                    Some(a) => a,
+                    None => {
+                        let a = self.vector_of(along, &scope::DIRECTION)?;
+                        self.nonzero_direction(a, along.span.clone())?;
+                        a
+                    }
+                };
                 JointKind::Slider { axis }
             }
+            JointSpec::Ball => JointKind::Ball,
         };
         self.model.joints.push(Joint {
             name,
@@ -341,7 +438,7 @@ impl Builder<'_> {
             None => self.model.cx.zero(),
         };
         let target = match target {
-            Target::On(e) => SpringTarget::Measure(self.expr(e, &scope::SPRING_MEASURE)?),
+            Target::On(e) => SpringTarget::Measure(self.expr_of(e, &scope::SPRING_MEASURE)?),
             Target::Between(a, b) => {
                 let (a, b) = self.point_pair(a, b, "spring")?;
                 SpringTarget::Between(a, b)
@@ -367,7 +464,7 @@ impl Builder<'_> {
     fn damper(&mut self, coefficient: &Expr, target: &Target, origin: Option<Origin>) -> R<()> {
         let c = self.not_negative(coefficient, &scope::DAMPING, "a damping coefficient")?;
         let target = match target {
-            Target::On(e) => DamperTarget::Measure(self.expr(e, &scope::DAMPER_MEASURE)?),
+            Target::On(e) => DamperTarget::Measure(self.expr_of(e, &scope::DAMPER_MEASURE)?),
             Target::Between(a, b) => {
                 let (a, b) = self.point_pair(a, b, "damper")?;
                 DamperTarget::Between(a, b)
@@ -386,7 +483,7 @@ impl Builder<'_> {
     }
 
     fn force(&mut self, vector: &Vector, place: &Place, origin: Option<Origin>) -> R<()> {
-        let v = self.vector(vector, &scope::FORCE)?;
+        let v = self.vector_of(vector, &scope::FORCE)?;
         let (body, position) = match place {
             Place::Point(p) => {
                 let p = self.point_ref(p)?;
@@ -394,7 +491,7 @@ impl Builder<'_> {
                 (Some(a.body), a.position)
             }
             Place::Position { at, on } => {
-                let position = self.vector(at, &scope::POSITION)?;
+                let position = self.vector_of(at, &scope::POSITION)?;
                 let body = on.as_ref().map(|b| self.body_ref(b)).transpose()?;
                 (body, position)
             }
@@ -410,14 +507,21 @@ impl Builder<'_> {
 
     fn moment(
         &mut self,
-        value: &Expr,
+        value: &MomentValue,
         on: &NameRef,
         reaction: Option<&NameRef>,
         origin: Option<Origin>,
     ) -> R<()> {
-        let value = self.expr(value, &scope::MOMENT)?;
         // a moment on a coordinate is its generalized force
         if let Some(&q) = self.tables.coordinates.get(&on.name) {
+            let MomentValue::Scalar(value) = value else {
+                return Err(self.src.err(
+                    on.span.clone(),
+                    "a moment on a coordinate is a scalar (the generalized force on it)",
+                    "a coordinate",
+                    None,
+                ));
+            };
             if let Some(r) = reaction {
                 return Err(self.src.err(
                     r.span.clone(),
@@ -426,6 +530,7 @@ impl Builder<'_> {
                     None,
                 ));
             }
+            let value = self.expr_of(value, &scope::MOMENT)?;
             self.model.elements.push(Box::new(GeneralizedForce {
                 coordinate: q,
                 value,
@@ -433,6 +538,14 @@ impl Builder<'_> {
             }));
             return Ok(());
         }
+        let value = match value {
+            MomentValue::Scalar(e) => {
+                let m = self.expr_of(e, &scope::MOMENT)?;
+                let z = self.model.cx.zero();
+                [z, z, m]
+            }
+            MomentValue::Vector(v) => self.vector_of(v, &scope::MOMENT)?,
+        };
         let body = match self.body_ref(on)? {
             Attachment::Body(b) => b,
             Attachment::Ground => {
@@ -445,45 +558,106 @@ impl Builder<'_> {
             }
         };
         let reaction = reaction.map(|b| self.body_ref(b)).transpose()?;
-        let z = self.model.cx.zero();
         self.model.elements.push(Box::new(AppliedMoment {
             body,
             reaction,
-            value: [z, z, value],
+            value,
             origin,
         }));
         Ok(())
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn friction(
         &mut self,
         joint: &NameRef,
         coefficient: &Expr,
-        radius: &Expr,
-        normal: &Normal,
+        static_coefficient: Option<&Expr>,
+        radius: Option<&Expr>,
+        normal: Option<&Normal>,
         origin: Option<Origin>,
     ) -> R<()> {
         let j = self.joint_ref(joint)?;
-        if !matches!(self.model.joints[j].kind, JointKind::Pin { .. }) {
-            return Err(self.src.err(
-                joint.span.clone(),
-                "joint friction is modelled for pin joints",
-                "not a pin",
-                None,
-            ));
-        }
         let mu = self.not_negative(
             coefficient,
             &scope::FRICTION_COEFFICIENT,
             "a friction coefficient",
         )?;
-        let e = self.not_negative(radius, &scope::RADIUS, "a pin radius")?;
-        let normal = match normal {
-            Normal::Resultant => NormalForce::Resultant,
-            Normal::Along(u) => {
-                let u3 = self.vector(u, &scope::DIRECTION)?;
+        let static_coefficient = match static_coefficient {
+            None => None,
+            Some(e) => {
+                let mu_s =
+                    self.not_negative(e, &scope::FRICTION_COEFFICIENT, "a friction coefficient")?;
+                if let (Some(a), Some(b)) = (self.numeric(mu_s), self.numeric(mu)) {
+                    if a < b {
+                        return Err(self.src.err(
+                            e.span.clone(),
+                            format!("the static coefficient ({a}) is smaller than the kinetic one ({b})"),
+                            "μ_s < μ_k",
+                            Some("static friction is at least kinetic friction: μ_s ≥ μ_k".into()),
+                        ));
+                    }
+                }
+                Some(mu_s)
+            }
+        };
+        let kind = self.model.joints[j].kind.clone();
+        let radius = match (&kind, radius) {
+            (JointKind::Pin { .. }, Some(r)) => {
+                Some(self.not_negative(r, &scope::RADIUS, "a pin radius")?)
+            }
+            (JointKind::Pin { .. }, None) => {
+                return Err(self.src.err(
+                    joint.span.clone(),
+                    "friction in a pin needs the pin's `radius`",
+                    "no radius",
+                    Some("the friction moment is μ e |N|: add e.g. `radius e`".into()),
+                ))
+            }
+            (JointKind::Slider { .. }, Some(r)) => {
+                return Err(self.src.err(
+                    r.span.clone(),
+                    "friction in a slider takes no `radius`: its force is μ |N|",
+                    "not for a slider",
+                    None,
+                ))
+            }
+            (JointKind::Slider { .. }, None) => None,
+            (JointKind::Ball, _) => {
+                return Err(self.src.err(
+                    joint.span.clone(),
+                    "friction is modelled in pins and sliders, not in ball joints",
+                    "a ball joint",
+                    None,
+                ))
+            }
+        };
+        let planar = self.model.is_planar();
+        let normal = match (normal, &kind) {
+            (Some(Normal::Resultant), _) => NormalForce::Resultant,
+            (Some(Normal::Along(u)), _) => {
+                let u3 = self.vector_of(u, &scope::DIRECTION)?;
                 self.nonzero_direction(u3, u.span.clone())?;
                 NormalForce::Along(u3)
+            }
+            // a slider in the plane: N is the reaction across the sliding direction
+            (None, JointKind::Slider { axis }) if planar => {
+                let cx = &mut self.model.cx;
+                let n2 = vector::dot(cx, *axis, *axis);
+                let n2 = cx.simplify(n2);
+                let inv = cx.pow(n2, sym::Rational::new(-1, 2));
+                let nx = cx.neg(axis[1]);
+                let across = [cx.mul2(nx, inv), cx.mul2(axis[0], inv), cx.zero()];
+                NormalForce::Along(vector::simplified(cx, across))
+            }
+            (None, JointKind::Slider { .. }) => NormalForce::Resultant,
+            (None, _) => {
+                return Err(self.src.err(
+                    joint.span.clone(),
+                    "friction in a pin needs `normal along (ux, uy)` or `normal resultant`",
+                    "no normal force",
+                    Some("the lecture's model takes N along the rod: `normal along (-sin(theta), cos(theta))`; a journal bearing uses `normal resultant`".into()),
+                ))
             }
         };
         let s = format!("s_{}", self.model.joints[j].name);
@@ -496,8 +670,8 @@ impl Builder<'_> {
         self.model.frictions.push(Friction {
             joint: j,
             coefficient: mu,
-            static_coefficient: None,
-            radius: Some(e),
+            static_coefficient,
+            radius,
             normal,
             direction,
             origin,
@@ -506,7 +680,7 @@ impl Builder<'_> {
     }
 
     fn mass(&mut self, mass: &Expr, body: &str) -> R<Id> {
-        let m = self.expr(mass, &scope::MASS)?;
+        let m = self.expr_of(mass, &scope::MASS)?;
         if self.model.cx.is_zero(m) {
             return Err(self.src.err(
                 mass.span.clone(),
@@ -583,10 +757,10 @@ impl Builder<'_> {
             ));
         }
         self.gravity = Some(d.span.clone());
-        let g = self.expr(g, &scope::GRAVITY)?;
+        let g = self.expr_of(g, &scope::GRAVITY)?;
         let direction = match along {
             Some(v) => {
-                let u = self.vector(v, &scope::GRAVITY)?;
+                let u = self.vector_of(v, &scope::GRAVITY)?;
                 self.nonzero_direction(u, v.span.clone())?;
                 let cx = &mut self.model.cx;
                 let n2 = vector::dot(cx, u, u);

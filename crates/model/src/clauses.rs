@@ -47,6 +47,15 @@ pub const CLAUSES: &[&str] = &[
     "between",
     "length",
     "reaction",
+    "products",
+    "rotation",
+    "axis",
+    "distance",
+    "from",
+    "to",
+    "ball",
+    "static",
+    "offset",
 ];
 
 /// Byte range from the first to the last token.
@@ -274,6 +283,38 @@ impl ClauseReader<'_> {
         Ok(Expr { ast, offset, span })
     }
 
+    /// The comma-separated expressions of a parenthesized list `(a, b, …)`
+    /// (one or more; `toks` is the list from its `(` to its `)`).
+    pub fn vector_parts(&self, toks: &[Tok], at: Range<usize>) -> R<Vec<Expr>> {
+        self.components(toks, at)
+    }
+
+    fn components(&self, toks: &[Tok], at: Range<usize>) -> R<Vec<Expr>> {
+        let inner = &toks[1..toks.len().saturating_sub(1).max(1)];
+        let mut depth = 0i32;
+        let mut commas: Vec<usize> = Vec::new();
+        for (k, t) in inner.iter().enumerate() {
+            match t.kind {
+                TokKind::Open => depth += 1,
+                TokKind::Close => depth -= 1,
+                TokKind::Comma if depth == 0 => commas.push(k),
+                _ => {}
+            }
+        }
+        let mut parts = Vec::with_capacity(commas.len() + 1);
+        let mut from = 0;
+        for &c in commas.iter().chain(std::iter::once(&inner.len())) {
+            let here = if from == 0 {
+                at.clone()
+            } else {
+                inner[from - 1].span.clone()
+            };
+            parts.push(self.expr(&inner[from..c], here)?);
+            from = c + 1;
+        }
+        Ok(parts)
+    }
+
     /// `(x, y, …)` or `scalar*(x, y, …)`.
     pub fn vector(&self, toks: &[Tok], missing_at: Range<usize>) -> R<Vector> {
         if toks.is_empty() {
@@ -307,35 +348,14 @@ impl ClauseReader<'_> {
             // `f(x, y)`: a call, not a vector
             return Err(not_vector());
         }
-        let inner = &toks[open + 1..last];
-        let mut depth = 0i32;
-        let mut commas: Vec<usize> = Vec::new();
-        for (k, t) in inner.iter().enumerate() {
-            match t.kind {
-                TokKind::Open => depth += 1,
-                TokKind::Close => depth -= 1,
-                TokKind::Comma if depth == 0 => commas.push(k),
-                _ => {}
-            }
-        }
-        if commas.is_empty() {
+        let parts = self.components(&toks[open..], toks[open].span.clone())?;
+        if parts.len() == 1 {
             return Err(self.src.err(
                 span_of(toks),
                 "expected a vector `(x, y)` or `(x, y, z)`: found one component",
                 "not a vector",
                 Some("separate the components with commas".into()),
             ));
-        }
-        let mut parts = Vec::with_capacity(commas.len() + 1);
-        let mut from = 0;
-        for &c in commas.iter().chain(std::iter::once(&inner.len())) {
-            let at = if from == 0 {
-                toks[open].span.clone()
-            } else {
-                inner[from - 1].span.clone()
-            };
-            parts.push(self.expr(&inner[from..c], at)?);
-            from = c + 1;
         }
         let scale = if open == 0 {
             None

@@ -29,6 +29,7 @@ mod build;
 mod clauses;
 mod error;
 pub mod generate;
+mod placement;
 mod reader;
 mod scope;
 mod source;

@@ -159,17 +159,22 @@ pub fn read_model(file: &str, text: &str) -> R<ModelFile> {
         values,
         gravity: None,
     };
-    // bodies, then what stands on bodies, then joints, then what acts at points and joints
+    // bodies, their poses, then what stands on bodies, then joints, then what acts
+    // at points and joints
     let phase = |k: &Kind| match k {
         Kind::Particle { .. } | Kind::Body { .. } => 0,
         Kind::Point { .. } => 1,
         Kind::Joint { .. } => 2,
         _ => 3,
     };
+    let mut frames = HashMap::new();
     for p in 0..4 {
+        if p == 1 {
+            frames = builder.place_bodies(&decls)?;
+        }
         for (i, d) in decls.iter().enumerate() {
             if phase(&d.kind) == p {
-                builder.statement(d, i)?;
+                builder.statement(d, i, &frames)?;
             }
         }
     }

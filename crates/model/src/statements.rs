@@ -4,7 +4,7 @@
 
 use crate::clauses::{span_of, ClauseReader, Clauses, Expr, NameRef, Vector, STATEMENTS};
 use crate::source::R;
-use crate::syntax::{Statement, Tok, TokKind};
+use crate::syntax::{matching_close, Statement, Tok, TokKind};
 use std::ops::Range;
 use sym::suggest;
 
@@ -38,8 +38,92 @@ pub(crate) enum Normal {
 /// A joint's kind.
 #[derive(Clone, Debug)]
 pub(crate) enum JointSpec {
-    Pin,
+    /// A pin, about `axis` (z when not given).
+    Pin { axis: Option<Vector> },
+    /// A slider along a direction.
     Slider { along: Vector },
+    /// A ball joint.
+    Ball,
+}
+
+/// A rotation as written: a sequence of simple rotations or an axis and angle,
+/// optionally relative to another body's frame.
+#[derive(Clone, Debug)]
+pub(crate) struct RotationSpec {
+    pub kind: RotationKind,
+    /// `relative BODY`: the rotation is taken in that body's frame.
+    pub relative: Option<NameRef>,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) enum RotationKind {
+    /// `[body|space] zxz (a, b, c)`: simple rotations, first first.
+    Sequence {
+        space: bool,
+        axes: Vec<mech::geometry::Axis>,
+        angles: Vec<Expr>,
+    },
+    /// `about (ux, uy, uz) by ANGLE`.
+    AxisAngle { axis: Vector, angle: Expr },
+}
+
+/// How a body is turned.
+#[derive(Clone, Debug)]
+pub(crate) enum Orientation {
+    /// `angle EXPR`: about z.
+    Angle(Expr),
+    /// `rotation ROTATION`.
+    Rotation(RotationSpec),
+}
+
+/// A body's inertia as written: a scalar I_zz, or principal moments, with
+/// optional products of inertia.
+#[derive(Clone, Debug)]
+pub(crate) struct InertiaSpec {
+    pub moments: Moments,
+    pub products: Option<Vector>,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) enum Moments {
+    Scalar(Expr),
+    Principal(Vector),
+}
+
+/// How a joint places its child, when it does.
+#[derive(Clone, Debug)]
+pub(crate) struct Placement {
+    pub motion: Motion,
+    /// The joint's point in the parent's frame (from its mass centre).
+    pub from: Option<Vector>,
+    /// The joint's point in the child's frame (from its mass centre).
+    pub to: Option<Vector>,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) enum Motion {
+    /// A pin's angle.
+    Angle(Expr),
+    /// A slider's travel along its direction.
+    Distance(Expr),
+    /// A ball joint's rotation.
+    Rotation(RotationSpec),
+}
+
+/// Where a point is on its body.
+#[derive(Clone, Debug)]
+pub(crate) enum PointPlace {
+    /// `at (x, y, z)` in the ground frame.
+    At(Vector),
+    /// `offset (x, y, z)` in the body's frame, from its mass centre.
+    Offset(Vector),
+}
+
+/// A moment as written: about z, or a vector.
+#[derive(Clone, Debug)]
+pub(crate) enum MomentValue {
+    Scalar(Expr),
+    Vector(Vector),
 }
 
 /// The content of a statement.
@@ -64,23 +148,28 @@ pub(crate) enum Kind {
     },
     Particle {
         mass: Expr,
-        at: Vector,
+        /// `None`: placed by its joint.
+        at: Option<Vector>,
     },
     Body {
         mass: Expr,
-        inertia: Expr,
-        at: Vector,
-        angle: Expr,
+        inertia: InertiaSpec,
+        /// `None` (with no orientation): placed by its joint.
+        at: Option<Vector>,
+        orientation: Option<Orientation>,
     },
     Point {
         on: NameRef,
-        at: Vector,
+        place: PointPlace,
     },
     Joint {
         spec: JointSpec,
         parent: NameRef,
         child: NameRef,
-        at: Vector,
+        /// Where the joint is, in the ground frame (a joint that does not place
+        /// its child).
+        at: Option<Vector>,
+        placement: Option<Placement>,
     },
     Gravity {
         g: Expr,
@@ -103,15 +192,16 @@ pub(crate) enum Kind {
         place: Place,
     },
     Moment {
-        value: Expr,
+        value: MomentValue,
         on: NameRef,
         reaction: Option<NameRef>,
     },
     Friction {
         joint: NameRef,
         coefficient: Expr,
-        radius: Expr,
-        normal: Normal,
+        static_coefficient: Option<Expr>,
+        radius: Option<Expr>,
+        normal: Option<Normal>,
     },
 }
 
@@ -351,48 +441,181 @@ impl<'s> Stmt<'_, 's> {
         self.no_head(&c)?;
         let mass = self.expr_of(&c, "mass", "mass m")?;
         Ok(Kind::Particle {
-            at: self.vector_of(&c, "at", "at (x, y)")?,
+            at: self.optional_vector(&c, "at")?,
             mass,
         })
     }
 
     fn body(&self) -> R<Kind> {
-        let c = self.clauses(&["mass", "inertia", "at", "angle"])?;
+        let c = self.clauses(&["mass", "inertia", "products", "at", "angle", "rotation"])?;
         self.no_head(&c)?;
         let mass = self.expr_of(&c, "mass", "mass m")?;
-        let at = self.vector_of(&c, "at", "at (x, y)")?;
-        let inertia = self.expr_of(&c, "inertia", "inertia m*l^2/12")?;
-        let angle = self.expr_of(&c, "angle", "angle theta")?;
+        let at = self.optional_vector(&c, "at")?;
+        let moments = self.required(&c, "inertia", "inertia m*l^2/12")?;
+        let moments = if matches!(moments.last().map(|t| &t.kind), Some(TokKind::Close))
+            && self.r.vector(moments, self.st.span()).is_ok()
+        {
+            Moments::Principal(self.r.vector(moments, self.st.span())?)
+        } else {
+            Moments::Scalar(self.r.expr(moments, self.st.span())?)
+        };
+        let inertia = InertiaSpec {
+            moments,
+            products: self.optional_vector(&c, "products")?,
+        };
+        let orientation = match (c.get("angle"), c.get("rotation")) {
+            (Some(_), Some(_)) => {
+                return Err(self.r.src.err(
+                    c.keyword_span("rotation").unwrap_or_else(|| self.st.span()),
+                    "a body takes `angle` or `rotation`, not both",
+                    "both given",
+                    Some("`angle A` turns it about z; `rotation zxz (a, b, c)` in space".into()),
+                ))
+            }
+            (Some(a), None) => Some(Orientation::Angle(self.r.expr(a, self.st.span())?)),
+            (None, Some(r)) => Some(Orientation::Rotation(self.rotation(r)?)),
+            (None, None) => None,
+        };
+        if at.is_some() != orientation.is_some() {
+            let (has, lacks) = if at.is_some() {
+                ("`at`", "`angle` (or `rotation`)")
+            } else {
+                ("an orientation", "`at`")
+            };
+            return Err(self.r.src.err(
+                span_of(&self.st.toks[..2]),
+                format!("body `{}` has {has} but no {lacks}", self.st.toks[1].word().unwrap_or("")),
+                "incomplete placement",
+                Some("give both `at (x, y)` and `angle A`, or neither and place the body with a joint".into()),
+            ));
+        }
         Ok(Kind::Body {
             mass,
             inertia,
             at,
-            angle,
+            orientation,
+        })
+    }
+
+    fn optional_vector(&self, c: &Clauses<'s>, clause: &str) -> R<Option<Vector>> {
+        c.get(clause)
+            .map(|t| self.r.vector(t, self.st.span()))
+            .transpose()
+    }
+
+    /// A rotation: `[body|space] AXES (a, …)` or `about (u) by ANGLE`, optionally
+    /// followed by `relative BODY`.
+    fn rotation(&self, toks: &'s [Tok]) -> R<RotationSpec> {
+        let span = span_of(toks);
+        let mut toks = toks;
+        let mut relative = None;
+        if toks.len() >= 2 && toks[toks.len() - 2].word() == Some("relative") {
+            relative = Some(self.r.name(&toks[toks.len() - 1..], "body", span.clone())?);
+            toks = &toks[..toks.len() - 2];
+        }
+        let bad = |r: &ClauseReader| {
+            r.src.err(
+                span.clone(),
+                "expected a rotation: `zxz (phi, theta, psi)`, `space xyz (a, b, c)` or `about (ux, uy, uz) by angle`",
+                "not a rotation",
+                Some("axes are letters x, y, z, one per angle; `body` (the default) turns about the new axes, `space` about the fixed ones".into()),
+            )
+        };
+        if toks.first().and_then(Tok::word) == Some("about") {
+            let by = toks
+                .iter()
+                .position(|t| t.word() == Some("by"))
+                .ok_or_else(|| bad(self.r))?;
+            let axis = self.r.vector(&toks[1..by], span.clone())?;
+            let angle = self.r.expr(&toks[by + 1..], toks[by].span.clone())?;
+            return Ok(RotationSpec {
+                kind: RotationKind::AxisAngle { axis, angle },
+                relative,
+            });
+        }
+        let (space, toks) = match toks.first().and_then(Tok::word) {
+            Some("space") => (true, &toks[1..]),
+            Some("body") => (false, &toks[1..]),
+            _ => (false, toks),
+        };
+        let axes: Vec<mech::geometry::Axis> = match toks.first().and_then(Tok::word) {
+            Some(w) => w
+                .chars()
+                .map(mech::geometry::Axis::from_letter)
+                .collect::<Option<_>>()
+                .ok_or_else(|| bad(self.r))?,
+            None => return Err(bad(self.r)),
+        };
+        let angles = if toks.len() >= 3
+            && matches!(toks[1].kind, TokKind::Open)
+            && matching_close(toks, 1) == Some(toks.len() - 1)
+        {
+            let v = self.r.vector_parts(&toks[1..], span.clone())?;
+            if v.len() != axes.len() {
+                return Err(self.r.src.err(
+                    span_of(&toks[1..]),
+                    format!(
+                        "{} axes take {} angles, {} given",
+                        axes.len(),
+                        axes.len(),
+                        v.len()
+                    ),
+                    "one angle per axis",
+                    None,
+                ));
+            }
+            v
+        } else {
+            return Err(bad(self.r));
+        };
+        Ok(RotationSpec {
+            kind: RotationKind::Sequence {
+                space,
+                axes,
+                angles,
+            },
+            relative,
         })
     }
 
     fn point(&self) -> R<Kind> {
-        let c = self.clauses(&["on", "at"])?;
+        let c = self.clauses(&["on", "at", "offset"])?;
         self.no_head(&c)?;
         let on = self
             .r
             .name(self.required(&c, "on", "on rod")?, "body", self.st.span())?;
-        Ok(Kind::Point {
-            on,
-            at: self.vector_of(&c, "at", "at (x, y)")?,
-        })
+        let place =
+            match (c.get("at"), c.get("offset")) {
+                (Some(t), None) => PointPlace::At(self.r.vector(t, self.st.span())?),
+                (None, Some(t)) => PointPlace::Offset(self.r.vector(t, self.st.span())?),
+                _ => return Err(self.r.src.err(
+                    self.st.span(),
+                    "a point takes `at (x, y)` (ground frame) or `offset (x, y, z)` (body frame)",
+                    "where is it?",
+                    None,
+                )),
+            };
+        Ok(Kind::Point { on, place })
     }
 
     fn joint(&self) -> R<Kind> {
-        let c = self.clauses(&["pin", "slider", "at", "along"])?;
+        let c = self.clauses(&[
+            "pin", "slider", "ball", "at", "along", "axis", "angle", "distance", "rotation",
+            "from", "to",
+        ])?;
         self.no_head(&c)?;
-        let (kind_kw, pair) = match (c.get("pin"), c.get("slider")) {
-            (Some(p), None) => ("pin", p),
-            (None, Some(p)) => ("slider", p),
+        let kinds = [
+            ("pin", c.get("pin")),
+            ("slider", c.get("slider")),
+            ("ball", c.get("ball")),
+        ];
+        let given: Vec<_> = kinds.iter().filter(|(_, v)| v.is_some()).collect();
+        let (kind_kw, pair) = match given.as_slice() {
+            [(k, Some(p))] => (*k, *p),
             _ => {
                 return Err(self.r.src.err(
                     self.st.span(),
-                    "a joint is either `pin` or `slider`",
+                    "a joint is one of `pin`, `slider` or `ball`",
                     "kind missing",
                     Some("write e.g. `joint pivot pin cart rod at (X, 0)`".into()),
                 ))
@@ -410,26 +633,103 @@ impl<'s> Stmt<'_, 's> {
         }
         let parent = self.r.name(&pair[..1], "body", self.st.span())?;
         let child = self.r.name(&pair[1..], "body", self.st.span())?;
-        let spec = if kind_kw == "pin" {
-            if let Some(sp) = c.keyword_span("along") {
-                return Err(self.r.src.err(
+        let not_for = |clause: &str, why: &str| -> R<()> {
+            match c.keyword_span(clause) {
+                Some(sp) => Err(self.r.src.err(
                     sp,
-                    "a pin takes no `along`",
-                    "not for a pin",
-                    Some("`along (ux, uy)` is the direction of a `slider`".into()),
-                ));
+                    format!("a {kind_kw} takes no `{clause}`"),
+                    format!("not for a {kind_kw}"),
+                    Some(why.to_string()),
+                )),
+                None => Ok(()),
             }
-            JointSpec::Pin
-        } else {
-            JointSpec::Slider {
-                along: self.vector_of(&c, "along", "along (1, 0)")?,
+        };
+        let spec = match kind_kw {
+            "pin" => {
+                not_for("along", "`along (ux, uy)` is the direction of a `slider`")?;
+                not_for("distance", "`distance` is the travel of a `slider`")?;
+                not_for("rotation", "`rotation` belongs to a `ball` joint")?;
+                JointSpec::Pin {
+                    axis: self.optional_vector(&c, "axis")?,
+                }
+            }
+            "slider" => {
+                not_for("axis", "a slider's direction is given with `along`")?;
+                not_for("angle", "`angle` is the rotation of a `pin`")?;
+                not_for("rotation", "`rotation` belongs to a `ball` joint")?;
+                JointSpec::Slider {
+                    along: self.vector_of(&c, "along", "along (1, 0)")?,
+                }
+            }
+            _ => {
+                for (k, why) in [
+                    ("axis", "a ball joint turns about every axis"),
+                    ("along", "`along` is the direction of a `slider`"),
+                    ("angle", "a ball joint's rotation is given with `rotation`"),
+                    ("distance", "`distance` is the travel of a `slider`"),
+                ] {
+                    not_for(k, why)?;
+                }
+                JointSpec::Ball
+            }
+        };
+        let motion = match (c.get("angle"), c.get("distance"), c.get("rotation")) {
+            (Some(a), None, None) => Some(Motion::Angle(self.r.expr(a, self.st.span())?)),
+            (None, Some(d), None) => Some(Motion::Distance(self.r.expr(d, self.st.span())?)),
+            (None, None, Some(r)) => Some(Motion::Rotation(self.rotation(r)?)),
+            _ => None,
+        };
+        let at = self.optional_vector(&c, "at")?;
+        let placement = match motion {
+            Some(motion) => {
+                if let Some(sp) = c.keyword_span("at") {
+                    return Err(self.r.src.err(
+                        sp,
+                        "a joint that places its child is located with `from` and `to`, not `at`",
+                        "not with a placing joint",
+                        Some("`from (x, y, z)`: the joint in the parent's frame; `to (x, y, z)`: in the child's".into()),
+                    ));
+                }
+                Some(Placement {
+                    motion,
+                    from: self.optional_vector(&c, "from")?,
+                    to: self.optional_vector(&c, "to")?,
+                })
+            }
+            None => {
+                if matches!(spec, JointSpec::Ball) {
+                    return Err(self.r.src.err(
+                        self.st.span(),
+                        "a ball joint needs `rotation`: it places its child",
+                        "no rotation",
+                        Some(
+                            "e.g. `joint j ball ground bob rotation zy (phi, theta) to (0, 0, l)`"
+                                .into(),
+                        ),
+                    ));
+                }
+                for k in ["from", "to"] {
+                    if let Some(sp) = c.keyword_span(k) {
+                        return Err(self.r.src.err(
+                            sp,
+                            format!("`{k}` belongs to a joint that places its child (with `angle`, `distance` or `rotation`)"),
+                            "no placement",
+                            None,
+                        ));
+                    }
+                }
+                if at.is_none() {
+                    return Err(self.r.required(&c, "at", self.st, "at (X, 0)").unwrap_err());
+                }
+                None
             }
         };
         Ok(Kind::Joint {
             spec,
             parent,
             child,
-            at: self.vector_of(&c, "at", "at (X, 0)")?,
+            at,
+            placement,
         })
     }
 
@@ -528,8 +828,16 @@ impl<'s> Stmt<'_, 's> {
 
     fn moment(&self) -> R<Kind> {
         let c = self.clauses(&["on", "reaction"])?;
+        let head = c.head;
+        let is_vector = matches!(head.first().map(|t| &t.kind), Some(TokKind::Open))
+            && self.r.vector(head, self.kw_span()).is_ok();
+        let value = if is_vector {
+            MomentValue::Vector(self.r.vector(head, self.kw_span())?)
+        } else {
+            MomentValue::Scalar(self.r.expr(head, self.kw_span())?)
+        };
         Ok(Kind::Moment {
-            value: self.r.expr(c.head, self.kw_span())?,
+            value,
             on: self
                 .r
                 .name(self.required(&c, "on", "on rod")?, "body", self.st.span())?,
@@ -541,7 +849,7 @@ impl<'s> Stmt<'_, 's> {
     }
 
     fn friction(&self) -> R<Kind> {
-        let c = self.clauses(&["at", "coefficient", "radius", "normal", "along"])?;
+        let c = self.clauses(&["at", "coefficient", "static", "radius", "normal", "along"])?;
         self.no_head(&c)?;
         let joint = self.r.name(
             self.required(&c, "at", "at pivot")?,
@@ -549,29 +857,45 @@ impl<'s> Stmt<'_, 's> {
             self.st.span(),
         )?;
         let coefficient = self.expr_of(&c, "coefficient", "coefficient mu")?;
-        let radius = self.expr_of(&c, "radius", "radius e")?;
-        let normal_toks = self.required(&c, "normal", "normal along (-sin(theta), cos(theta))")?;
-        let normal_kw = c.keyword_span("normal").unwrap_or_else(|| self.st.span());
-        let normal = match (normal_toks, c.get("along")) {
-            ([t], None) if t.word() == Some("resultant") => Normal::Resultant,
-            ([], Some(along)) => Normal::Along(self.r.vector(along, normal_kw)?),
-            _ => {
-                let sp = if normal_toks.is_empty() {
-                    normal_kw
-                } else {
-                    span_of(normal_toks)
-                };
-                return Err(self.r.src.err(
-                    sp,
-                    "expected `normal along (ux, uy)` or `normal resultant`",
-                    "not understood",
-                    Some("the lecture's model takes N along the rod: `normal along (-sin(theta), cos(theta))`; a journal bearing uses `normal resultant`".into()),
-                ));
+        let static_coefficient = self.optional_expr(&c, "static")?;
+        let radius = self.optional_expr(&c, "radius")?;
+        let normal = match c.get("normal") {
+            None => {
+                if let Some(sp) = c.keyword_span("along") {
+                    return Err(self.r.src.err(
+                        sp,
+                        "`along` follows `normal`: `normal along (ux, uy)`",
+                        "misplaced",
+                        None,
+                    ));
+                }
+                None
+            }
+            Some(normal_toks) => {
+                let normal_kw = c.keyword_span("normal").unwrap_or_else(|| self.st.span());
+                Some(match (normal_toks, c.get("along")) {
+                    ([t], None) if t.word() == Some("resultant") => Normal::Resultant,
+                    ([], Some(along)) => Normal::Along(self.r.vector(along, normal_kw)?),
+                    _ => {
+                        let sp = if normal_toks.is_empty() {
+                            normal_kw
+                        } else {
+                            span_of(normal_toks)
+                        };
+                        return Err(self.r.src.err(
+                            sp,
+                            "expected `normal along (ux, uy)` or `normal resultant`",
+                            "not understood",
+                            Some("the lecture's model takes N along the rod: `normal along (-sin(theta), cos(theta))`; a journal bearing uses `normal resultant`".into()),
+                        ));
+                    }
+                })
             }
         };
         Ok(Kind::Friction {
             joint,
             coefficient,
+            static_coefficient,
             radius,
             normal,
         })

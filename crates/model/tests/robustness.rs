@@ -309,13 +309,17 @@ fn negative_masses_inertias_and_coefficients_are_errors() {
 
 #[test]
 fn misleading_messages_are_fixed() {
-    // a missing `at` read as an unknown function `m`
-    fails_at(
+    // a missing `at` was read as an unknown function `m`
+    let e = fails_at(
         &format!("{BASE}particle q mass m (x, 0)\n"),
-        "`particle` needs `at`",
+        "`m` is a parameter, not a function",
         5,
-        1,
+        17,
     );
+    assert!(e
+        .hint
+        .unwrap()
+        .contains("such as `at` is missing before `(`"));
     // a name used as a function says what the name is
     let e = fails_at(
         &format!("{BASE}potential m(x + 1)\n"),
