@@ -91,12 +91,7 @@ fn latex_is_a_complete_balanced_document() {
         }
         assert!(balanced(&tex, "\\left", "\\right"), "{ex}: \\left/\\right");
         assert!(braces_balance(&tex), "{ex}: braces");
-        assert!(
-            tex.contains("\\dot{\\theta}")
-                || tex.contains("\\dot{r}")
-                || tex.contains("\\dot{\\theta_{1}}"),
-            "{ex}"
-        );
+        assert!(tex.contains("\\dot{"), "{ex}: rates typeset with \\dot");
         assert!(
             !tex.contains('θ') && !tex.contains('·'),
             "{ex}: Unicode math leaked into LaTeX"

@@ -69,7 +69,8 @@ fn csv_has_the_documented_columns_and_samples() {
             "R_pivot_x",
             "R_pivot_y",
             "mode_pivot",
-            "N_pivot"
+            "N_pivot",
+            "tau_pivot"
         ]
     );
     // every 0.1 s from 0 to 2, plus one row per friction event

@@ -303,37 +303,55 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
         let fr = model.frictions[f.friction].clone();
         let jname = model.joints[f.joint].name.clone();
         let s = sym_text(model, f.direction);
+        let slider = matches!(model.joints[f.joint].kind, mech::JointKind::Slider { .. });
+        let (effort, motion, w, mu_e) = if slider {
+            ("force", "sliding", "v_rel", "μ |N|")
+        } else {
+            ("moment", "rotation", "ω_rel", "μ e |N|")
+        };
+        let kinetic = if fr.static_coefficient.is_some() {
+            " (μ the kinetic coefficient)"
+        } else {
+            ""
+        };
         let mut items = vec![Item::Note(match fr.normal {
             NormalForce::Along(_) => format!(
-                "Coulomb friction in joint {jname}: moment of magnitude μ e |N| opposing the relative rotation, N the reaction's component along the given direction. Sliding with {s} = sgn ω_rel (N > 0):"
+                "Coulomb friction in joint {jname}: {effort} of magnitude {mu_e}{kinetic} opposing the relative {motion}, N the reaction's component along the given direction. Sliding with {s} = sgn {w} (N > 0):"
             ),
             NormalForce::Resultant => format!(
-                "Coulomb friction in joint {jname} (journal bearing): moment of magnitude μ e |R| opposing the relative rotation. Sliding with {s} = sgn ω_rel:"
+                "Coulomb friction in joint {jname} (N the reaction across the joint's axis): {effort} of magnitude {mu_e}{kinetic} opposing the relative {motion}. Sliding with {s} = sgn {w}:"
             ),
         })];
         let n = show(model, f.normal);
         items.push(Item::Scalar(body_label("N", "N", &jname), n));
         let m = show(model, f.moment);
-        items.push(Item::Scalar(body_label("M_friction", "M^{f}", &jname), m));
-        let w = show(model, f.relative_rate);
-        items.push(Item::Scalar(
-            body_label("ω_rel", "\\omega^{rel}", &jname),
-            w,
-        ));
+        let (ft, fl) = if slider {
+            ("F_friction", "F^{f}")
+        } else {
+            ("M_friction", "M^{f}")
+        };
+        items.push(Item::Scalar(body_label(ft, fl, &jname), m));
+        let wv = show(model, f.relative_rate);
+        let wl = if slider { "v^{rel}" } else { "\\omega^{rel}" };
+        items.push(Item::Scalar(body_label(w, wl, &jname), wv));
+        let cap = if fr.static_coefficient.is_some() {
+            mu_e.replace('μ', "μ_s")
+        } else {
+            mu_e.to_string()
+        };
         match &f.holding {
             Some(h) => {
-                items.push(Item::Note(
-                    "Stuck (ω_rel = 0): the joint holds the moment τ below, and stays stuck while |τ| ≤ μ e |N|; once it cannot, it slips opposite to τ."
-                    .into(),
-                ));
+                items.push(Item::Note(format!(
+                    "Stuck ({w} = 0): the joint holds the {effort} τ below, and stays stuck while |τ| ≤ {cap}; once it cannot, it slips opposite to τ."
+                )));
                 let tau = show(model, h.moment);
                 items.push(Item::Scalar(body_label("τ", "\\tau", &jname), tau));
                 let n = show(model, h.normal);
                 items.push(Item::Scalar(body_label("N_stuck", "N^{stuck}", &jname), n));
             }
-            None => items.push(Item::Note(
-                "Stuck (ω_rel = 0): the holding moment is found numerically from the locked equations.".into(),
-            )),
+            None => items.push(Item::Note(format!(
+                "Stuck ({w} = 0): the holding {effort} is found numerically from the locked equations."
+            ))),
         }
         sections.push(Section {
             title: format!("Coulomb friction at {jname}"),

@@ -158,6 +158,7 @@ pub fn columns(sys: &System) -> Vec<String> {
     for f in &sys.frictions {
         c.push(format!("mode_{}", f.joint));
         c.push(format!("N_{}", f.joint));
+        c.push(format!("tau_{}", f.joint));
     }
     c
 }
@@ -188,6 +189,7 @@ impl Run<'_> {
         for j in 0..self.sys.frictions.len() {
             self.row.push(self.sys.frictions[j].mode.value());
             self.row.push(self.sys.normal_force(j));
+            self.row.push(self.sys.holding_effort(j));
         }
         let balance = (tk + v - self.summary.initial_energy - w).abs();
         let worst = &mut self.summary.max_energy_balance_error;

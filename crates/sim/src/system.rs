@@ -880,6 +880,15 @@ impl System {
         }
     }
 
+    /// The effort a stuck friction joint `j` holds (moment in a pin, force in a
+    /// slider) at the last evaluation; 0 while it slides.
+    pub fn holding_effort(&self, j: usize) -> f64 {
+        match self.frictions.get(j) {
+            Some(f) if f.mode == Mode::Stick => self.holding[j],
+            _ => 0.0,
+        }
+    }
+
     /// The normal force of friction joint `j` at the last evaluation.
     pub fn normal_force(&self, j: usize) -> f64 {
         self.normal_out.get(j).copied().unwrap_or(0.0)
