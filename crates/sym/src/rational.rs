@@ -21,7 +21,7 @@ use std::fmt;
 /// assert_eq!(a.add(&b), Rational::new(5, 6));
 /// assert_eq!(Rational::parse_decimal("0.25").unwrap(), Rational::new(1, 4));
 /// ```
-#[derive(Clone, PartialEq, Eq, Hash)]
+#[derive(Clone, PartialEq, Eq)]
 pub enum Rational {
     /// `num / den`, `den > 0`, gcd 1.
     Small(i64, i64),
@@ -271,6 +271,27 @@ impl Rational {
     }
 }
 
+// Written by hand: num-rational hashes a ratio through its continued fraction,
+// recursively, which overflows the stack on a fraction of many terms. Both forms
+// are canonical (lowest terms, positive denominator, small whenever it fits), so
+// numerator and denominator identify the value.
+impl std::hash::Hash for Rational {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        match self {
+            Rational::Small(n, d) => {
+                h.write_u8(0);
+                n.hash(h);
+                d.hash(h);
+            }
+            Rational::Big(b) => {
+                h.write_u8(1);
+                b.numer().hash(h);
+                b.denom().hash(h);
+            }
+        }
+    }
+}
+
 impl PartialOrd for Rational {
     fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
         Some(self.cmp(other))
@@ -334,6 +355,22 @@ mod tests {
         );
         assert_eq!(Rational::parse_decimal("2.5E2"), Some(Rational::int(250)));
         assert_eq!(Rational::parse_decimal("."), None);
+    }
+
+    #[test]
+    fn fractions_of_many_continued_fraction_terms_hash() {
+        // consecutive Fibonacci numbers: the longest continued fraction for their
+        // size (num-rational's own hash recursed once per term)
+        let (mut a, mut b) = (BigInt::from(1), BigInt::from(1));
+        for _ in 0..20_000 {
+            let c = &a + &b;
+            a = b;
+            b = c;
+        }
+        let q = Rational::from_bigs(a, b);
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        std::hash::Hash::hash(&q, &mut h);
+        let _ = std::hash::Hasher::finish(&h);
     }
 
     #[test]
