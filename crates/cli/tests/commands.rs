@@ -47,6 +47,25 @@ fn check_reports_a_wrong_inertia_and_exits_1() {
     assert!(text.contains("check FAILED"), "{text}");
 }
 
+#[test]
+fn check_reports_a_perturbed_element_and_exits_1() {
+    // the spring on X (element 1 of cart_pendulum, after gravity) doubled in the
+    // Newton–Euler path only: the X equation has +k X from ∂V/∂X on the Lagrange
+    // side and +2 k X from the doubled effort on the other, so Lagrange −
+    // Newton–Euler = −k X there (by hand), and the θ equation is untouched
+    let out = lagrange(&[
+        "check",
+        "examples/cart_pendulum",
+        "--perturb-element",
+        "1=2",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    assert!(text.contains("equation of X          DIFFERS"), "{text}");
+    assert!(text.contains("as text: -k*X"), "{text}");
+    assert!(text.contains("equation of theta      agrees"), "{text}");
+}
+
 fn balanced(s: &str, open: &str, close: &str) -> bool {
     s.matches(open).count() == s.matches(close).count()
 }

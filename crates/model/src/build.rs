@@ -469,8 +469,19 @@ impl Builder<'_> {
                 let (a, b) = self.point_pair(a, b, "damper")?;
                 DamperTarget::Between(a, b)
             }
-            Target::At(j) => {
-                let j = self.joint_ref(j)?;
+            Target::At(name) => {
+                let j = self.joint_ref(name)?;
+                if matches!(self.model.joints[j].kind, JointKind::Ball) {
+                    return Err(self.src.err(
+                        name.span.clone(),
+                        "a damper at a joint acts in a pin or a slider, not in a ball joint",
+                        "a ball joint",
+                        Some(
+                            "damp the rates of its coordinates with `damper coefficient c on q`"
+                                .into(),
+                        ),
+                    ));
+                }
                 DamperTarget::Joint(j)
             }
         };
