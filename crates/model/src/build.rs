@@ -11,7 +11,7 @@ use crate::statements::{
 };
 use mech::elements::{
     AppliedForce, AppliedMoment, Damper, DamperTarget, GeneralizedForce, Gravity, Potential,
-    Spring, SpringTarget,
+    Spring, SpringTarget, TorsionSpring,
 };
 use mech::geometry::{vector, Rotation};
 use mech::{
@@ -214,6 +214,12 @@ impl Builder<'_> {
                 Ok(())
             }
             Kind::Force { vector, place } => self.force(vector, place, origin),
+            Kind::Torsion {
+                stiffness,
+                from,
+                to,
+                rest,
+            } => self.torsion(stiffness, from, to, rest.as_ref(), origin),
             Kind::Moment {
                 value,
                 on,
@@ -488,6 +494,55 @@ impl Builder<'_> {
         self.model.elements.push(Box::new(Damper {
             coefficient: c,
             target,
+            origin,
+        }));
+        Ok(())
+    }
+
+    fn torsion(
+        &mut self,
+        stiffness: &Expr,
+        from: &NameRef,
+        to: &NameRef,
+        rest: Option<&Expr>,
+        origin: Option<Origin>,
+    ) -> R<()> {
+        let k = self.not_negative(stiffness, &scope::STIFFNESS, "a stiffness")?;
+        let planar = |b: &Builder, n: &NameRef| -> R<Attachment> {
+            let a = b.body_ref(n)?;
+            match a {
+                Attachment::Body(i)
+                    if !b.model.bodies[i].is_particle()
+                        && b.model.bodies[i].planar_angle().is_none() =>
+                {
+                    Err(b.src.err(
+                        n.span.clone(),
+                        format!("`{}` does not turn in the plane: a torsion spring joins bodies turning about z", n.name),
+                        "no angle",
+                        None,
+                    ))
+                }
+                _ => Ok(a),
+            }
+        };
+        let from = planar(self, from)?;
+        let Attachment::Body(to) = planar(self, to)? else {
+            return Err(self.src.err(
+                to.span.clone(),
+                "the second body of a torsion spring is the one it turns, not the ground",
+                "is the ground",
+                None,
+            ));
+        };
+        let rest_angle = match rest {
+            Some(e) => self.expr_of(e, &scope::FREE_LENGTH)?,
+            None => self.model.cx.zero(),
+        };
+        self.model.elements.push(Box::new(TorsionSpring {
+            stiffness: k,
+            from,
+            to,
+            rest_angle,
             origin,
         }));
         Ok(())

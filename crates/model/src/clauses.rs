@@ -24,6 +24,7 @@ pub const STATEMENTS: &[&str] = &[
     "force",
     "moment",
     "friction",
+    "torsion",
 ];
 
 /// Words that start clauses inside statements. A clause word is read as a clause

@@ -187,6 +187,12 @@ pub(crate) enum Kind {
     Potential {
         energy: Expr,
     },
+    Torsion {
+        stiffness: Expr,
+        from: NameRef,
+        to: NameRef,
+        rest: Option<Expr>,
+    },
     Force {
         vector: Vector,
         place: Place,
@@ -308,6 +314,7 @@ pub(crate) fn read(r: &ClauseReader, st: &Statement) -> R<Decl> {
         "potential" => s.potential()?,
         "force" => s.force()?,
         "moment" => s.moment()?,
+        "torsion" => s.torsion()?,
         _ => s.friction()?,
     };
     Ok(Decl {
@@ -790,6 +797,28 @@ impl<'s> Stmt<'_, 's> {
         Ok(Kind::Damper {
             coefficient: self.expr_of(&c, "coefficient", "coefficient c")?,
             target: self.target(&c, true)?,
+        })
+    }
+
+    /// `torsion stiffness K between BODY1 BODY2 [angle A0]`.
+    fn torsion(&self) -> R<Kind> {
+        let c = self.clauses(&["stiffness", "between", "angle"])?;
+        self.no_head(&c)?;
+        let stiffness = self.expr_of(&c, "stiffness", "stiffness k")?;
+        let pair = self.required(&c, "between", "between base arm")?;
+        if pair.len() != 2 || pair.iter().any(|t| t.word().is_none()) {
+            return Err(self.r.src.err(
+                span_of(pair),
+                "`between` takes two bodies",
+                "expected two names",
+                None,
+            ));
+        }
+        Ok(Kind::Torsion {
+            stiffness,
+            from: self.r.name(&pair[..1], "body", self.st.span())?,
+            to: self.r.name(&pair[1..], "body", self.st.span())?,
+            rest: self.optional_expr(&c, "angle")?,
         })
     }
 

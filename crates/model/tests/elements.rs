@@ -28,6 +28,7 @@ force u*(1, 0.5) at tip
 moment 0.2*theta_dot on rod reaction cart
 potential k/7*X^4
 moment -c*X_dot on X
+torsion stiffness k/4 between cart rod angle 0.1
 ";
 
 #[test]

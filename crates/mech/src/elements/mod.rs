@@ -7,6 +7,7 @@ mod gravity;
 mod moment;
 mod potential;
 mod spring;
+mod torsion;
 
 pub use damper::{Damper, DamperTarget};
 pub use force::AppliedForce;
@@ -15,6 +16,7 @@ pub use gravity::Gravity;
 pub use moment::AppliedMoment;
 pub use potential::Potential;
 pub use spring::{Spring, SpringTarget};
+pub use torsion::TorsionSpring;
 
 /// Every kind of element, as [`Element::kind`](crate::Element::kind) names it
 /// (a test derives a model holding each, both ways).
@@ -26,6 +28,7 @@ pub const KINDS: &[&str] = &[
     "moment",
     "potential",
     "generalized force",
+    "torsion spring",
 ];
 
 use crate::element::{Anchor, Scene};
