@@ -145,5 +145,8 @@ fn keywords_are_names_where_the_grammar_allows() {
     );
     let (code, out) = check(dir.path(), &[]);
     assert_eq!(code, Some(2), "{out}");
-    assert!(out.contains("`at` is given twice (`at` is also a declared name"), "{out}");
+    assert!(
+        out.contains("`at` is given twice (`at` is also a declared name"),
+        "{out}"
+    );
 }

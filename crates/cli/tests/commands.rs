@@ -118,12 +118,16 @@ fn latex_is_a_complete_balanced_document() {
     }
 }
 
-/// Compiles the LaTeX of every example when `pdflatex` is installed (CI installs
-/// nothing for this; the structural test above always runs).
+/// Compiles the LaTeX of every example with `pdflatex` (`.ci/run` installs it;
+/// without it the test says so loudly, and fails under CI).
 #[test]
 fn latex_compiles_with_pdflatex_when_available() {
     if Command::new("pdflatex").arg("--version").output().is_err() {
-        eprintln!("pdflatex not installed: compile test skipped");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "pdflatex is missing under CI: .ci/run installs texlive-latex-base"
+        );
+        eprintln!("SKIPPED: pdflatex is not installed, so the LaTeX reports were not compiled");
         return;
     }
     let scratch = tempfile::tempdir().unwrap();

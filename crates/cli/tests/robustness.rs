@@ -346,7 +346,11 @@ fn native_builds_in_a_private_directory_and_leaves_nothing() {
         .output()
         .is_err()
     {
-        eprintln!("SKIPPED: no C compiler `cc` on this machine; .ci/run installs one");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "no C compiler `cc` under CI"
+        );
+        eprintln!("SKIPPED: no C compiler `cc` on this machine, so --native was not tested");
         return;
     }
     let dir = with_model(SPRING);

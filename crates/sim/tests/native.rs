@@ -1,5 +1,6 @@
 //! The natively compiled M-and-f program agrees with the interpreter (when a C
-//! compiler is installed; otherwise there is nothing to compare and the test says so).
+//! compiler is installed; otherwise the test says loudly that it compared nothing,
+//! and fails under CI).
 
 use sim::{Options, Settings, System, VecSink};
 
@@ -21,7 +22,11 @@ fn native_and_interpreted_evaluations_agree() {
         let mut a = system(text);
         let mut b = system(text);
         if let Err(e) = b.use_native() {
-            eprintln!("no native backend here ({e}); nothing to compare");
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "no native backend under CI: {e}"
+            );
+            eprintln!("SKIPPED: no native backend here ({e}), so nothing was compared");
             return;
         }
         assert!(b.is_native() && !a.is_native());
