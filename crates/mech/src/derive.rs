@@ -7,8 +7,7 @@ use crate::error::{settled, DeriveError};
 use crate::friction::{friction_modes, with_holding};
 use crate::kinematics::body_kinematics;
 use crate::lagrange::{
-    coordinate_pairs, element_loads, element_potentials, kinetic_energies, lagrange_terms,
-    virtual_work,
+    coordinate_pairs, element_contributions, kinetic_energies, lagrange_terms, virtual_work,
 };
 use crate::linsolve;
 use crate::mass_matrix::mass_matrix_form;
@@ -44,7 +43,8 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
     let body_kinetic_energies = kinetic_energies(model, &kin)?;
     let t = model.cx.add(&body_kinetic_energies);
     let kinetic_energy = model.cx.simplify(t);
-    let potentials = element_potentials(model, &kin)?;
+    let contributions = element_contributions(model, &kin)?;
+    let (potentials, loads) = (&contributions.potentials, &contributions.loads);
     let v: Vec<Id> = potentials.iter().flatten().copied().collect();
     let v = model.cx.add(&v);
     let potential_energy = model.cx.simplify(v);
@@ -53,9 +53,8 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
     settled(&model.cx, &[lagrangian], || "the Lagrangian".into(), None)?;
     let terms = lagrange_terms(model, lagrangian)?;
 
-    // every element's loads; the reactions take all the forces, the generalized
-    // forces only the loads of elements whose energy is not already in V
-    let loads = element_loads(model, &kin)?;
+    // the reactions take every element's forces, the generalized forces only the
+    // loads of elements whose energy is not already in V
     let all: Vec<_> = loads.iter().flatten().copied().collect();
     let reaction_forces = joint_reactions(model, &kin, &all);
     for (j, r) in reaction_forces.iter().enumerate() {
@@ -68,7 +67,7 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
     }
     let nonconservative: Vec<_> = loads
         .iter()
-        .zip(&potentials)
+        .zip(potentials)
         .filter(|(_, v)| v.is_none())
         .flat_map(|(l, _)| l.iter().copied())
         .collect();

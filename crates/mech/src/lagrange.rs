@@ -35,50 +35,16 @@ pub fn kinetic_energies(model: &mut Model, kin: &[BodyKinematics]) -> Result<Vec
     Ok(out)
 }
 
-/// The loads of every element, in element order, each checked against the
-/// budget (and for undefined values) with its statement named.
-pub fn element_loads(
+/// What every element contributes, in element order: its potential energy
+/// (simplified; `None` for a nonconservative element) and its loads, each checked
+/// against the budget (and for undefined values) with its statement named, so
+/// that one too large to derive is named.
+pub fn element_contributions(
     model: &mut Model,
     kin: &[BodyKinematics],
-) -> Result<Vec<Vec<Load>>, DeriveError> {
-    let mut out = Vec::with_capacity(model.elements.len());
-    for e in &model.elements {
-        let mut s = Scene {
-            cx: &mut model.cx,
-            bodies: &model.bodies,
-            kinematics: kin,
-            joints: &model.joints,
-        };
-        let loads = e.loads(&mut s);
-        let values: Vec<Id> = loads.iter().flat_map(load_values).collect();
-        settled(
-            &model.cx,
-            &values,
-            || format!("the loads of a {}", e.kind()),
-            e.origin(),
-        )?;
-        out.push(loads);
-    }
-    Ok(out)
-}
-
-/// The expressions a load is made of.
-fn load_values(l: &Load) -> Vec<Id> {
-    match *l {
-        Load::Force { point, force, .. } => point.into_iter().chain(force).collect(),
-        Load::Moment { moment, .. } => moment.to_vec(),
-        Load::Effort { rate, value, .. } => vec![rate, value],
-    }
-}
-
-/// The potential energy of every conservative element (`None` for the others),
-/// each simplified and checked on its own, so that one too large to derive is
-/// named.
-pub fn element_potentials(
-    model: &mut Model,
-    kin: &[BodyKinematics],
-) -> Result<Vec<Option<Id>>, DeriveError> {
-    let mut out = Vec::with_capacity(model.elements.len());
+) -> Result<Contributions, DeriveError> {
+    let mut potentials = Vec::with_capacity(model.elements.len());
+    let mut loads = Vec::with_capacity(model.elements.len());
     for e in &model.elements {
         let mut s = Scene {
             cx: &mut model.cx,
@@ -89,15 +55,41 @@ pub fn element_potentials(
         let v = e.potential_energy(&mut s).map(|v| s.cx.simplify(v));
         if let Some(v) = v {
             settled(
-                &model.cx,
+                s.cx,
                 &[v],
                 || format!("the energy of a {}", e.kind()),
                 e.origin(),
             )?;
         }
-        out.push(v);
+        let mine = e.loads(&mut s);
+        let values: Vec<Id> = mine.iter().flat_map(load_values).collect();
+        settled(
+            s.cx,
+            &values,
+            || format!("the loads of a {}", e.kind()),
+            e.origin(),
+        )?;
+        potentials.push(v);
+        loads.push(mine);
     }
-    Ok(out)
+    Ok(Contributions { potentials, loads })
+}
+
+/// What the elements contribute, each entry in element order.
+pub struct Contributions {
+    /// Potential energies (`None` for nonconservative elements).
+    pub potentials: Vec<Option<Id>>,
+    /// Loads.
+    pub loads: Vec<Vec<Load>>,
+}
+
+/// The expressions a load is made of.
+fn load_values(l: &Load) -> Vec<Id> {
+    match *l {
+        Load::Force { point, force, .. } => point.into_iter().chain(force).collect(),
+        Load::Moment { moment, .. } => moment.to_vec(),
+        Load::Effort { rate, value, .. } => vec![rate, value],
+    }
 }
 
 /// The three Lagrange terms of every coordinate.

@@ -153,6 +153,19 @@ fn latex_broken(cx: &Context, e: sym::Id) -> String {
     out
 }
 
+/// The rows of a matrix as LaTeX: entries joined by `&`, rows by `\\`.
+fn latex_rows(cx: &Context, rows: &[Vec<sym::Id>]) -> String {
+    rows.iter()
+        .map(|row| {
+            row.iter()
+                .map(|&e| cx.to_latex(e))
+                .collect::<Vec<_>>()
+                .join(" & ")
+        })
+        .collect::<Vec<_>>()
+        .join(" \\\\ ")
+}
+
 fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
     let mut in_align = false;
     let open = |out: &mut String, in_align: &mut bool| {
@@ -200,19 +213,11 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
             }
             Item::Matrix(l, m) => {
                 open(out, &mut in_align);
-                let rows: Vec<String> = m
-                    .iter()
-                    .map(|row| {
-                        row.iter()
-                            .map(|&e| cx.to_latex(e))
-                            .collect::<Vec<_>>()
-                            .join(" & ")
-                    })
-                    .collect();
+                let rows: Vec<Vec<sym::Id>> = m.iter().map(|r| r.to_vec()).collect();
                 out.push_str(&format!(
                     "{} &= \\begin{{pmatrix}} {} \\end{{pmatrix}} \\\\\n",
                     l.latex,
-                    rows.join(" \\\\ ")
+                    latex_rows(cx, &rows)
                 ));
             }
             Item::Relation(a, b) => {
@@ -229,20 +234,12 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
                 forcing,
             } => {
                 close(out, &mut in_align);
-                let rows: Vec<String> = mass
-                    .iter()
-                    .map(|row| {
-                        row.iter()
-                            .map(|&e| cx.to_latex(e))
-                            .collect::<Vec<_>>()
-                            .join(" & ")
-                    })
-                    .collect();
+                let rows = latex_rows(cx, mass);
                 let qdd: Vec<String> = accelerations.iter().map(|&s| acc_latex(cx, s)).collect();
                 let f: Vec<String> = forcing.iter().map(|&e| cx.to_latex(e)).collect();
                 let body = format!(
                     "\\begin{{bmatrix}} {} \\end{{bmatrix}}\n\\begin{{bmatrix}} {} \\end{{bmatrix}}\n=\n\\begin{{bmatrix}} {} \\end{{bmatrix}}\n",
-                    rows.join(" \\\\ "),
+                    rows,
                     qdd.join(" \\\\ "),
                     f.join(" \\\\ ")
                 );

@@ -220,28 +220,7 @@ fn apsidal_advance(e: f64, p: f64) -> f64 {
     2.0 * sum * h / 3.0
 }
 
-/// The root of the cubic through four samples (t, y) nearest `t0`, by Newton.
-fn cubic_root(ts: &[f64], ys: &[f64]) -> f64 {
-    let p = |t: f64| -> f64 {
-        (0..4)
-            .map(|i| {
-                let l: f64 = (0..4)
-                    .filter(|&j| j != i)
-                    .map(|j| (t - ts[j]) / (ts[i] - ts[j]))
-                    .product();
-                ys[i] * l
-            })
-            .sum()
-    };
-    let mut t = 0.5 * (ts[1] + ts[2]);
-    for _ in 0..50 {
-        let h = 1e-7;
-        let d = (p(t + h) - p(t - h)) / (2.0 * h);
-        t -= p(t) / d;
-    }
-    t
-}
-
+/// The cubic through four samples (tᵢ, yᵢ), at t (Lagrange's form).
 fn cubic_at(ts: &[f64], ys: &[f64], t: f64) -> f64 {
     (0..4)
         .map(|i| {
@@ -252,6 +231,17 @@ fn cubic_at(ts: &[f64], ys: &[f64], t: f64) -> f64 {
             ys[i] * l
         })
         .sum()
+}
+
+/// The root of that cubic between the middle samples, by Newton.
+fn cubic_root(ts: &[f64], ys: &[f64]) -> f64 {
+    let mut t = 0.5 * (ts[1] + ts[2]);
+    for _ in 0..50 {
+        let h = 1e-7;
+        let d = (cubic_at(ts, ys, t + h) - cubic_at(ts, ys, t - h)) / (2.0 * h);
+        t -= cubic_at(ts, ys, t) / d;
+    }
+    t
 }
 
 #[test]
