@@ -75,6 +75,29 @@ pub fn derive(
     d
 }
 
+/// A simulator setup error as a failure: one that concerns a statement (a
+/// constraint that cannot be met) is shown at that statement.
+pub fn setup_failure(file: &model::ModelFile, e: sim::SetupError) -> Failure {
+    if let sim::SetupError::Constraint {
+        origin: Some(origin),
+        ..
+    } = &e
+    {
+        if let Some(span) = file.span_of(*origin) {
+            let diagnostic = model::ModelError::new(
+                &file.file,
+                &file.text,
+                span,
+                e.to_string(),
+                "this constraint",
+                Some("constraints are solved for the coordinates and rates whose initial values are left out".into()),
+            );
+            return Failure::Model(model::LoadError::Model(Box::new(diagnostic)));
+        }
+    }
+    Failure::Input(e.to_string())
+}
+
 /// Reads a model file and derives its equations.
 pub fn derived(
     path: &str,

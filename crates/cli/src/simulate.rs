@@ -2,7 +2,7 @@
 //! streams CSV rows as they are computed, draws plots, prints a summary. Every
 //! option and output path is checked before any work is done.
 
-use crate::load::{derive, load, BudgetArgs, Failure};
+use crate::load::{derive, load, setup_failure, BudgetArgs, Failure};
 use crate::outputs::{check_distinct, plot_format, PlotFormat, Role};
 use crate::plot;
 use sim::{Method, Options, Settings, Sink, VecSink};
@@ -227,9 +227,8 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         settings.inputs.push((k, e));
     }
     let d = derive(&mut file, args.budget)?;
-    let model = &mut file.model;
-    let mut system =
-        sim::System::compile(model, &d, &settings).map_err(|e| Failure::Input(e.to_string()))?;
+    let mut system = sim::System::compile(&mut file.model, &d, &settings)
+        .map_err(|e| setup_failure(&file, e))?;
     if args.native {
         eprintln!("compiling M and f to machine code…");
         match system.use_native() {

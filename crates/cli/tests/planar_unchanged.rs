@@ -23,9 +23,11 @@ fn planar_examples_derive_the_same_equations_as_before() {
         ]);
         assert_eq!(o.status.code(), Some(0), "{name}");
         let mut now: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        // added since: a flag, not part of the equations
+        // added since, not part of these equations: a flag and an empty list
         assert_eq!(now["planar"], serde_json::Value::Bool(true), "{name}");
+        assert_eq!(now["constraints"], serde_json::json!([]), "{name}");
         now.as_object_mut().unwrap().remove("planar");
+        now.as_object_mut().unwrap().remove("constraints");
         assert_eq!(now, before, "{name} derives differently");
         n += 1;
     }

@@ -95,4 +95,7 @@ pub struct Derivation {
     pub frictions: Vec<FrictionMode>,
     /// Is M symmetric (it is without friction)?
     pub symmetric: bool,
+    /// The constraints with their velocity and acceleration forms; the equations
+    /// of motion are then M q̈ + Aᵀ λ = f.
+    pub constraints: Vec<crate::constraints::ConstraintForm>,
 }

@@ -2,6 +2,7 @@
 //! term, generalized forces by virtual work, joint reactions, Coulomb joint
 //! friction in its sliding modes, the equations and their mass-matrix form.
 
+use crate::constraints::constraint_forms;
 use crate::derivation::{Derivation, Reaction};
 use crate::error::{settled, DeriveError};
 use crate::friction::{friction_modes, with_holding};
@@ -108,7 +109,10 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
     )?;
     let (mass_matrix, forcing) = mass_matrix_form(model, &equations)?;
     let n = mass_matrix.len();
-    if let Some(i) = (0..n).find(|&i| model.cx.is_zero(mass_matrix[i][i])) {
+    // (with constraints a coordinate may carry no inertia of its own: the
+    // constraints determine it)
+    let constrained = !model.constraints.is_empty() || !model.rolling.is_empty();
+    if let Some(i) = (0..n).find(|&i| !constrained && model.cx.is_zero(mass_matrix[i][i])) {
         return Err(DeriveError::NoInertia {
             coordinate: model.cx.symbol(model.coordinates[i].symbol).name.clone(),
         });
@@ -128,7 +132,14 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
             eliminated: None,
         })
         .collect();
-    let frictions = with_holding(model, frictions, &equations);
+    let frictions = if model.constraints.is_empty() && model.rolling.is_empty() {
+        with_holding(model, frictions, &equations)
+    } else {
+        // the holding effort of a locked joint involves the multipliers too: it is
+        // found numerically
+        frictions
+    };
+    let constraints = constraint_forms(model, &kin)?;
 
     Ok(Derivation {
         kinematics: kin,
@@ -144,6 +155,7 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
         reactions,
         frictions,
         symmetric,
+        constraints,
     })
 }
 

@@ -50,6 +50,38 @@ pub enum DeriveError {
         /// Which acceleration appears nonlinearly.
         detail: String,
     },
+    /// A constraint on the rates is not linear in them.
+    #[error("the constraint `{constraint}` is not linear in the rates: {detail}")]
+    NotLinearInRates {
+        /// The constraint.
+        constraint: String,
+        /// Which rate appears nonlinearly.
+        detail: String,
+    },
+    /// A constraint that no rate enters: it constrains nothing that moves.
+    #[error("the constraint `{constraint}` involves no coordinate")]
+    EmptyConstraint {
+        /// The constraint.
+        constraint: String,
+    },
+    /// A rolling body without an orientation.
+    #[error("`{name}` rolls a particle: a rolling wheel is a body with an orientation")]
+    RollingParticle {
+        /// The rolling contact.
+        name: String,
+    },
+    /// A wheel whose height above the plane does not follow from its coordinates.
+    #[error("the wheel of `{name}` does not stay on its plane by its coordinates alone: write its height so that its rim touches the plane (for a disk leaning by θ, the centre is r·cos θ above it)")]
+    RollingHeight {
+        /// The rolling contact.
+        name: String,
+    },
+    /// The minimal equations could not be formed.
+    #[error("cannot eliminate the dependent coordinates: {detail}")]
+    Elimination {
+        /// Why not.
+        detail: String,
+    },
     /// An element's contribution is undefined (a division by zero).
     #[error("{what} is undefined (a division by zero)")]
     Undefined {

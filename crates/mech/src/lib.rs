@@ -31,6 +31,7 @@
 //! `reactions`, `friction`, `mass_matrix`, `newton_euler`; `derive`, `check`.
 
 mod check;
+pub mod constraints;
 mod derivation;
 mod derive;
 mod element;
@@ -49,6 +50,7 @@ mod reactions;
 mod validate;
 
 pub use check::{check, CheckOptions, CheckReport, EquationCheck, Perturbation};
+pub use constraints::{Constraint, ConstraintForm, ConstraintKind, MinimalForm, Rolling};
 pub use derivation::{Derivation, FrictionMode, Holding, LagrangeTerms, Reaction};
 pub use derive::{derive, eliminate_accelerations};
 pub use element::{Anchor, Element, Load, Scene};

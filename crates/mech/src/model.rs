@@ -49,6 +49,8 @@ pub struct Coordinate {
     pub initial: Option<Id>,
     /// Initial rate q̇(0), if given.
     pub initial_rate: Option<Id>,
+    /// Where to start solving for q(0) when the constraints determine it.
+    pub guess: Option<Id>,
 }
 
 /// A named input f(t), with an optional default definition in terms of `t`.
@@ -274,6 +276,10 @@ pub struct Model {
     /// Joint friction (its effort depends on the reactions, so it is derived with
     /// them rather than as an element).
     pub frictions: Vec<Friction>,
+    /// Constraints between the coordinates, with multipliers.
+    pub constraints: Vec<crate::constraints::Constraint>,
+    /// Wheels rolling without slipping (each generates constraints).
+    pub rolling: Vec<crate::constraints::Rolling>,
 }
 
 impl Model {
@@ -291,6 +297,8 @@ impl Model {
             joints: Vec::new(),
             elements: Vec::new(),
             frictions: Vec::new(),
+            constraints: Vec::new(),
+            rolling: Vec::new(),
         }
     }
 
@@ -315,6 +323,7 @@ impl Model {
             acceleration,
             initial: None,
             initial_rate: None,
+            guess: None,
         });
         q
     }

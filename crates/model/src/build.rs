@@ -214,6 +214,13 @@ impl Builder<'_> {
                 Ok(())
             }
             Kind::Force { vector, place } => self.force(vector, place, origin),
+            Kind::Constraint { rate, lhs, rhs } => self.constraint(name, *rate, lhs, rhs, origin),
+            Kind::Rolling {
+                body,
+                radius,
+                axis,
+                normal,
+            } => self.rolling(name, body, radius, axis.as_ref(), normal.as_ref(), origin),
             Kind::Torsion {
                 stiffness,
                 from,
@@ -496,6 +503,123 @@ impl Builder<'_> {
             target,
             origin,
         }));
+        Ok(())
+    }
+
+    fn constraint(
+        &mut self,
+        name: String,
+        rate: bool,
+        lhs: &Expr,
+        rhs: &Expr,
+        origin: Option<Origin>,
+    ) -> R<()> {
+        let role = if rate {
+            &scope::RATE_CONSTRAINT
+        } else {
+            &scope::CONSTRAINT
+        };
+        let class = self.scope.class_of(lhs) | self.scope.class_of(rhs);
+        let needs = if rate {
+            scope::class::RATE
+        } else {
+            scope::class::COORD
+        };
+        if class & needs == 0 {
+            let (what, hint) = if rate {
+                (
+                    "rate",
+                    "a constraint on rates has rates in it: `rate x_dot + r*phi_dot = 0`",
+                )
+            } else {
+                (
+                    "coordinate",
+                    "a constraint relates coordinates: `x^2 + y^2 = l^2`",
+                )
+            };
+            return Err(self.src.err(
+                lhs.span.start..rhs.span.end,
+                format!("constraint `{name}` involves no {what}"),
+                "constrains nothing",
+                Some(hint.into()),
+            ));
+        }
+        let l = self.expr_of(lhs, role)?;
+        let r = self.expr_of(rhs, role)?;
+        let expression = self.model.cx.sub(l, r);
+        let lambda = self.model.cx.parameter(&format!("lambda_{name}"));
+        let multiplier = self
+            .model
+            .cx
+            .as_symbol(lambda)
+            .unwrap_or_else(|| unreachable!("a parameter is a symbol"));
+        self.model.constraints.push(mech::Constraint {
+            name,
+            kind: if rate {
+                mech::ConstraintKind::Rate
+            } else {
+                mech::ConstraintKind::Holonomic
+            },
+            expression,
+            multiplier,
+            origin,
+        });
+        Ok(())
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn rolling(
+        &mut self,
+        name: String,
+        body: &NameRef,
+        radius: &Expr,
+        axis: Option<&Vector>,
+        normal: Option<&Vector>,
+        origin: Option<Origin>,
+    ) -> R<()> {
+        let b = match self.body_ref(body)? {
+            Attachment::Body(b) if !self.model.bodies[b].is_particle() => b,
+            _ => {
+                return Err(self.src.err(
+                    body.span.clone(),
+                    "a rolling wheel is a rigid body (with an orientation)",
+                    "not a body",
+                    Some("declare it with `body NAME mass … inertia …`".into()),
+                ))
+            }
+        };
+        let radius = self.not_negative(radius, &scope::RADIUS, "a radius")?;
+        let (z, o) = (self.model.cx.zero(), self.model.cx.one());
+        let axis = match axis {
+            Some(v) => {
+                let a = self.vector_of(v, &scope::DIRECTION)?;
+                self.nonzero_direction(a, v.span.clone())?;
+                a
+            }
+            None => [z, z, o],
+        };
+        let normal = match normal {
+            Some(v) => {
+                let n = self.vector_of(v, &scope::GRAVITY)?;
+                self.nonzero_direction(n, v.span.clone())?;
+                let cx = &mut self.model.cx;
+                let n2 = vector::dot(cx, n, n);
+                let n2 = cx.simplify(n2);
+                let inv = cx.pow(n2, sym::Rational::new(-1, 2));
+                let n = vector::scale(cx, inv, n);
+                vector::simplified(cx, n)
+            }
+            None if self.model.is_planar() => [z, o, z],
+            None => [z, z, o],
+        };
+        self.model.rolling.push(mech::Rolling {
+            name,
+            body: b,
+            radius,
+            axis,
+            normal,
+            origin,
+        });
         Ok(())
     }
 

@@ -25,6 +25,8 @@ pub const STATEMENTS: &[&str] = &[
     "moment",
     "friction",
     "torsion",
+    "constraint",
+    "rolling",
 ];
 
 /// Words that start clauses inside statements. A clause word is read as a clause
@@ -57,6 +59,7 @@ pub const CLAUSES: &[&str] = &[
     "ball",
     "static",
     "offset",
+    "guess",
 ];
 
 /// Byte range from the first to the last token.

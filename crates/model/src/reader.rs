@@ -252,6 +252,20 @@ fn declare(src: &Source, stmts: &[Statement]) -> R<Declared> {
                 format!("the rate of input `{name}`"),
                 span.clone(),
             )),
+            "constraint" => derived.push((
+                format!("lambda_{name}"),
+                format!("the multiplier of constraint `{name}`"),
+                span.clone(),
+            )),
+            "rolling" => {
+                for i in 1..=2 {
+                    derived.push((
+                        format!("lambda_{name}_{i}"),
+                        format!("a multiplier of the rolling `{name}`"),
+                        span.clone(),
+                    ));
+                }
+            }
             "particle" | "body" => {
                 let n = tables.bodies.len();
                 tables.bodies.insert(name.clone(), n);
@@ -435,8 +449,17 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
     let mut c = 0;
     for d in decls {
         match &d.kind {
-            Kind::Coordinate { initial, rate, .. } => {
+            Kind::Coordinate {
+                initial,
+                rate,
+                guess,
+                ..
+            } => {
                 let initial = initial
+                    .as_ref()
+                    .map(|e| scope.build(src, &mut model.cx, e, &scope::INITIAL_VALUE))
+                    .transpose()?;
+                model.coordinates[c].guess = guess
                     .as_ref()
                     .map(|e| scope.build(src, &mut model.cx, e, &scope::INITIAL_VALUE))
                     .transpose()?;

@@ -149,6 +149,16 @@ pub(crate) const DAMPER_MEASURE: Role = Role {
     allowed: CONST | TIME | COORD | INPUT,
     hint: "a damper resists the rate of a measure s(q, t): write the measure, not its rate",
 };
+pub(crate) const CONSTRAINT: Role = Role {
+    what: "a constraint on positions",
+    allowed: CONST | TIME | COORD | INPUT,
+    hint: "a constraint g(q, t) = 0 holds positions; one on rates is written `constraint NAME: rate …`",
+};
+pub(crate) const RATE_CONSTRAINT: Role = Role {
+    what: "a constraint on rates",
+    allowed: CONST | TIME | COORD | RATE | INPUT,
+    hint: "a constraint on rates is linear in them; accelerations follow from the equations",
+};
 pub(crate) const FORCE: Role = Role {
     what: "a force",
     allowed: CONST | TIME | COORD | RATE | INPUT,

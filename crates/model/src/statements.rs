@@ -141,6 +141,8 @@ pub(crate) enum Kind {
     Coordinate {
         initial: Option<Expr>,
         rate: Option<Expr>,
+        /// Where to start solving for the initial value, when constraints set it.
+        guess: Option<Expr>,
         latex: Option<String>,
     },
     Input {
@@ -186,6 +188,19 @@ pub(crate) enum Kind {
     },
     Potential {
         energy: Expr,
+    },
+    Constraint {
+        /// On the rates (`rate EXPR = EXPR`) rather than on the positions.
+        rate: bool,
+        /// lhs − rhs = 0.
+        lhs: Expr,
+        rhs: Expr,
+    },
+    Rolling {
+        body: NameRef,
+        radius: Expr,
+        axis: Option<Vector>,
+        normal: Option<Vector>,
     },
     Torsion {
         stiffness: Expr,
@@ -233,6 +248,8 @@ pub(crate) const DECLARING: &[&str] = &[
     "body",
     "point",
     "joint",
+    "constraint",
+    "rolling",
 ];
 
 /// The statement's keyword, or an error naming the likely one.
@@ -315,6 +332,8 @@ pub(crate) fn read(r: &ClauseReader, st: &Statement) -> R<Decl> {
         "force" => s.force()?,
         "moment" => s.moment()?,
         "torsion" => s.torsion()?,
+        "constraint" => s.constraint()?,
+        "rolling" => s.rolling()?,
         _ => s.friction()?,
     };
     Ok(Decl {
@@ -428,10 +447,21 @@ impl<'s> Stmt<'_, 's> {
     }
 
     fn coordinate(&self) -> R<Kind> {
-        let c = self.clauses(&["rate", "latex"])?;
+        let c = self.clauses(&["rate", "latex", "guess"])?;
+        let initial = self.value(c.head)?;
+        let guess = self.optional_expr(&c, "guess")?;
+        if let (Some(_), Some(sp)) = (&initial, c.keyword_span("guess")) {
+            return Err(self.r.src.err(
+                sp,
+                "a coordinate with an initial value needs no `guess`",
+                "given already",
+                Some("`guess` is where the solve starts for a coordinate the constraints determine: leave out `= value`".into()),
+            ));
+        }
         Ok(Kind::Coordinate {
-            initial: self.value(c.head)?,
+            initial,
             rate: self.optional_expr(&c, "rate")?,
+            guess,
             latex: self.latex(&c)?,
         })
     }
@@ -797,6 +827,64 @@ impl<'s> Stmt<'_, 's> {
         Ok(Kind::Damper {
             coefficient: self.expr_of(&c, "coefficient", "coefficient c")?,
             target: self.target(&c, true)?,
+        })
+    }
+
+    /// `constraint NAME: [rate] LHS = RHS`.
+    fn constraint(&self) -> R<Kind> {
+        let name = self.st.toks[1].word().unwrap_or("NAME");
+        let example = format!("write `constraint {name}: x^2 + y^2 = l^2`, or `constraint {name}: rate x_dot + r*phi_dot = 0`");
+        let toks = match self.rest.first() {
+            Some(t) if matches!(t.kind, TokKind::Colon) => &self.rest[1..],
+            _ => {
+                return Err(self.r.src.err(
+                    span_of(&self.st.toks[..2]),
+                    "expected `:` after the constraint's name",
+                    "no `:`",
+                    Some(example),
+                ))
+            }
+        };
+        let (rate, toks) = match toks.first().and_then(Tok::word) {
+            Some("rate") => (true, &toks[1..]),
+            _ => (false, toks),
+        };
+        let eq: Vec<usize> = toks
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| matches!(t.kind, TokKind::Equals))
+            .map(|(i, _)| i)
+            .collect();
+        let [e] = eq.as_slice() else {
+            return Err(self.r.src.err(
+                if toks.is_empty() {
+                    self.st.span()
+                } else {
+                    span_of(toks)
+                },
+                "expected one equation `LHS = RHS`",
+                "not an equation",
+                Some(example),
+            ));
+        };
+        let lhs = self.r.expr(&toks[..*e], toks[*e].span.clone())?;
+        let rhs = self.r.expr(&toks[e + 1..], toks[*e].span.clone())?;
+        Ok(Kind::Constraint { rate, lhs, rhs })
+    }
+
+    /// `rolling NAME BODY radius R [axis (ax, ay, az)] [normal (nx, ny, nz)]`.
+    fn rolling(&self) -> R<Kind> {
+        let c = self.clauses(&["radius", "axis", "normal"])?;
+        let body = self.r.name(c.head, "body", self.st.span())?;
+        let normal = match c.get("normal") {
+            None => None,
+            Some(t) => Some(self.r.vector(t, self.st.span())?),
+        };
+        Ok(Kind::Rolling {
+            body,
+            radius: self.expr_of(&c, "radius", "radius r")?,
+            axis: self.optional_vector(&c, "axis")?,
+            normal,
         })
     }
 

@@ -23,6 +23,8 @@ pub enum TokKind {
     Comma,
     /// `=`
     Equals,
+    /// `:`
+    Colon,
     /// An arithmetic operator.
     Op(char),
 }
@@ -150,6 +152,7 @@ pub fn statements(text: &str) -> Result<Vec<Statement>, LexError> {
             }
             b',' => push(&mut cur, TokKind::Comma, i..i + 1),
             b'=' => push(&mut cur, TokKind::Equals, i..i + 1),
+            b':' => push(&mut cur, TokKind::Colon, i..i + 1),
             b'+' | b'-' | b'*' | b'/' | b'^' => push(&mut cur, TokKind::Op(c as char), i..i + 1),
             c if c.is_ascii_digit() || c == b'.' => {
                 i = sym::number_end(bytes, i);

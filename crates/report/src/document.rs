@@ -270,11 +270,49 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
         items,
     });
 
-    if !d.reactions.is_empty() {
+    if !d.constraints.is_empty() {
         let mut items = vec![Item::Note(
-            "R: the force the parent exerts on the child at each joint, from Newton's law on the subtree beyond it."
-                .into(),
+            "With constraints the equations are M q̈ + Aᵀ λ = f, the constraint forces on the coordinates being −Aᵀ λ; each constraint holds at the velocity level (A q̇ + b = 0) and at the acceleration level (A q̈ + c = 0).".into(),
         )];
+        for c in &d.constraints {
+            let lam = sym_text(model, c.multiplier);
+            let (gt, gl) = match c.kind {
+                mech::ConstraintKind::Holonomic => (
+                    format!("g_{} (holonomic, = 0)", c.name),
+                    format!("g_{{\\mathrm{{{}}}}}", c.name.replace('_', "\\_")),
+                ),
+                mech::ConstraintKind::Rate => (
+                    format!("g_{} (on the rates, = 0)", c.name),
+                    format!("g_{{\\mathrm{{{}}}}}", c.name.replace('_', "\\_")),
+                ),
+            };
+            items.push(Item::Note(format!(
+                "Constraint {}, multiplier {lam}:",
+                c.name
+            )));
+            let g = show(model, c.expression);
+            items.push(Item::Scalar(Label::new(gt, gl), g));
+            let row: Vec<Id> = c.jacobian.iter().map(|&x| show(model, x)).collect();
+            items.push(Item::Vector(body_label("A", "A", &c.name), row));
+            let b = show(model, c.velocity_rest);
+            items.push(Item::Scalar(body_label("b", "b", &c.name), b));
+            let acc = show(model, c.acceleration_rest);
+            items.push(Item::Scalar(body_label("c", "c", &c.name), acc));
+        }
+        sections.push(Section {
+            title: "Constraints".into(),
+            items,
+        });
+    }
+
+    if !d.reactions.is_empty() {
+        let mut items = vec![Item::Note(if d.constraints.is_empty() {
+            "R: the force the parent exerts on the child at each joint, from Newton's law on the subtree beyond it."
+                .into()
+        } else {
+            "R: the force the parent exerts on the child at each joint, from Newton's law on the subtree beyond it, leaving out the constraint forces (the multipliers λ, which act through the coordinates)."
+                .into()
+        })];
         for r in &d.reactions {
             let j = model.joints[r.joint].clone();
             let parent = match j.parent {

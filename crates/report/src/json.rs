@@ -174,6 +174,21 @@ pub fn to_json(model: &mut Model, d: &Derivation) -> Value {
             })
         })
         .collect();
+    let constraints: Vec<Value> = d
+        .constraints
+        .iter()
+        .map(|c| {
+            json!({
+                "name": c.name,
+                "kind": match c.kind { mech::ConstraintKind::Holonomic => "holonomic", mech::ConstraintKind::Rate => "rate" },
+                "expression": e(model, c.expression),
+                "multiplier": name(model, c.multiplier),
+                "jacobian": Value::Array(c.jacobian.iter().map(|&x| e(model, x)).collect()),
+                "velocity_rest": e(model, c.velocity_rest),
+                "acceleration_rest": e(model, c.acceleration_rest),
+            })
+        })
+        .collect();
     json!({
         "schema": SCHEMA,
         "model": model.name,
@@ -195,5 +210,6 @@ pub fn to_json(model: &mut Model, d: &Derivation) -> Value {
         "reactions": reactions,
         "frictions": frictions,
         "planar": planar,
+        "constraints": constraints,
     })
 }

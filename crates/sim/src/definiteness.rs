@@ -62,7 +62,10 @@ pub fn definiteness(
 ) -> Result<Definiteness, SetupError> {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let known = model.parameter_values(&[]);
-    let mut settings = Settings::default();
+    let mut settings = Settings {
+        unconstrained_start: true,
+        ..Settings::default()
+    };
     for p in model.parameters.clone() {
         if !known.contains_key(&p.symbol) {
             let name = model.cx.symbol(p.symbol).name.clone();

@@ -31,6 +31,16 @@ pub enum SetupError {
         /// What it is.
         what: String,
     },
+    /// A constraint cannot be met (or repeats others) at the initial state.
+    #[error("constraint `{name}`: {problem}")]
+    Constraint {
+        /// The constraint.
+        name: String,
+        /// Its statement.
+        origin: Option<mech::Origin>,
+        /// What is wrong.
+        problem: String,
+    },
     /// An expression could not be compiled.
     #[error("cannot compile {what}: {message}")]
     Compile {

@@ -6,6 +6,7 @@
 //! adaptive method, locating stick–slip events of joint friction, and streams
 //! samples to a [`Sink`].
 
+mod constraints;
 mod definiteness;
 mod error;
 mod integrate;

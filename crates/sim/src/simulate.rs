@@ -155,6 +155,10 @@ pub fn columns(sys: &System) -> Vec<String> {
             c.push(format!("R_{j}_{axis}"));
         }
     }
+    for name in sys.constraint_names() {
+        c.push(format!("lambda_{name}"));
+        c.push(format!("g_{name}"));
+    }
     for f in &sys.frictions {
         c.push(format!("mode_{}", f.joint));
         c.push(format!("N_{}", f.joint));
@@ -186,6 +190,7 @@ impl Run<'_> {
         self.sys.reaction_forces(t, y, &mut r);
         self.row.extend_from_slice(&r);
         self.reactions = r;
+        self.sys.constraint_values(t, y, &mut self.row);
         for j in 0..self.sys.frictions.len() {
             self.row.push(self.sys.frictions[j].mode.value());
             self.row.push(self.sys.normal_force(j));
@@ -371,6 +376,11 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
             None => {
                 t = t1;
                 y.copy_from_slice(&stepper.y_new);
+                // back onto the constraints: the state moved, so its derivative must
+                // be evaluated afresh
+                if run.sys.project(t, y) {
+                    stepper.reset();
+                }
             }
             Some((te, j)) => {
                 stepper.interpolate(te, &mut ye);

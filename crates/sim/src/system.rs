@@ -62,6 +62,9 @@ pub struct Settings {
     pub inputs: Vec<(String, Id)>,
     /// Initial values of coordinates (`theta`) or rates (`theta_dot`) (`--init`).
     pub initial: Vec<(String, f64)>,
+    /// Leave the initial state as given even where it violates the constraints
+    /// (for evaluating M and f at sampled states, not for simulating).
+    pub unconstrained_start: bool,
 }
 
 /// Friction mode of one joint.
@@ -124,6 +127,8 @@ pub struct System {
     energy: Program,
     reactions: Program,
     locks: Program,
+    /// The constraints, when the model has any.
+    constraints: Option<crate::constraints::Constraints>,
     /// Mass-centre positions of the bodies (x, y, z each).
     positions: Program,
     positions_regs: Vec<f64>,
@@ -286,6 +291,10 @@ impl System {
                 slots.insert(s, 1 + 3 * n + k + j);
             }
         }
+        let mc = d.constraints.len();
+        for (j, c) in d.constraints.iter().enumerate() {
+            slots.insert(c.multiplier, 1 + 3 * n + 2 * k + j);
+        }
         let input_syms: Vec<SymId> = model.inputs.iter().map(|i| i.symbol).collect();
         let binder = Binder {
             slots: &slots,
@@ -319,10 +328,11 @@ impl System {
                 .collect();
             model.cx.add(&terms)
         };
+        // with constraints the power of their forces, −λ·(A q̇), is added at run time
         let power_in_main = d.frictions.is_empty();
         // without friction M is symmetric positive definite: small systems get the
         // LDLᵀ solve unrolled into the program itself
-        let solved_in_program = power_in_main && d.symmetric && n <= MAX_UNROLLED_SOLVE;
+        let solved_in_program = power_in_main && mc == 0 && d.symmetric && n <= MAX_UNROLLED_SOLVE;
         // the unrolled solve pays off in machine code, not in the interpreter
         // (whose loops cost more per operation than the Rust LDLᵀ): it is built
         // here and used by `use_native`
@@ -387,6 +397,33 @@ impl System {
             lock_exprs.push(f.relative_rate);
         }
         let locks = compile(model, "the friction joints' kinematics", lock_exprs, vec![])?;
+        let constraints = if mc == 0 {
+            None
+        } else {
+            let mut exprs: Vec<Id> = d
+                .constraints
+                .iter()
+                .flat_map(|c| c.jacobian.clone())
+                .collect();
+            exprs.extend(d.constraints.iter().map(|c| c.acceleration_rest));
+            exprs.extend(d.constraints.iter().map(|c| c.velocity));
+            let holonomic: Vec<usize> = d
+                .constraints
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.kind == mech::ConstraintKind::Holonomic)
+                .map(|(i, _)| i)
+                .collect();
+            exprs.extend(holonomic.iter().map(|&i| d.constraints[i].expression));
+            let program = compile(model, "the constraints", exprs, vec![])?;
+            Some(crate::constraints::Constraints::new(
+                d.constraints.iter().map(|c| c.name.clone()).collect(),
+                d.constraints.iter().map(|c| c.origin).collect(),
+                holonomic,
+                program,
+                n,
+            ))
+        };
         let placements: Vec<Id> = model.bodies.iter().flat_map(|b| b.position).collect();
         let positions = compile(model, "the body positions", placements, vec![])?;
         let switch_nodes = discontinuities(&model.cx, &mf_exprs);
@@ -441,9 +478,15 @@ impl System {
             .map(|c| model.cx.symbol(c.symbol).name.clone())
             .collect();
         let mut initial = vec![0.0; 2 * n];
+        let mut given = vec![false; 2 * n];
         for (i, c) in model.coordinates.clone().iter().enumerate() {
+            if let (None, Some(g)) = (c.initial, c.guess) {
+                let g = prepare(model, g);
+                initial[i] = model.cx.eval(g, &|s| values.get(&s).copied());
+            }
             for (slot, e) in [(i, c.initial), (n + i, c.initial_rate)] {
                 if let Some(e) = e {
+                    given[slot] = true;
                     let e = prepare(model, e);
                     let v = model.cx.eval(e, &|s| values.get(&s).copied());
                     if !v.is_finite() {
@@ -473,11 +516,13 @@ impl System {
                 }
             })?;
             initial[i] = *v;
+            given[i] = true;
         }
 
-        let m = n + k;
+        // the augmented systems: friction locks and constraints add rows
+        let m = n + k + mc;
         let symmetric = d.frictions.is_empty() && d.symmetric;
-        Ok(System {
+        let mut system = System {
             n,
             coordinates: coordinate_names,
             joints: d
@@ -489,7 +534,8 @@ impl System {
             frictions,
             initial,
             symmetric,
-            inputs: vec![0.0; 1 + 3 * n + 2 * k],
+            inputs: vec![0.0; 1 + 3 * n + 2 * k + mc],
+            constraints,
             main_regs: main.registers(),
             normals_regs: normals.registers(),
             power_regs: power.registers(),
@@ -520,7 +566,11 @@ impl System {
             reactions,
             locks,
             evaluations: 0,
-        })
+        };
+        if system.constraints.is_some() && !settings.unconstrained_start {
+            system.make_consistent(&given)?;
+        }
+        Ok(system)
     }
 
     /// Replaces the interpreter of the M-and-f program by machine code built with
@@ -692,7 +742,8 @@ impl System {
             self.qdd.copy_from_slice(&self.mf[..n]);
             return Ok(());
         }
-        if stuck == 0 {
+        let mc = self.constraints.as_ref().map_or(0, |c| c.len());
+        if stuck == 0 && mc == 0 {
             self.qdd.copy_from_slice(&self.mf[n * n..n * n + n]);
             let a = &mut self.mf[..n * n];
             let ok = if self.symmetric && k == 0 {
@@ -702,9 +753,17 @@ impl System {
             };
             return ok.map_err(|e| singular(self, e.negative));
         }
-        // locked joints: [M −Jᵀ; J 0] [q̈; τ] = [f; −c]
-        self.eval_locks();
-        let m = n + stuck;
+        // the augmented system, unknowns (q̈, λ, τ):
+        // [M Aᵀ −Jᵀ; A 0 0; J 0 0] [q̈; λ; τ] = [f; −c; −c_lock]
+        if stuck > 0 {
+            self.eval_locks();
+        }
+        if let Some(cs) = &mut self.constraints {
+            self.inputs[0] = t;
+            self.inputs[1..1 + 2 * n].copy_from_slice(&y[..2 * n]);
+            cs.eval(&self.inputs);
+        }
+        let m = n + mc + stuck;
         for v in self.aug[..m * m].iter_mut() {
             *v = 0.0;
         }
@@ -714,7 +773,18 @@ impl System {
             }
             self.rhs[i] = self.mf[n * n + i];
         }
-        let mut row = n;
+        if let Some(cs) = &self.constraints {
+            for kc in 0..mc {
+                let row = n + kc;
+                for i in 0..n {
+                    let a = cs.a(kc, i);
+                    self.aug[i * m + row] = a;
+                    self.aug[row * m + i] = a;
+                }
+                self.rhs[row] = -cs.c(kc);
+            }
+        }
+        let mut row = n + mc;
         for (j, f) in self.frictions.iter().enumerate() {
             if f.mode != Mode::Stick {
                 continue;
@@ -736,7 +806,10 @@ impl System {
         )
         .map_err(|_| singular(self, false))?;
         self.qdd.copy_from_slice(&self.rhs[..n]);
-        let mut row = n;
+        if let Some(cs) = &mut self.constraints {
+            cs.lambda.copy_from_slice(&self.rhs[n..n + mc]);
+        }
+        let mut row = n + mc;
         for (j, f) in self.frictions.iter().enumerate() {
             if f.mode == Mode::Stick {
                 self.holding[j] = self.rhs[row];
@@ -744,6 +817,177 @@ impl System {
             }
         }
         Ok(())
+    }
+
+    /// Makes the initial state satisfy the constraints: the coordinates and rates
+    /// not given (`given[i]` false) are solved for, from their default values, by
+    /// the minimum-norm corrections of Gauss–Newton; given ones stay. An error
+    /// says which constraint cannot be met, and how.
+    fn make_consistent(&mut self, given: &[bool]) -> Result<(), SetupError> {
+        let n = self.n;
+        let mut y = self.initial.clone();
+        let Some(mut cs) = self.constraints.take() else {
+            return Ok(());
+        };
+        let fail = |cs: &crate::constraints::Constraints, k: usize, problem: String| {
+            SetupError::Constraint {
+                name: cs.names[k].clone(),
+                origin: cs.origins[k],
+                problem,
+            }
+        };
+        let load = |inputs: &mut Vec<f64>, y: &[f64], cs: &mut crate::constraints::Constraints| {
+            inputs.iter_mut().for_each(|v| *v = 0.0);
+            inputs[1..1 + 2 * n].copy_from_slice(&y[..2 * n]);
+            cs.eval(inputs);
+        };
+        let free_q: Vec<usize> = (0..n).filter(|&i| !given[i]).collect();
+        let free_v: Vec<usize> = (0..n).filter(|&i| !given[n + i]).collect();
+        let holonomic = cs.holonomic.clone();
+        let scale = 1.0 + y[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut settled = holonomic.is_empty();
+        for _ in 0..60 {
+            load(&mut self.inputs, &y, &mut cs);
+            let r: Vec<f64> = (0..holonomic.len()).map(|h| cs.position(h)).collect();
+            let worst = r.iter().enumerate().fold((0, 0.0f64), |acc, (h, v)| {
+                if v.abs() > acc.1 || v.is_nan() {
+                    (h, v.abs())
+                } else {
+                    acc
+                }
+            });
+            if worst.1 <= 1e-12 * scale {
+                settled = true;
+                break;
+            }
+            if free_q.is_empty() {
+                let k = holonomic[worst.0];
+                return Err(fail(
+                    &cs,
+                    k,
+                    format!(
+                        "the initial state does not satisfy it (it is {:.3e}, not 0); leave out the initial values of the coordinates it should determine, and they are solved for",
+                        r[worst.0]
+                    ),
+                ));
+            }
+            if !cs.correct(&holonomic, &free_q, &r, &mut y[..n]) {
+                // a stationary point of the constraints (the default 0 often is):
+                // step off it and try again
+                for &i in &free_q {
+                    y[i] += 0.1 * (1.0 + y[i].abs());
+                }
+            }
+        }
+        if !settled {
+            let k = (0..holonomic.len())
+                .max_by(|&a, &b| cs.position(a).abs().total_cmp(&cs.position(b).abs()))
+                .map_or(0, |h| holonomic[h]);
+            return Err(fail(
+                &cs,
+                k,
+                "no coordinates near the initial state satisfy it (is it possible at all?)".into(),
+            ));
+        }
+        load(&mut self.inputs, &y, &mut cs);
+        if let Some(k) = cs.redundant() {
+            return Err(fail(
+                &cs,
+                k,
+                "it repeats the constraints before it (its gradient is a combination of theirs): remove it".into(),
+            ));
+        }
+        let all: Vec<usize> = (0..cs.len()).collect();
+        let v: Vec<f64> = all.iter().map(|&k| cs.velocity(k)).collect();
+        let vscale = 1.0 + y[n..2 * n].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if v.iter().any(|x| x.abs() > 1e-12 * vscale) {
+            let worst = (0..v.len())
+                .max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs()))
+                .unwrap_or(0);
+            if free_v.is_empty() || !cs.correct(&all, &free_v, &v, &mut y[n..2 * n]) {
+                return Err(fail(
+                    &cs,
+                    worst,
+                    format!(
+                        "the initial rates do not satisfy it (A q̇ + b = {:.3e}); leave out the initial rates it should determine, and they are solved for",
+                        v[worst]
+                    ),
+                ));
+            }
+            load(&mut self.inputs, &y, &mut cs);
+            let left = (0..cs.len())
+                .map(|k| cs.velocity(k).abs())
+                .fold(0.0, f64::max);
+            if left > 1e-9 * vscale {
+                return Err(fail(
+                    &cs,
+                    worst,
+                    "the rates it leaves free cannot satisfy it".into(),
+                ));
+            }
+        }
+        self.initial = y;
+        self.constraints = Some(cs);
+        Ok(())
+    }
+
+    /// Projects (t, y) back onto the constraints — positions, then rates — when it
+    /// has drifted more than the tolerance; returns whether it moved the state.
+    pub fn project(&mut self, t: f64, y: &mut [f64]) -> bool {
+        let n = self.n;
+        let Some(mut cs) = self.constraints.take() else {
+            return false;
+        };
+        let tol = crate::constraints::PROJECTION_TOLERANCE;
+        let mut moved = false;
+        let holonomic = cs.holonomic.clone();
+        let every: Vec<usize> = (0..n).collect();
+        for _ in 0..4 {
+            self.inputs[0] = t;
+            self.inputs[1..1 + 2 * n].copy_from_slice(&y[..2 * n]);
+            cs.eval(&self.inputs);
+            let r: Vec<f64> = (0..holonomic.len()).map(|h| cs.position(h)).collect();
+            let scale = 1.0 + y[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if r.iter().all(|v| v.abs() <= tol * scale)
+                || !cs.correct(&holonomic, &every, &r, &mut y[..n])
+            {
+                break;
+            }
+            moved = true;
+        }
+        self.inputs[1..1 + 2 * n].copy_from_slice(&y[..2 * n]);
+        cs.eval(&self.inputs);
+        let all: Vec<usize> = (0..cs.len()).collect();
+        let v: Vec<f64> = all.iter().map(|&k| cs.velocity(k)).collect();
+        let scale = 1.0 + y[n..2 * n].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if v.iter().any(|x| x.abs() > tol * scale) && cs.correct(&all, &every, &v, &mut y[n..2 * n])
+        {
+            moved = true;
+        }
+        self.constraints = Some(cs);
+        moved
+    }
+
+    /// The constraints' names, in the order of their CSV columns.
+    pub fn constraint_names(&self) -> Vec<String> {
+        self.constraints
+            .as_ref()
+            .map_or_else(Vec::new, |c| c.names.clone())
+    }
+
+    /// λ of the last evaluation and the residuals at (t, y), per constraint:
+    /// `out` gets λ₁, g₁, λ₂, g₂, …
+    pub fn constraint_values(&mut self, t: f64, y: &[f64], out: &mut Vec<f64>) {
+        let n = self.n;
+        if let Some(cs) = &mut self.constraints {
+            self.inputs[0] = t;
+            self.inputs[1..1 + 2 * n].copy_from_slice(&y[..2 * n]);
+            cs.eval(&self.inputs);
+            for k in 0..cs.len() {
+                out.push(cs.lambda[k]);
+                out.push(cs.residual(k));
+            }
+        }
     }
 
     /// The normal forces N of the friction joints for the q̈ just solved.
@@ -818,6 +1062,16 @@ impl System {
             self.power.eval(&self.inputs, &mut self.power_regs, &mut p);
             p[0]
         };
+        if let Some(cs) = &self.constraints {
+            // the constraint forces −Aᵀ λ work at the rate −λ·(A q̇) (zero unless
+            // a constraint changes with time)
+            let mut p = 0.0;
+            for k in 0..cs.len() {
+                let aq: f64 = (0..n).map(|i| cs.a(k, i) * y[n + i]).sum();
+                p -= cs.lambda[k] * aq;
+            }
+            dy[2 * n] += p;
+        }
         if let Some(bad) = dy.iter().position(|v| !v.is_finite()) {
             let what = if bad < n {
                 format!("the rate of `{}`", self.coordinates[bad])
