@@ -46,6 +46,15 @@ enum Command {
         /// Write to this file instead of standard output.
         #[arg(long, short)]
         out: Option<String>,
+        /// With constraints: also derive the minimal equations, the dependent
+        /// coordinates' rates and accelerations eliminated and the multipliers
+        /// gone; the independent coordinates are chosen (see --independent).
+        #[arg(long)]
+        eliminate: bool,
+        /// The independent coordinates of the minimal equations, comma-separated
+        /// (implies --eliminate), e.g. `--independent th2`.
+        #[arg(long, value_name = "COORDINATES")]
+        independent: Option<String>,
         #[command(flatten)]
         budget: load::BudgetArgs,
     },
@@ -88,8 +97,19 @@ fn main() -> ExitCode {
             model,
             format,
             out,
+            eliminate,
+            independent,
             budget,
-        } => derive::run(&model, format.into(), out.as_deref(), budget),
+        } => derive::run(
+            &model,
+            format.into(),
+            out.as_deref(),
+            derive::Minimal {
+                wanted: eliminate || independent.is_some(),
+                independent,
+            },
+            budget,
+        ),
         Command::Check {
             model,
             samples,

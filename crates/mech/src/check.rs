@@ -1,5 +1,9 @@
 //! `check`: the Lagrange equations against the independent Newton–Euler ones, and
-//! the symmetry the mass matrix must have.
+//! the symmetry the mass matrix must have. With constraints, the multiplier form
+//! M q̈ + Aᵀλ − f (A from differentiating the constraints) is compared with
+//! Newton–Euler taking the constraint forces as unknown loads where they act
+//! (−λ at a rolling contact or a loop-closing joint, through that point's own
+//! partial velocities; on its measure for a constraint between coordinates).
 
 use crate::derivation::Derivation;
 use crate::model::Model;
@@ -47,6 +51,14 @@ pub enum Perturbation {
         /// The replacement.
         izz: Id,
     },
+    /// Scale the force of one constraint (index into the derivation's
+    /// constraints) as Newton–Euler applies it.
+    Constraint {
+        /// Index into the derivation's constraints.
+        index: usize,
+        /// The factor.
+        factor: Id,
+    },
     /// Scale one element's loads (or, for a potential, its energy).
     Element {
         /// Index into the model's elements.
@@ -72,6 +84,13 @@ pub fn check(model: &mut Model, derivation: &Derivation, options: &CheckOptions)
         .zip(ne)
         .enumerate()
         .map(|(i, (&el, en))| {
+            // the multiplier form: Eᵢ + Σₖ A_kᵢ λₖ
+            let mut lhs = vec![el];
+            for c in &derivation.constraints {
+                let l = model.cx.sym(c.multiplier);
+                lhs.push(model.cx.mul2(c.jacobian[i], l));
+            }
+            let el = model.cx.add(&lhs);
             let d = model.cx.sub(el, en);
             let d = model.expand_definitions(d);
             let difference = model.cx.simplify(d);

@@ -7,10 +7,11 @@
 //! equations of motion read M q̈ + Aᵀ λ = f. Each λ is the force (or moment) the
 //! constraint exerts per unit of its measure: write g as a length and λ is a force.
 
+use crate::element::Load;
 use crate::error::{settled, DeriveError};
 use crate::geometry::{vector, Vec3};
 use crate::kinematics::BodyKinematics;
-use crate::model::{Model, Origin};
+use crate::model::{Attachment, Model, Origin};
 use sym::{Id, SymId};
 
 /// What a constraint holds to zero.
@@ -33,8 +34,25 @@ pub struct Constraint {
     pub expression: Id,
     /// The multiplier's symbol λ.
     pub multiplier: SymId,
+    /// Where its force acts, when it acts at points (a rolling contact, a joint
+    /// closing a loop); empty for a constraint between coordinates, whose force
+    /// acts through them only.
+    pub forces: Vec<ConstraintForce>,
     /// Its declaration.
     pub origin: Option<Origin>,
+}
+
+/// A constraint force at a point: −λ·`direction` on `body` at `point`, so that
+/// its generalized force is −λ·direction·∂v/∂q̇, matching −Aᵀλ when
+/// direction·v is the constraint's velocity form.
+#[derive(Clone, Copy, Debug)]
+pub struct ConstraintForce {
+    /// The body it acts on.
+    pub body: Attachment,
+    /// Where, in the ground frame.
+    pub point: Vec3,
+    /// The unit direction whose component of the point's velocity is constrained.
+    pub direction: Vec3,
 }
 
 /// A wheel that rolls without slipping on a fixed plane: the velocity of its
@@ -76,19 +94,53 @@ pub struct ConstraintForm {
     pub acceleration_rest: Id,
     /// λ.
     pub multiplier: SymId,
+    /// Where its force acts (see [`Constraint::forces`]).
+    pub forces: Vec<ConstraintForce>,
     /// The statement it came from.
     pub origin: Option<Origin>,
 }
 
-/// The constraints of a rolling wheel: the velocity of its contact point along
-/// two directions in the plane. Its height above the plane must follow from its
-/// coordinates already (the normal velocity of the contact point must vanish
-/// identically).
+impl ConstraintForm {
+    /// The loads its force applies, with the multiplier as the unknown: −λ·u on
+    /// each body it acts on.
+    pub fn loads(&self, cx: &mut sym::Context) -> Vec<Load> {
+        let lambda = cx.sym(self.multiplier);
+        let minus = cx.neg(lambda);
+        self.forces
+            .iter()
+            .map(|f| Load::Force {
+                body: Some(f.body),
+                point: f.point,
+                force: vector::scale(cx, minus, f.direction),
+            })
+            .collect()
+    }
+}
+
+/// A constraint's multiplier λ_NAME.
+fn multiplier(model: &mut Model, name: &str) -> SymId {
+    let lambda = model.cx.parameter(&format!("lambda_{name}"));
+    model
+        .cx
+        .as_symbol(lambda)
+        .unwrap_or_else(|| unreachable!("a parameter is a symbol"))
+}
+
+/// The constraints of the rolling wheels: the velocity of each contact point
+/// along two directions in the plane (named `NAME_1`, `NAME_2`). A wheel's height
+/// above the plane must follow from its coordinates already (the normal velocity
+/// of the contact point must vanish identically).
 pub fn rolling_constraints(
     model: &mut Model,
     kin: &[BodyKinematics],
-) -> Result<Vec<(Rolling, Vec<Id>)>, DeriveError> {
+) -> Result<Vec<Constraint>, DeriveError> {
     let mut out = Vec::new();
+    if model.rolling.is_empty() {
+        return Ok(out);
+    }
+    // the wheel stays on the side of the plane it starts on: |cos θ| is cos θ for
+    // a wheel that starts upright
+    let start = model.initial_values();
     for r in model.rolling.clone() {
         let cx = &mut model.cx;
         let k = &kin[r.body];
@@ -112,26 +164,165 @@ pub fn rolling_constraints(
         // v_C = v_G + ω × (r_C − r_G)
         let spin = vector::cross(cx, k.angular_velocity, arm);
         let vc = vector::add(cx, k.velocity, spin);
-        let vc = vector::simplified(cx, vc);
+        let vc = vc.map(|x| {
+            let x = cx.with_signs_at(x, &|s| start.get(&s).copied());
+            cx.simplify(x)
+        });
         let vn = vector::dot(cx, vc, r.normal);
         if !cx.is_zero(vn) {
             return Err(DeriveError::RollingHeight {
                 name: r.name.clone(),
             });
         }
-        // two directions spanning the plane
+        // two directions spanning the plane; the contact force on the wheel is
+        // −λ₁ e₁ − λ₂ e₂ at the contact point
+        let contact = vector::add(cx, k.position, arm);
+        let contact = contact.map(|x| {
+            let x = cx.with_signs_at(x, &|s| start.get(&s).copied());
+            cx.simplify(x)
+        });
         let (e1, e2) = plane_directions(cx, r.normal);
-        let c1 = vector::dot(cx, vc, e1);
-        let c2 = vector::dot(cx, vc, e2);
         let mut cs = Vec::new();
-        for c in [c1, c2] {
+        for e in [e1, e2] {
+            let c = vector::dot(cx, vc, e);
             let c = cx.simplify(c);
             if !cx.is_zero(c) {
-                cs.push(c);
+                cs.push((
+                    c,
+                    ConstraintForce {
+                        body: Attachment::Body(r.body),
+                        point: contact,
+                        direction: e,
+                    },
+                ));
             }
         }
-        settled(cx, &cs, || format!("the rolling of `{}`", r.name), r.origin)?;
-        out.push((r, cs));
+        let exprs: Vec<Id> = cs.iter().map(|c| c.0).collect();
+        let cs: Vec<(String, Id, Vec<ConstraintForce>)> = cs
+            .into_iter()
+            .enumerate()
+            .map(|(i, (c, f))| (format!("{}_{}", r.name, i + 1), c, vec![f]))
+            .collect();
+        settled(
+            cx,
+            &exprs,
+            || format!("the rolling of `{}`", r.name),
+            r.origin,
+        )?;
+        for (name, expression, forces) in cs {
+            out.push(Constraint {
+                multiplier: multiplier(model, &name),
+                name,
+                kind: ConstraintKind::Rate,
+                expression,
+                forces,
+                origin: r.origin,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The point of `a` at `offset` (in its frame, from its mass centre; for the
+/// ground, ground coordinates), in the ground frame.
+fn attached_point(
+    cx: &mut sym::Context,
+    kin: &[BodyKinematics],
+    a: Attachment,
+    offset: Vec3,
+) -> Vec3 {
+    match a {
+        Attachment::Ground => offset,
+        Attachment::Body(b) => {
+            let k = &kin[b];
+            let arm = match &k.rotation {
+                Some(r) => vector::apply(cx, r, offset),
+                None => offset,
+            };
+            let p = vector::add(cx, k.position, arm);
+            vector::simplified(cx, p)
+        }
+    }
+}
+
+/// The constraints of the joints that close loops: the child's point minus the
+/// parent's, per ground axis along which it does not vanish identically (named
+/// `JOINT_x`, `JOINT_y`, `JOINT_z`); the joint's force on the child is −λ.
+fn closure_constraints(
+    model: &mut Model,
+    kin: &[BodyKinematics],
+) -> Result<Vec<Constraint>, DeriveError> {
+    let planar = model.is_planar();
+    let mut out = Vec::new();
+    for joint in model.joints.clone() {
+        let Some(closure) = joint.closure else {
+            continue;
+        };
+        match joint.kind {
+            crate::model::JointKind::Ball => {}
+            crate::model::JointKind::Pin { .. } if planar => {}
+            _ => {
+                return Err(DeriveError::LoopJoint {
+                    joint: joint.name.clone(),
+                    detail: if matches!(joint.kind, crate::model::JointKind::Slider { .. }) {
+                        "a slider cannot close a loop yet: write its constraints with `constraint`"
+                            .into()
+                    } else {
+                        "a pin closes a loop only in a planar model (in space it would also align the axes): use a `ball` joint, or write the constraints with `constraint`".into()
+                    },
+                });
+            }
+        }
+        let cx = &mut model.cx;
+        let child = Attachment::Body(joint.child);
+        let pp = attached_point(cx, kin, joint.parent, closure.from);
+        let pc = attached_point(cx, kin, child, closure.to);
+        let gap = vector::sub(cx, pc, pp);
+        let (z, o) = (cx.zero(), cx.one());
+        let mut cs = Vec::new();
+        for (axis, name) in ['x', 'y', 'z'].into_iter().enumerate() {
+            let g = cx.simplify(gap[axis]);
+            if cx.is_zero(g) {
+                continue;
+            }
+            let mut e = [z, z, z];
+            e[axis] = o;
+            let minus_e = vector::neg(cx, e);
+            cs.push((
+                name,
+                g,
+                [
+                    ConstraintForce {
+                        body: child,
+                        point: pc,
+                        direction: e,
+                    },
+                    ConstraintForce {
+                        body: joint.parent,
+                        point: pp,
+                        direction: minus_e,
+                    },
+                ],
+            ));
+        }
+        let exprs: Vec<Id> = cs.iter().map(|c| c.1).collect();
+        settled(
+            cx,
+            &exprs,
+            || format!("the loop closed by `{}`", joint.name),
+            joint.origin,
+        )?;
+        for (axis, expression, forces) in cs {
+            let name = format!("{}_{axis}", joint.name);
+            out.push(Constraint {
+                multiplier: multiplier(model, &name),
+                name,
+                kind: ConstraintKind::Holonomic,
+                expression,
+                forces: forces.to_vec(),
+                origin: joint.origin,
+            });
+        }
     }
     Ok(out)
 }
@@ -163,20 +354,12 @@ pub fn constraint_forms(
     kin: &[BodyKinematics],
 ) -> Result<Vec<ConstraintForm>, DeriveError> {
     let mut all: Vec<Constraint> = model.constraints.clone();
-    for (r, cs) in rolling_constraints(model, kin)? {
-        for (i, c) in cs.into_iter().enumerate() {
-            let name = format!("{}_{}", r.name, i + 1);
-            let lambda = model.cx.parameter(&format!("lambda_{name}"));
-            let multiplier = model
-                .cx
-                .as_symbol(lambda)
-                .unwrap_or_else(|| unreachable!("a parameter is a symbol"));
-            all.push(Constraint {
-                name,
-                kind: ConstraintKind::Rate,
-                expression: c,
-                multiplier,
-                origin: r.origin,
+    all.extend(closure_constraints(model, kin)?);
+    all.extend(rolling_constraints(model, kin)?);
+    for (i, c) in all.iter().enumerate() {
+        if all[..i].iter().any(|o| o.name == c.name) {
+            return Err(DeriveError::DuplicateConstraint {
+                name: c.name.clone(),
             });
         }
     }
@@ -225,10 +408,33 @@ pub fn constraint_forms(
             velocity_rest,
             acceleration_rest,
             multiplier: c.multiplier,
+            forces: c.forces,
             origin: c.origin,
         });
     }
     Ok(out)
+}
+
+/// The reaction of every joint that closes a loop: the force its parent exerts
+/// on its child, −λ along each axis it constrains.
+pub fn closure_reactions(model: &mut Model, forms: &[ConstraintForm]) -> Vec<(usize, Vec3)> {
+    let cx = &mut model.cx;
+    let mut out = Vec::new();
+    for (j, joint) in model.joints.iter().enumerate() {
+        if joint.closure.is_none() {
+            continue;
+        }
+        let mut r = vector::zero(cx);
+        for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+            let full = format!("{}_{name}", joint.name);
+            if let Some(f) = forms.iter().find(|f| f.name == full) {
+                let l = cx.sym(f.multiplier);
+                r[axis] = cx.neg(l);
+            }
+        }
+        out.push((j, r));
+    }
+    out
 }
 
 /// The equations of motion in as many coordinates as are independent: with the
@@ -346,6 +552,15 @@ pub fn eliminate(
         forcing.push(cx.simplify(f));
     }
     settled(cx, &minimal, || "the minimal equations".into(), None)?;
+    let lambdas: Vec<SymId> = forms.iter().map(|f| f.multiplier).collect();
+    if minimal
+        .iter()
+        .any(|&e| lambdas.iter().any(|&l| cx.depends_on(e, l)))
+    {
+        return Err(DeriveError::Elimination {
+            detail: "friction takes its normal force from a constraint force, so the multipliers do not drop out".into(),
+        });
+    }
     Ok(MinimalForm {
         independent: independent.to_vec(),
         dependent_rates,
@@ -353,4 +568,107 @@ pub fn eliminate(
         mass_matrix: mass,
         forcing,
     })
+}
+
+/// Independent coordinates for [`eliminate`]: as many as the constraints leave,
+/// chosen so that the dependent block of A (at the initial state as written) is
+/// nonsingular, preferring as dependent the coordinates whose initial values are
+/// left out (the ones the constraints determine), then the later-declared ones.
+pub fn choose_independent(model: &mut Model, forms: &[ConstraintForm]) -> Vec<usize> {
+    let n = model.coordinates.len();
+    let values = model.initial_values();
+    let a: Vec<Vec<f64>> = forms
+        .iter()
+        .map(|f| {
+            f.jacobian
+                .iter()
+                .map(|&x| {
+                    let x = model.expand_definitions(x);
+                    model.cx.eval(x, &|s| values.get(&s).copied())
+                })
+                .collect()
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..n).rev().collect();
+    order.sort_by_key(|&i| model.coordinates[i].initial.is_some());
+    // greedy: a column joins the dependent set when it raises the rank
+    let mut basis: Vec<Vec<f64>> = Vec::new();
+    let mut dependent = Vec::new();
+    let scale = a
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    for &i in &order {
+        if dependent.len() == forms.len() {
+            break;
+        }
+        let mut col: Vec<f64> = a.iter().map(|row| row[i]).collect();
+        for b in &basis {
+            let (p, _) = b.iter().enumerate().fold((0, 0.0f64), |acc, (k, v)| {
+                if v.abs() > acc.1 {
+                    (k, v.abs())
+                } else {
+                    acc
+                }
+            });
+            let f = col[p] / b[p];
+            for k in 0..col.len() {
+                col[k] -= f * b[k];
+            }
+        }
+        if col.iter().all(|v| v.is_finite()) && col.iter().any(|v| v.abs() > 1e-9 * scale) {
+            basis.push(col);
+            dependent.push(i);
+        }
+    }
+    (0..n).filter(|i| !dependent.contains(i)).collect()
+}
+
+/// Adds the minimal equations to `d`: in the coordinates named `independent`
+/// (by index), or in ones [`choose_independent`] picks.
+///
+/// A bead on the line y = x, by its two Cartesian coordinates:
+///
+/// ```
+/// use mech::{Constraint, ConstraintKind, Model};
+/// let mut m = Model::new("bead");
+/// let x = m.coordinate("x");
+/// let y = m.coordinate("y");
+/// let one = m.cx.one();
+/// m.add_particle("bead", one, [x, y]);
+/// let g = m.cx.sub(y, x);
+/// let lambda = m.cx.parameter("lambda_line");
+/// m.constraints.push(Constraint {
+///     name: "line".into(),
+///     kind: ConstraintKind::Holonomic,
+///     expression: g,
+///     multiplier: m.cx.as_symbol(lambda).unwrap(),
+///     forces: vec![],
+///     origin: None,
+/// });
+/// let mut d = mech::derive(&mut m).unwrap();
+/// mech::constraints::eliminate_dependent(&mut m, &mut d, Some(&[0])).unwrap();
+/// let minimal = d.minimal.unwrap();
+/// // T = ½ (ẋ² + ẏ²) with ẏ = ẋ: the bead's mass counts twice along x
+/// assert_eq!(m.cx.to_plain(minimal.mass_matrix[0][0]), "2");
+/// assert_eq!(m.cx.to_plain(minimal.dependent_rates[0].1), "x_dot");
+/// ```
+pub fn eliminate_dependent(
+    model: &mut Model,
+    d: &mut crate::derivation::Derivation,
+    independent: Option<&[usize]>,
+) -> Result<(), DeriveError> {
+    if d.constraints.is_empty() {
+        return Err(DeriveError::Elimination {
+            detail: "the model has no constraints: its equations are minimal already".into(),
+        });
+    }
+    let chosen = match independent {
+        Some(i) => i.to_vec(),
+        None => choose_independent(model, &d.constraints),
+    };
+    let m = eliminate(model, &d.equations, &d.constraints, &chosen)?;
+    d.minimal = Some(m);
+    Ok(())
 }

@@ -98,4 +98,7 @@ pub struct Derivation {
     /// The constraints with their velocity and acceleration forms; the equations
     /// of motion are then M q̈ + Aᵀ λ = f.
     pub constraints: Vec<crate::constraints::ConstraintForm>,
+    /// The equations in independent coordinates, the multipliers eliminated,
+    /// when asked for ([`crate::constraints::eliminate_dependent`]).
+    pub minimal: Option<crate::constraints::MinimalForm>,
 }

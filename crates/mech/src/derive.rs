@@ -2,7 +2,7 @@
 //! term, generalized forces by virtual work, joint reactions, Coulomb joint
 //! friction in its sliding modes, the equations and their mass-matrix form.
 
-use crate::constraints::constraint_forms;
+use crate::constraints::{closure_reactions, constraint_forms};
 use crate::derivation::{Derivation, Reaction};
 use crate::error::{settled, DeriveError};
 use crate::friction::{friction_modes, with_holding};
@@ -54,10 +54,20 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
     settled(&model.cx, &[lagrangian], || "the Lagrangian".into(), None)?;
     let terms = lagrange_terms(model, lagrangian)?;
 
+    // the constraints' forces where they act at points (rolling contacts, joints
+    // closing loops) enter the reactions with their multipliers as unknowns
+    let constraints = constraint_forms(model, &kin)?;
+    let located: Vec<_> = constraints
+        .iter()
+        .flat_map(|c| c.loads(&mut model.cx))
+        .collect();
     // the reactions take every element's forces, the generalized forces only the
     // loads of elements whose energy is not already in V
-    let all: Vec<_> = loads.iter().flatten().copied().collect();
-    let reaction_forces = joint_reactions(model, &kin, &all);
+    let all: Vec<_> = loads.iter().flatten().chain(&located).copied().collect();
+    let mut reaction_forces = joint_reactions(model, &kin, &all);
+    for (j, r) in closure_reactions(model, &constraints) {
+        reaction_forces[j] = r;
+    }
     for (j, r) in reaction_forces.iter().enumerate() {
         settled(
             &model.cx,
@@ -139,7 +149,6 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
         // found numerically
         frictions
     };
-    let constraints = constraint_forms(model, &kin)?;
 
     Ok(Derivation {
         kinematics: kin,
@@ -156,6 +165,7 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
         frictions,
         symmetric,
         constraints,
+        minimal: None,
     })
 }
 
@@ -164,6 +174,10 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
 /// Kept apart from [`derive`] because it is for display: the simulator uses the
 /// numeric q̈.
 pub fn eliminate_accelerations(model: &mut Model, d: &mut Derivation) {
+    // with constraints q̈ also depends on λ: M q̈ = f alone does not give it
+    if !d.constraints.is_empty() {
+        return;
+    }
     let Some(qdd) = linsolve::solve(&mut model.cx, &d.mass_matrix, &d.forcing) else {
         return;
     };

@@ -64,6 +64,21 @@ pub enum DeriveError {
         /// The constraint.
         constraint: String,
     },
+    /// Two constraints with one name (a declared one and one a rolling contact or
+    /// a loop-closing joint generates).
+    #[error("two constraints are named `{name}` (a rolling contact `R` makes `R_1`, `R_2`; a joint `J` closing a loop makes `J_x`, `J_y`, `J_z`)")]
+    DuplicateConstraint {
+        /// The name.
+        name: String,
+    },
+    /// A joint that closes a loop in a way not supported.
+    #[error("joint `{joint}` closes a loop: {detail}")]
+    LoopJoint {
+        /// The joint.
+        joint: String,
+        /// Why it cannot.
+        detail: String,
+    },
     /// A rolling body without an orientation.
     #[error("`{name}` rolls a particle: a rolling wheel is a body with an orientation")]
     RollingParticle {
@@ -107,6 +122,56 @@ impl DeriveError {
     pub fn origin(&self) -> Option<Origin> {
         match self {
             DeriveError::Undefined { origin, .. } | DeriveError::Budget { origin, .. } => *origin,
+            _ => None,
+        }
+    }
+}
+
+impl DeriveError {
+    /// The statement the error points at: its own, or that of the joint, body,
+    /// constraint or rolling contact it names in `model`.
+    pub fn origin_in(&self, model: &crate::model::Model) -> Option<Origin> {
+        if let Some(o) = self.origin() {
+            return Some(o);
+        }
+        let joint = |name: &str| model.joints.iter().find(|j| j.name == name)?.origin;
+        let constraint = |name: &str| {
+            model
+                .constraints
+                .iter()
+                .find(|c| c.name == name)
+                .and_then(|c| c.origin)
+                .or_else(|| {
+                    // a generated one: NAME_1 of a rolling contact, NAME_x of a joint
+                    let (base, _) = name.rsplit_once('_')?;
+                    model
+                        .rolling
+                        .iter()
+                        .find(|r| r.name == base)
+                        .and_then(|r| r.origin)
+                        .or_else(|| joint(base))
+                })
+        };
+        let rolling = |name: &str| model.rolling.iter().find(|r| r.name == name)?.origin;
+        match self {
+            DeriveError::NotATree { joint: j, .. } | DeriveError::LoopJoint { joint: j, .. } => {
+                joint(j)
+            }
+            DeriveError::FrictionWithoutMotion { joint: j } => model
+                .frictions
+                .iter()
+                .find(|f| model.joints.get(f.joint).is_some_and(|x| &x.name == j))
+                .and_then(|f| f.origin)
+                .or_else(|| joint(j)),
+            DeriveError::MasslessBody { body } => {
+                model.bodies.iter().find(|b| &b.name == body)?.origin
+            }
+            DeriveError::NotLinearInRates { constraint: c, .. }
+            | DeriveError::EmptyConstraint { constraint: c }
+            | DeriveError::DuplicateConstraint { name: c } => constraint(c),
+            DeriveError::RollingParticle { name } | DeriveError::RollingHeight { name } => {
+                rolling(name)
+            }
             _ => None,
         }
     }

@@ -43,6 +43,7 @@ pub fn axis(s: &mut Scene, j: usize) -> Option<Vec3> {
 ///     parent: Attachment::Body(0),
 ///     child: 1,
 ///     position: [x, zero, zero],
+///     closure: None,
 ///     origin: None,
 /// });
 /// let kin = mech::body_kinematics(&mut m);

@@ -50,7 +50,9 @@ mod reactions;
 mod validate;
 
 pub use check::{check, CheckOptions, CheckReport, EquationCheck, Perturbation};
-pub use constraints::{Constraint, ConstraintForm, ConstraintKind, MinimalForm, Rolling};
+pub use constraints::{
+    Constraint, ConstraintForce, ConstraintForm, ConstraintKind, MinimalForm, Rolling,
+};
 pub use derivation::{Derivation, FrictionMode, Holding, LagrangeTerms, Reaction};
 pub use derive::{derive, eliminate_accelerations};
 pub use element::{Anchor, Element, Load, Scene};
@@ -58,8 +60,8 @@ pub use error::DeriveError;
 pub use geometry::{Mat3, Rotation, Vec3};
 pub use kinematics::{body_kinematics, BodyKinematics};
 pub use model::{
-    Attachment, Body, Coordinate, Definition, Friction, Inertia, Input, Joint, JointKind, Model,
-    NormalForce, Origin, Parameter, Point,
+    Attachment, Body, Closure, Coordinate, Definition, Friction, Inertia, Input, Joint, JointKind,
+    Model, NormalForce, Origin, Parameter, Point,
 };
 pub use newton_euler::newton_euler_equations;
 pub use validate::{

@@ -188,10 +188,26 @@ pub struct Joint {
     /// The side away from the ground: the reaction is computed on the subtree
     /// hanging from this body.
     pub child: usize,
-    /// Location of the joint in the ground frame.
+    /// Location of the joint in the ground frame (for a joint closing a loop,
+    /// the parent's point of it).
     pub position: Vec3,
+    /// For a joint that closes a loop (its child already hangs from another
+    /// joint): the joint's point in each body's frame. The joint then holds the
+    /// two points together by constraints, and its reaction is minus their
+    /// multipliers.
+    pub closure: Option<Closure>,
     /// Its declaration.
     pub origin: Option<Origin>,
+}
+
+/// The two body-fixed points that a loop-closing joint holds together.
+#[derive(Clone, Copy, Debug)]
+pub struct Closure {
+    /// The point in the parent's frame, from its mass centre (for the ground,
+    /// in ground coordinates).
+    pub from: Vec3,
+    /// The point in the child's frame, from its mass centre.
+    pub to: Vec3,
 }
 
 /// How the normal force of joint friction is taken from the joint reaction.
@@ -448,6 +464,29 @@ impl Model {
         values
     }
 
+    /// The values of the parameters, coordinates and rates at the initial state
+    /// as written (a coordinate without an initial value at its guess, else 0).
+    pub fn initial_values(&mut self) -> std::collections::HashMap<SymId, f64> {
+        let mut values = self.parameter_values(&[]);
+        for c in self.coordinates.clone() {
+            for (s, e) in [
+                (c.symbol, c.initial.or(c.guess)),
+                (c.velocity, c.initial_rate),
+            ] {
+                let v = match e {
+                    Some(e) => {
+                        let e = self.expand_definitions(e);
+                        self.cx.eval(e, &|s| values.get(&s).copied())
+                    }
+                    None => 0.0,
+                };
+                values.insert(s, v);
+            }
+        }
+        values.insert(self.cx.time(), 0.0);
+        values
+    }
+
     /// Does every body move in the plane z = 0 and turn about z only?
     pub fn is_planar(&self) -> bool {
         self.bodies.iter().all(|b| {
@@ -471,7 +510,8 @@ impl Model {
         while i < out.len() {
             let b = out[i];
             for j in &self.joints {
-                if j.parent == Attachment::Body(b) && !out.contains(&j.child) {
+                if j.closure.is_none() && j.parent == Attachment::Body(b) && !out.contains(&j.child)
+                {
                     out.push(j.child);
                 }
             }

@@ -80,7 +80,8 @@ fn scaled(cx: &mut Context, l: Load, f: Id) -> Load {
 }
 
 /// The Newton–Euler equations Eᵢ (same sign convention as the Lagrange ones:
-/// inertia minus applied), simplified. `options` may perturb one side of the
+/// inertia minus applied, the constraint forces among the applied ones),
+/// simplified. `options` may perturb one side of the
 /// comparison (a body's inertia, an element's loads) to test the checker itself.
 pub fn newton_euler_equations(
     model: &mut Model,
@@ -88,7 +89,29 @@ pub fn newton_euler_equations(
     options: &CheckOptions,
 ) -> Vec<Id> {
     let kin = body_kinematics(model);
-    let (loads, potentials) = applied(model, &kin, options);
+    let (mut loads, potentials) = applied(model, &kin, options);
+    // the constraint forces, their multipliers as unknowns: at their points where
+    // they have points (rolling contacts, joints closing loops), else on the
+    // measure each constraint holds
+    for (k, c) in derivation.constraints.iter().enumerate() {
+        let mine = if c.forces.is_empty() {
+            let lambda = model.cx.sym(c.multiplier);
+            vec![Load::Effort {
+                measure: (c.kind == crate::constraints::ConstraintKind::Holonomic)
+                    .then_some(c.expression),
+                rate: c.velocity,
+                value: model.cx.neg(lambda),
+            }]
+        } else {
+            c.loads(&mut model.cx)
+        };
+        loads.extend(mine.into_iter().map(|l| match options.perturbation {
+            Some(Perturbation::Constraint { index, factor }) if index == k => {
+                scaled(&mut model.cx, l, factor)
+            }
+            _ => l,
+        }));
+    }
     let extra_v = model.cx.add(&potentials);
     let coords: Vec<(sym::SymId, sym::SymId)> = model
         .coordinates

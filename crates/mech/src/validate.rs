@@ -62,6 +62,9 @@ pub fn joint_problem(model: &Model) -> Option<JointProblem> {
         if joint.parent == Attachment::Body(joint.child) {
             return Some(JointProblem::SelfJoint { joint: j });
         }
+        if joint.closure.is_some() {
+            continue;
+        }
         if let Some(first) = parent_joint[joint.child] {
             return Some(JointProblem::TwoParents { joint: j, first });
         }
@@ -69,6 +72,9 @@ pub fn joint_problem(model: &Model) -> Option<JointProblem> {
     }
     // walking up from any body must reach the ground within |bodies| steps
     for (j, joint) in model.joints.iter().enumerate() {
+        if joint.closure.is_some() {
+            continue;
+        }
         let mut at = joint.parent;
         for _ in 0..=model.bodies.len() {
             match at {

@@ -7,7 +7,8 @@ use crate::placement::JointFrame;
 use crate::scope::{self, Role, Scope};
 use crate::source::{Source, R};
 use crate::statements::{
-    Decl, InertiaSpec, JointSpec, Kind, MomentValue, Moments, Normal, Place, PointPlace, Target,
+    Closure, Decl, InertiaSpec, JointSpec, Kind, MomentValue, Moments, Normal, Place, PointPlace,
+    Target,
 };
 use mech::elements::{
     AppliedForce, AppliedMoment, Damper, DamperTarget, GeneralizedForce, Gravity, Potential,
@@ -186,13 +187,14 @@ impl Builder<'_> {
                 parent,
                 child,
                 at,
+                closure,
                 ..
             } => self.joint(
                 name,
                 spec,
-                parent,
-                child,
+                (parent, child),
                 at.as_ref(),
+                closure.as_deref(),
                 frames.get(&index),
                 origin,
             ),
@@ -335,6 +337,23 @@ impl Builder<'_> {
         Ok(())
     }
 
+    /// The point of `body` at `offset` (in its frame, from its mass centre; for
+    /// the ground, ground coordinates), in the ground frame.
+    fn attached_point(&mut self, body: Attachment, offset: Vec3) -> Vec3 {
+        match body {
+            Attachment::Ground => offset,
+            Attachment::Body(b) => {
+                let body = self.model.bodies[b].clone();
+                let arm = match &body.rotation {
+                    Some(r) => r.to_ground(&mut self.model.cx, offset),
+                    None => offset,
+                };
+                let p = vector::add(&mut self.model.cx, body.position, arm);
+                vector::simplified(&mut self.model.cx, p)
+            }
+        }
+    }
+
     fn point(
         &mut self,
         name: String,
@@ -347,18 +366,7 @@ impl Builder<'_> {
             PointPlace::At(v) => self.vector_of(v, &scope::POSITION)?,
             PointPlace::Offset(v) => {
                 let offset = self.vector_of(v, &scope::POSITION)?;
-                match body {
-                    Attachment::Ground => offset,
-                    Attachment::Body(b) => {
-                        let body = self.model.bodies[b].clone();
-                        let arm = match &body.rotation {
-                            Some(r) => r.to_ground(&mut self.model.cx, offset),
-                            None => offset,
-                        };
-                        let p = vector::add(&mut self.model.cx, body.position, arm);
-                        vector::simplified(&mut self.model.cx, p)
-                    }
-                }
+                self.attached_point(body, offset)
             }
         };
         self.model.points.push(Point {
@@ -375,9 +383,9 @@ impl Builder<'_> {
         &mut self,
         name: String,
         spec: &JointSpec,
-        parent: &NameRef,
-        child: &NameRef,
+        (parent, child): (&NameRef, &NameRef),
         at: Option<&Vector>,
+        closure: Option<&Closure>,
         frame: Option<&JointFrame>,
         origin: Option<Origin>,
     ) -> R<()> {
@@ -393,10 +401,28 @@ impl Builder<'_> {
                 ))
             }
         };
-        let (position, placed_axis) = match (frame, at) {
-            (Some(f), _) => (f.point, Some(f.axis)),
-            (None, Some(at)) => (self.vector_of(at, &scope::POSITION)?, None),
-            (None, None) => unreachable!("a joint has `at` or places its child"),
+        let closure = match closure {
+            Some(c) => {
+                let mut offset = |v: &Option<Vector>| -> R<Vec3> {
+                    match v {
+                        Some(v) => self.vector_of(v, &scope::POSITION),
+                        None => Ok(vector::zero(&mut self.model.cx)),
+                    }
+                };
+                Some(mech::Closure {
+                    from: offset(&c.from)?,
+                    to: offset(&c.to)?,
+                })
+            }
+            None => None,
+        };
+        let (position, placed_axis) = match (frame, at, &closure) {
+            (Some(f), _, _) => (f.point, Some(f.axis)),
+            (None, Some(at), _) => (self.vector_of(at, &scope::POSITION)?, None),
+            (None, None, Some(c)) => (self.attached_point(parent, c.from), None),
+            (None, None, None) => {
+                unreachable!("a joint has `at`, places its child or closes a loop")
+            }
         };
         let kind = match spec {
             JointSpec::Pin { axis } => {
@@ -433,6 +459,7 @@ impl Builder<'_> {
             parent,
             child,
             position,
+            closure,
             origin,
         });
         Ok(())
@@ -562,6 +589,7 @@ impl Builder<'_> {
             },
             expression,
             multiplier,
+            forces: Vec::new(),
             origin,
         });
         Ok(())

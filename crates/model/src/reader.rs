@@ -50,7 +50,7 @@ impl ModelFile {
     /// assert_eq!(located.line, 3);
     /// ```
     pub fn locate(&self, e: &mech::DeriveError) -> Option<ModelError> {
-        let span = self.span_of(e.origin()?)?;
+        let span = self.span_of(e.origin_in(&self.model)?)?;
         let hint = match e {
             mech::DeriveError::Budget { .. } => Some(
                 "the expressions of this statement grow too large to derive: simplify it, or raise the limits (`--max-nodes`, `--max-seconds`)".to_string(),

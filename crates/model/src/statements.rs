@@ -35,6 +35,14 @@ pub(crate) enum Normal {
     Resultant,
 }
 
+/// The points a loop-closing joint holds together: in the parent's frame and in
+/// the child's (each from the mass centre; (0, 0, 0) when left out).
+#[derive(Clone, Debug)]
+pub(crate) struct Closure {
+    pub from: Option<Vector>,
+    pub to: Option<Vector>,
+}
+
 /// A joint's kind.
 #[derive(Clone, Debug)]
 pub(crate) enum JointSpec {
@@ -172,6 +180,8 @@ pub(crate) enum Kind {
         /// its child).
         at: Option<Vector>,
         placement: Option<Placement>,
+        /// The joint's point on each body, for a joint that closes a loop.
+        closure: Option<Box<Closure>>,
     },
     Gravity {
         g: Expr,
@@ -733,11 +743,23 @@ impl<'s> Stmt<'_, 's> {
                     to: self.optional_vector(&c, "to")?,
                 })
             }
+            None if c.get("from").is_some() || c.get("to").is_some() => {
+                // no motion of its own, but a point on each body: it closes a loop
+                if let Some(sp) = c.keyword_span("at") {
+                    return Err(self.r.src.err(
+                        sp,
+                        "a joint that closes a loop is located with `from` and `to`, not `at`",
+                        "not with `from`/`to`",
+                        Some("`from (x, y, z)`: the joint in the parent's frame; `to (x, y, z)`: in the child's".into()),
+                    ));
+                }
+                None
+            }
             None => {
                 if matches!(spec, JointSpec::Ball) {
                     return Err(self.r.src.err(
                         self.st.span(),
-                        "a ball joint needs `rotation`: it places its child",
+                        "a ball joint needs `rotation` (it places its child) or `from`/`to` (it closes a loop)",
                         "no rotation",
                         Some(
                             "e.g. `joint j ball ground bob rotation zy (phi, theta) to (0, 0, l)`"
@@ -745,21 +767,18 @@ impl<'s> Stmt<'_, 's> {
                         ),
                     ));
                 }
-                for k in ["from", "to"] {
-                    if let Some(sp) = c.keyword_span(k) {
-                        return Err(self.r.src.err(
-                            sp,
-                            format!("`{k}` belongs to a joint that places its child (with `angle`, `distance` or `rotation`)"),
-                            "no placement",
-                            None,
-                        ));
-                    }
-                }
                 if at.is_none() {
                     return Err(self.r.required(&c, "at", self.st, "at (X, 0)").unwrap_err());
                 }
                 None
             }
+        };
+        let closure = match (&placement, &at) {
+            (None, None) => Some(Box::new(Closure {
+                from: self.optional_vector(&c, "from")?,
+                to: self.optional_vector(&c, "to")?,
+            })),
+            _ => None,
         };
         Ok(Kind::Joint {
             spec,
@@ -767,6 +786,7 @@ impl<'s> Stmt<'_, 's> {
             child,
             at,
             placement,
+            closure,
         })
     }
 

@@ -305,12 +305,17 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
         });
     }
 
-    if !d.reactions.is_empty() {
+    if let Some(minimal) = &d.minimal {
+        sections.push(minimal_section(model, minimal));
+    }
+
+    let constraint_forces = constraint_force_items(model, d, &shown);
+    if !d.reactions.is_empty() || !constraint_forces.is_empty() {
         let mut items = vec![Item::Note(if d.constraints.is_empty() {
             "R: the force the parent exerts on the child at each joint, from Newton's law on the subtree beyond it."
                 .into()
         } else {
-            "R: the force the parent exerts on the child at each joint, from Newton's law on the subtree beyond it, leaving out the constraint forces (the multipliers λ, which act through the coordinates)."
+            "R: the force the parent exerts on the child at each joint, from Newton's law on the subtree beyond it; the forces of rolling contacts and of joints closing loops enter it with their multipliers as they are (a joint closing a loop exerts −λ), those of constraints between coordinates act through the coordinates only."
                 .into()
         })];
         for r in &d.reactions {
@@ -331,6 +336,7 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
                 items.push(Item::Vector(body_label("R", "\\mathbf{R}", &j.name), f));
             }
         }
+        items.extend(constraint_forces);
         sections.push(Section {
             title: "Reactions".into(),
             items,
@@ -400,5 +406,140 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
     Document {
         title: model.name.clone(),
         sections,
+    }
+}
+
+/// The constraint forces that are not joint reactions, as the forces they are:
+/// each rolling contact's force on its wheel (−Σ λ e at the contact point), and
+/// for a constraint between coordinates its generalized force −λ A.
+fn constraint_force_items(
+    model: &mut Model,
+    d: &Derivation,
+    shown: &dyn Fn(&mut Model, [Id; 3]) -> Vec<Id>,
+) -> Vec<Item> {
+    let mut items = Vec::new();
+    let loop_names: Vec<String> = model
+        .joints
+        .iter()
+        .filter(|j| j.closure.is_some())
+        .flat_map(|j| ["x", "y", "z"].map(|a| format!("{}_{a}", j.name)))
+        .collect();
+    let closes_loop = |name: &str| loop_names.iter().any(|n| n == name);
+    let mut k = 0;
+    while k < d.constraints.len() {
+        let c = &d.constraints[k];
+        if closes_loop(&c.name) {
+            k += 1;
+            continue;
+        }
+        if c.forces.is_empty() {
+            let lam = sym_text(model, c.multiplier);
+            items.push(Item::Note(format!(
+                "Constraint {}: its force on the coordinates, −{lam}·A_{}:",
+                c.name, c.name
+            )));
+            let q: Vec<Id> = c
+                .jacobian
+                .iter()
+                .map(|&a| {
+                    let l = model.cx.sym(c.multiplier);
+                    let t = model.cx.mul2(a, l);
+                    let t = model.cx.neg(t);
+                    let t = model.cx.simplify(t);
+                    model.cx.display_form(t)
+                })
+                .collect();
+            items.push(Item::Vector(body_label("Q", "Q", &c.name), q));
+            k += 1;
+            continue;
+        }
+        // a rolling contact: its constraints are consecutive, one origin, one point
+        let first = c.forces[0];
+        let mut parts = Vec::new();
+        let mut names = Vec::new();
+        while k < d.constraints.len()
+            && d.constraints[k].origin == c.origin
+            && d.constraints[k].forces.len() == 1
+        {
+            let f = d.constraints[k].forces[0];
+            let l = model.cx.sym(d.constraints[k].multiplier);
+            let minus = model.cx.neg(l);
+            parts.push(mech::geometry::vector::scale(
+                &mut model.cx,
+                minus,
+                f.direction,
+            ));
+            names.push(d.constraints[k].name.clone());
+            k += 1;
+        }
+        let mut total = mech::geometry::vector::zero(&mut model.cx);
+        for p in parts {
+            total = mech::geometry::vector::add(&mut model.cx, total, p);
+        }
+        let total = mech::geometry::vector::simplified(&mut model.cx, total);
+        let body = match first.body {
+            Attachment::Ground => "ground".to_string(),
+            Attachment::Body(b) => model.bodies[b].name.clone(),
+        };
+        let label = names
+            .first()
+            .and_then(|n| n.rsplit_once('_').map(|(base, _)| base.to_string()))
+            .unwrap_or_default();
+        items.push(Item::Note(format!(
+            "Rolling contact {label}: the ground's force on {body} in the plane (its part along the normal is not a multiplier: the wheel's height follows from its coordinates), at the contact point C:"
+        )));
+        let point = shown(model, first.point);
+        items.push(Item::Vector(body_label("C", "C", &label), point));
+        let force = shown(model, total);
+        items.push(Item::Vector(body_label("F", "\\mathbf{F}", &label), force));
+    }
+    items
+}
+
+/// The minimal equations: independent coordinates, the dependent rates in terms
+/// of theirs, and M_u q̈_u = f_u.
+fn minimal_section(model: &mut Model, m: &mech::MinimalForm) -> Section {
+    let coords = model.coordinates.clone();
+    let independent: Vec<String> = m
+        .independent
+        .iter()
+        .map(|&i| sym_text(model, coords[i].symbol))
+        .collect();
+    let dependent: Vec<String> = (0..coords.len())
+        .filter(|i| !m.independent.contains(i))
+        .map(|i| sym_text(model, coords[i].symbol))
+        .collect();
+    let mut items = vec![Item::Note(format!(
+        "In the independent coordinates {} the constraints give the rates of {} (and, differentiated, their accelerations); projecting the equations on the motions the constraints allow removes the multipliers. The dependent coordinates themselves follow from the constraints.",
+        independent.join(", "),
+        dependent.join(", ")
+    ))];
+    for &(rate, e) in &m.dependent_rates {
+        let r = model.cx.sym(rate);
+        let e = model.cx.display_form(e);
+        items.push(Item::Relation(r, e));
+    }
+    let mass: Vec<Vec<Id>> = m
+        .mass_matrix
+        .iter()
+        .map(|row| row.iter().map(|&e| model.cx.display_form(e)).collect())
+        .collect();
+    let forcing: Vec<Id> = m
+        .forcing
+        .iter()
+        .map(|&e| model.cx.display_form(e))
+        .collect();
+    items.push(Item::MatrixForm {
+        mass,
+        accelerations: m
+            .independent
+            .iter()
+            .map(|&i| coords[i].acceleration)
+            .collect(),
+        forcing,
+    });
+    Section {
+        title: "Minimal equations".into(),
+        items,
     }
 }

@@ -186,10 +186,28 @@ pub fn to_json(model: &mut Model, d: &Derivation) -> Value {
                 "jacobian": Value::Array(c.jacobian.iter().map(|&x| e(model, x)).collect()),
                 "velocity_rest": e(model, c.velocity_rest),
                 "acceleration_rest": e(model, c.acceleration_rest),
+                "forces": Value::Array(c.forces.iter().map(|f| json!({
+                    "body": attachment(model, f.body),
+                    "point": vector(model, f.point, planar),
+                    "direction": vector(model, f.direction, planar),
+                })).collect()),
             })
         })
         .collect();
-    json!({
+    let minimal = d.minimal.as_ref().map(|m| {
+        let coords = model.coordinates.clone();
+        json!({
+            "independent": m.independent.iter().map(|&i| name(model, coords[i].symbol)).collect::<Vec<_>>(),
+            "dependent_rates": m.dependent_rates.iter().map(|&(r, x)| json!({
+                "rate": name(model, r),
+                "expression": e(model, x),
+            })).collect::<Vec<_>>(),
+            "equations": m.equations.iter().map(|&x| e(model, x)).collect::<Vec<_>>(),
+            "mass_matrix": m.mass_matrix.iter().map(|row| row.iter().map(|&x| e(model, x)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+            "forcing": m.forcing.iter().map(|&x| e(model, x)).collect::<Vec<_>>(),
+        })
+    });
+    let mut out = json!({
         "schema": SCHEMA,
         "model": model.name,
         "time": "t",
@@ -211,5 +229,9 @@ pub fn to_json(model: &mut Model, d: &Derivation) -> Value {
         "frictions": frictions,
         "planar": planar,
         "constraints": constraints,
-    })
+    });
+    if let Some(m) = minimal {
+        out["minimal"] = m;
+    }
+    out
 }

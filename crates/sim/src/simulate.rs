@@ -223,13 +223,26 @@ fn guard(sys: &mut System, t: f64, y: &[f64], j: usize) -> Result<f64, SimError>
 
 /// The mode a joint enters at (t, y) when its relative rotation is zero: stuck if
 /// friction can hold it, otherwise sliding opposite to the holding moment.
+///
+/// In a mechanism whose constraints make the joint's relative rate pass through
+/// zero for every admissible motion (a four-bar's coupler and rocker turning
+/// alike for an instant), locking the joint repeats the constraints: it cannot
+/// stick on its own, and slides on in the direction its motion takes.
 fn mode_at_rest(sys: &mut System, t: f64, y: &[f64], j: usize) -> Result<Mode, SimError> {
-    let (tau, cap) = sys.holding_check(t, y, j)?;
-    Ok(if tau.abs() <= cap {
-        Mode::Stick
-    } else {
-        Mode::Slide(if tau > 0.0 { -1 } else { 1 })
-    })
+    if sys.lock_repeats_constraints(t, y, j) {
+        return Ok(Mode::Slide(sys.passing_direction(t, y, j)?));
+    }
+    match sys.holding_check(t, y, j) {
+        Ok((tau, cap)) => Ok(if tau.abs() <= cap {
+            Mode::Stick
+        } else {
+            Mode::Slide(if tau > 0.0 { -1 } else { 1 })
+        }),
+        Err(SimError::SingularMassMatrix { .. }) if sys.is_constrained() => {
+            Ok(Mode::Slide(sys.passing_direction(t, y, j)?))
+        }
+        Err(e) => Err(e),
+    }
 }
 
 /// Integrates `sys` from its initial state over `[t_start, t_end]`.

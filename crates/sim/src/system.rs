@@ -313,8 +313,11 @@ impl System {
                 .map_err(|e| binder.error(cx, what, e))
         };
 
+        // friction whose normal force involves a constraint force makes f depend on
+        // λ: f = f₀ − L λ, and the augmented matrix takes Aᵀ + L
+        let (forcing, coupling) = split_multipliers(model, d);
         let mut mf: Vec<Id> = d.mass_matrix.iter().flatten().copied().collect();
-        mf.extend(d.forcing.iter().copied());
+        mf.extend(forcing.iter().copied());
         let mf_exprs = mf.clone();
         let power: Id = {
             let terms: Vec<Id> = d
@@ -415,6 +418,8 @@ impl System {
                 .map(|(i, _)| i)
                 .collect();
             exprs.extend(holonomic.iter().map(|&i| d.constraints[i].expression));
+            let coupled = !coupling.is_empty();
+            exprs.extend(coupling.iter().flatten().copied());
             let program = compile(model, "the constraints", exprs, vec![])?;
             Some(crate::constraints::Constraints::new(
                 d.constraints.iter().map(|c| c.name.clone()).collect(),
@@ -422,6 +427,7 @@ impl System {
                 holonomic,
                 program,
                 n,
+                coupled,
             ))
         };
         let placements: Vec<Id> = model.bodies.iter().flat_map(|b| b.position).collect();
@@ -778,7 +784,7 @@ impl System {
                 let row = n + kc;
                 for i in 0..n {
                     let a = cs.a(kc, i);
-                    self.aug[i * m + row] = a;
+                    self.aug[i * m + row] = a + cs.coupling(i, kc);
                     self.aug[row * m + i] = a;
                 }
                 self.rhs[row] = -cs.c(kc);
@@ -808,6 +814,9 @@ impl System {
         self.qdd.copy_from_slice(&self.rhs[..n]);
         if let Some(cs) = &mut self.constraints {
             cs.lambda.copy_from_slice(&self.rhs[n..n + mc]);
+            // the normal forces, reactions and power that involve them read λ here
+            let base = 1 + 3 * n + 2 * self.frictions.len();
+            self.inputs[base..base + mc].copy_from_slice(&cs.lambda);
         }
         let mut row = n + mc;
         for (j, f) in self.frictions.iter().enumerate() {
@@ -843,6 +852,7 @@ impl System {
         };
         let free_q: Vec<usize> = (0..n).filter(|&i| !given[i]).collect();
         let free_v: Vec<usize> = (0..n).filter(|&i| !given[n + i]).collect();
+        let every: Vec<usize> = (0..n).collect();
         let holonomic = cs.holonomic.clone();
         let scale = 1.0 + y[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut settled = holonomic.is_empty();
@@ -871,7 +881,9 @@ impl System {
                     ),
                 ));
             }
-            if !cs.correct(&holonomic, &free_q, &r, &mut y[..n]) {
+            let stuck = (0..holonomic.len())
+                .any(|h| r[h].abs() > 1e-12 * scale && cs.independent_of(holonomic[h], &every));
+            if stuck || !cs.correct(&holonomic, &free_q, &r, &mut y[..n]) {
                 // a stationary point of the constraints (the default 0 often is):
                 // step off it and try again
                 for &i in &free_q {
@@ -880,14 +892,20 @@ impl System {
             }
         }
         if !settled {
-            let k = (0..holonomic.len())
+            load(&mut self.inputs, &y, &mut cs);
+            let h = (0..holonomic.len())
                 .max_by(|&a, &b| cs.position(a).abs().total_cmp(&cs.position(b).abs()))
-                .map_or(0, |h| holonomic[h]);
-            return Err(fail(
-                &cs,
-                k,
-                "no coordinates near the initial state satisfy it (is it possible at all?)".into(),
-            ));
+                .unwrap_or(0);
+            let k = holonomic.get(h).copied().unwrap_or(0);
+            let problem = if !cs.independent_of(k, &every) && cs.independent_of(k, &free_q) {
+                format!(
+                    "the initial state does not satisfy it (it is {:.3e}, not 0), and it involves none of the coordinates whose initial values are left out; leave out one it should determine",
+                    cs.position(h)
+                )
+            } else {
+                "no coordinates near the initial state satisfy it (is it possible at all?)".into()
+            };
+            return Err(fail(&cs, k, problem));
         }
         load(&mut self.inputs, &y, &mut cs);
         if let Some(k) = cs.redundant() {
@@ -1007,6 +1025,8 @@ impl System {
         }
         self.load_state(t, y);
         let k = self.frictions.len();
+        // the joint whose normal force (or its sign) was still changing
+        let mut unsettled = 0;
         for _ in 0..60 {
             self.solve_accelerations(t, y)?;
             self.eval_normals();
@@ -1018,6 +1038,7 @@ impl System {
                     let new = nval.abs();
                     if (new - f.normal).abs() > 1e-12 * (1.0 + new.abs()) {
                         consistent = false;
+                        unsettled = j;
                     }
                     f.normal = new;
                 } else {
@@ -1025,6 +1046,7 @@ impl System {
                     if matches!(f.mode, Mode::Slide(_)) && nval * f.sigma < 0.0 {
                         f.sigma = -f.sigma;
                         consistent = false;
+                        unsettled = j;
                     }
                 }
             }
@@ -1032,11 +1054,7 @@ impl System {
                 return Ok(());
             }
         }
-        let joint = self
-            .frictions
-            .first()
-            .map(|f| f.joint.clone())
-            .unwrap_or_default();
+        let joint = self.frictions[unsettled].joint.clone();
         Err(SimError::InconsistentFriction { joint, t })
     }
 
@@ -1120,6 +1138,63 @@ impl System {
         Ok((self.holding[j], cap))
     }
 
+    /// Does the system have constraints?
+    pub fn is_constrained(&self) -> bool {
+        self.constraints.is_some()
+    }
+
+    /// Would locking friction joint `j` at (t, y) repeat the constraints — is its
+    /// relative rate's gradient J (nearly) a combination of the rows of A?
+    pub fn lock_repeats_constraints(&mut self, t: f64, y: &[f64], j: usize) -> bool {
+        let n = self.n;
+        let Some(mut cs) = self.constraints.take() else {
+            return false;
+        };
+        self.load_state(t, y);
+        self.eval_locks();
+        cs.eval(&self.inputs);
+        let jac: Vec<f64> = self.lock_out[j * (n + 2)..j * (n + 2) + n].to_vec();
+        let rest = cs.off_rows(&jac);
+        self.constraints = Some(cs);
+        let size = jac.iter().map(|v| v * v).sum::<f64>().sqrt();
+        rest <= 1e-7 * size
+    }
+
+    /// The direction (±1) in which friction joint `j`, at rest at (t, y) but
+    /// unable to lock, slides on: the sign s for which its relative acceleration
+    /// with friction opposing s has the sign of s (the first consistent one, or
+    /// the sign of the acceleration when neither is).
+    pub fn passing_direction(&mut self, t: f64, y: &[f64], j: usize) -> Result<i8, SimError> {
+        let saved = self.frictions[j].mode;
+        let mut first = None;
+        for s in [1i8, -1] {
+            self.frictions[j].mode = Mode::Slide(s);
+            let r = self.accelerations(t, y);
+            if let Err(e) = r {
+                self.frictions[j].mode = saved;
+                return Err(e);
+            }
+            let a = self.relative_acceleration(j);
+            if a * f64::from(s) > 0.0 {
+                self.frictions[j].mode = saved;
+                return Ok(s);
+            }
+            first.get_or_insert(if a < 0.0 { -1 } else { 1 });
+        }
+        self.frictions[j].mode = saved;
+        Ok(first.unwrap_or(1))
+    }
+
+    /// The relative acceleration ω̇_rel = J q̈ + φ̈_rel(q̈ = 0) of friction joint
+    /// `j` for the q̈ last solved (at the loaded state).
+    fn relative_acceleration(&mut self, j: usize) -> f64 {
+        let n = self.n;
+        self.eval_locks();
+        let base = j * (n + 2);
+        let jq: f64 = (0..n).map(|i| self.lock_out[base + i] * self.qdd[i]).sum();
+        jq + self.lock_out[base + n]
+    }
+
     /// The sign(…) and abs(…) terms of M and f, as text.
     pub fn switch_labels(&self) -> &[String] {
         &self.switch_labels
@@ -1190,4 +1265,34 @@ fn exact_number(model: &mut Model, v: f64) -> Id {
         // value through a fraction of big integers
         None => model.cx.num(sym::Rational::ZERO),
     }
+}
+
+/// Splits the forcing into its part free of the multipliers, f₀ = f(λ = 0), and
+/// the coefficients L (n × m) of f = f₀ − L λ; L is empty when f does not
+/// depend on λ (no friction takes its normal force from a constraint force).
+fn split_multipliers(model: &mut Model, d: &Derivation) -> (Vec<Id>, Vec<Vec<Id>>) {
+    let lambdas: Vec<SymId> = d.constraints.iter().map(|c| c.multiplier).collect();
+    let zero = model.cx.zero();
+    let at_zero: Vec<(SymId, Id)> = lambdas.iter().map(|&l| (l, zero)).collect();
+    let mut coupled = false;
+    let mut coupling = Vec::with_capacity(d.forcing.len());
+    let mut forcing = Vec::with_capacity(d.forcing.len());
+    for &f in &d.forcing {
+        let row: Vec<Id> = lambdas
+            .iter()
+            .map(|&l| {
+                let df = model.cx.diff(f, l);
+                let minus = model.cx.neg(df);
+                model.cx.simplify(minus)
+            })
+            .collect();
+        coupled |= row.iter().any(|&x| !model.cx.is_zero(x));
+        coupling.push(row);
+        let f0 = model.cx.substitute(f, &at_zero);
+        forcing.push(model.cx.simplify(f0));
+    }
+    if !coupled {
+        return (d.forcing.clone(), Vec::new());
+    }
+    (forcing, coupling)
 }

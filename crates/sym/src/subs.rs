@@ -61,6 +61,52 @@ impl Context {
         r
     }
 
+    /// `e` with every |x| and sgn x whose argument has a definite sign at the
+    /// given values replaced by ±x and ±1 (arguments that evaluate to nearly 0,
+    /// or not at all, are kept): the form of `e` on the branch those values lie on.
+    ///
+    /// ```
+    /// let mut cx = sym::Context::new();
+    /// let e = cx.parse("sqrt(cos(a)^2) + sign(b)").unwrap();
+    /// let (a, b) = (cx.lookup("a").unwrap(), cx.lookup("b").unwrap());
+    /// let r = cx.with_signs_at(e, &|s| if s == a { Some(0.3) } else if s == b { Some(-2.0) } else { None });
+    /// assert_eq!(cx.to_plain(r), "cos(a) - 1");
+    /// ```
+    pub fn with_signs_at(&mut self, e: Id, value: &dyn Fn(SymId) -> Option<f64>) -> Id {
+        let mut e = e;
+        // an outer |…| may hide an inner one: a few rounds settle nested ones
+        for _ in 0..4 {
+            let mut table: FxHashMap<Id, Id> = FxHashMap::default();
+            let mut stack = vec![e];
+            let mut seen = rustc_hash::FxHashSet::default();
+            while let Some(x) = stack.pop() {
+                if !seen.insert(x) {
+                    continue;
+                }
+                if let Node::Fun(f @ (crate::Func::Abs | crate::Func::Sign), arg) = *self.node(x) {
+                    let v = self.eval(arg, &|s| value(s));
+                    if v.is_finite() && v.abs() > 1e-9 {
+                        let plus = v > 0.0;
+                        let r = match (f, plus) {
+                            (crate::Func::Abs, true) => arg,
+                            (crate::Func::Abs, false) => self.neg(arg),
+                            (_, true) => self.one(),
+                            (_, false) => self.int(-1),
+                        };
+                        table.insert(x, r);
+                        continue;
+                    }
+                }
+                stack.extend(self.children(x));
+            }
+            if table.is_empty() {
+                break;
+            }
+            e = self.replace(e, &table);
+        }
+        e
+    }
+
     /// The symbols occurring in `e`, sorted by id.
     pub fn free_symbols(&self, e: Id) -> Vec<SymId> {
         let mut seen = rustc_hash::FxHashSet::default();
