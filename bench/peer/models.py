@@ -187,15 +187,20 @@ class LagrangesBuilder:
         self.method.form_lagranges_equations()
 
     def mass_forcing(self) -> System:
-        n = self.N + 1
-        Mfull = self.method.mass_matrix_full
-        ffull = self.method.forcing_full
-        qs, us = plain_states(self.N)
         # xreplace looks at Derivative(X(t), t) before it descends to X(t)
-        rep = dict(zip(self.qd, us)) | dict(zip(self.q, qs))
-        Md, fd = _full_to_dynamic(Mfull, ffull, n)
-        return System(self.mode, self.N, qs, us, self.params,
-                      Md.xreplace(rep), fd.xreplace(rep), Mfull, ffull)
+        return _system_of(self, self.qd)
+
+
+def _system_of(builder, speeds) -> System:
+    """M and f of a SymPy method's full form, in the plain state symbols."""
+    n = builder.N + 1
+    Mfull = builder.method.mass_matrix_full
+    ffull = builder.method.forcing_full
+    qs, us = plain_states(builder.N)
+    rep = dict(zip(speeds, us)) | dict(zip(builder.q, qs))
+    Md, fd = _full_to_dynamic(Mfull, ffull, n)
+    return System(builder.mode, builder.N, qs, us, builder.params,
+                  Md.xreplace(rep), fd.xreplace(rep), Mfull, ffull)
 
 
 # ---------------------------------------------------------------------------
@@ -254,15 +259,8 @@ class KanesBuilder:
         self.method.kanes_equations(self.bodies, self.loads)
 
     def mass_forcing(self) -> System:
-        n = self.N + 1
-        Mfull = self.method.mass_matrix_full
-        ffull = self.method.forcing_full
-        qs, us = plain_states(self.N)
         # u_i = q_i', so the speeds map onto the same X_dot, theta_i_dot
-        rep = dict(zip(self.u, us)) | dict(zip(self.q, qs))
-        Md, fd = _full_to_dynamic(Mfull, ffull, n)
-        return System(self.mode, self.N, qs, us, self.params,
-                      Md.xreplace(rep), fd.xreplace(rep), Mfull, ffull)
+        return _system_of(self, self.u)
 
 
 # ---------------------------------------------------------------------------
