@@ -119,11 +119,43 @@ pub fn run(
         }
         definite = pd.positive == pd.checked;
     }
-    if r.passed() && definite {
+    let dimensions_hold = report_dimensions(&file, &d);
+    if r.passed() && definite && dimensions_hold {
         println!("all checks passed");
         Ok(ExitCode::SUCCESS)
     } else {
         println!("check FAILED");
         Ok(ExitCode::from(1))
     }
+}
+
+/// Prints the dimension check of the model's statements and of the derivation;
+/// true when nothing disagrees (unknown dimensions are listed, not failures).
+fn report_dimensions(file: &model::ModelFile, d: &mech::Derivation) -> bool {
+    let statements = &file.dimensions;
+    let derived = mech::dimensions::derivation_dimensions(&file.model, d);
+    if statements.problems.is_empty() && derived.is_empty() {
+        println!("  dimensions consistent");
+    }
+    for p in &statements.problems {
+        let diagnostic = model::ModelError::new(
+            &file.file,
+            &file.text,
+            p.span.clone(),
+            format!("dimensions: {}", p.message),
+            &p.label,
+            None,
+        );
+        println!("{:?}", miette::Report::new(diagnostic));
+    }
+    for p in &derived {
+        println!("  dimensions: {} is not consistent: {}", p.what, p.problem);
+    }
+    if !statements.unknown.is_empty() {
+        println!(
+            "  dimensions not known for: {} (no `unit`; what depends on them is not checked)",
+            statements.unknown.join(", ")
+        );
+    }
+    statements.problems.is_empty() && derived.is_empty()
 }

@@ -28,6 +28,13 @@ fn planar_examples_derive_the_same_equations_as_before() {
         assert_eq!(now["constraints"], serde_json::json!([]), "{name}");
         now.as_object_mut().unwrap().remove("planar");
         now.as_object_mut().unwrap().remove("constraints");
+        // units added to the examples since (dimensionless coefficients: "1")
+        let mut before = before;
+        for doc in [&mut now, &mut before] {
+            for p in doc["parameters"].as_array_mut().unwrap() {
+                p.as_object_mut().unwrap().remove("unit");
+            }
+        }
         assert_eq!(now, before, "{name} derives differently");
         n += 1;
     }

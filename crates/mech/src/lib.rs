@@ -34,6 +34,7 @@ mod check;
 pub mod constraints;
 mod derivation;
 mod derive;
+pub mod dimensions;
 mod element;
 pub mod elements;
 mod error;

@@ -24,6 +24,8 @@ pub struct Parameter {
     pub value: Option<Id>,
     /// Its unit as written (`kg`, `N/m`), for reports.
     pub unit: Option<String>,
+    /// The unit's dimension (`None` without a unit: unknown).
+    pub dimension: Option<sym::Dimension>,
 }
 
 /// A derived quantity `let w = m*g`: kept as a symbol in the derivation, replaced by
@@ -51,6 +53,8 @@ pub struct Coordinate {
     pub initial_rate: Option<Id>,
     /// Where to start solving for q(0) when the constraints determine it.
     pub guess: Option<Id>,
+    /// The dimension of q (`None`: unknown).
+    pub dimension: Option<sym::Dimension>,
 }
 
 /// A named input f(t), with an optional default definition in terms of `t`.
@@ -60,6 +64,8 @@ pub struct Input {
     pub symbol: SymId,
     /// Default definition (used by the simulator unless overridden).
     pub definition: Option<Id>,
+    /// Its dimension (`None`: unknown).
+    pub dimension: Option<sym::Dimension>,
 }
 
 /// The inertia tensor of a body about its mass centre, in body axes.
@@ -340,6 +346,7 @@ impl Model {
             initial: None,
             initial_rate: None,
             guess: None,
+            dimension: None,
         });
         q
     }
@@ -355,6 +362,7 @@ impl Model {
             symbol,
             value,
             unit: None,
+            dimension: None,
         });
         p
     }
@@ -485,6 +493,46 @@ impl Model {
         }
         values.insert(self.cx.time(), 0.0);
         values
+    }
+
+    /// The dimension of a symbol of the model, from the units declared: a
+    /// parameter's, a coordinate's (its rate's and acceleration's per second and
+    /// per second squared), an input's, time's, a constant `let`'s from its
+    /// definition; `None` when unknown.
+    pub fn symbol_dimension(&self, s: SymId) -> Option<sym::Dimension> {
+        use sym::{Dimension, Exponent};
+        if s == self.cx.time() {
+            return Some(Dimension::time());
+        }
+        match self.cx.symbol(s).kind {
+            sym::SymbolKind::Derivative { of, order } => {
+                let d = self.symbol_dimension(of)?;
+                return Some(d.over(Dimension::time().pow(Exponent::new(i32::from(order), 1))));
+            }
+            sym::SymbolKind::Constant(_) => return Some(Dimension::NONE),
+            _ => {}
+        }
+        if let Some(p) = self.parameters.iter().find(|p| p.symbol == s) {
+            return p.dimension;
+        }
+        if let Some(c) = self.coordinates.iter().find(|c| c.symbol == s) {
+            return c.dimension;
+        }
+        if let Some(i) = self.inputs.iter().find(|i| i.symbol == s) {
+            return i.dimension;
+        }
+        // a friction joint's sliding direction is a sign
+        if self.frictions.iter().any(|f| f.direction == s) {
+            return Some(Dimension::NONE);
+        }
+        if let Some(d) = self.definitions.iter().find(|d| d.symbol == s) {
+            return self
+                .cx
+                .dimension_of(d.value, &|x| self.symbol_dimension(x))
+                .ok()
+                .flatten();
+        }
+        None
     }
 
     /// Does every body move in the plane z = 0 and turn about z only?

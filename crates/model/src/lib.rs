@@ -27,6 +27,7 @@
 
 mod build;
 mod clauses;
+mod dimensions;
 mod error;
 pub mod generate;
 mod placement;
@@ -37,6 +38,7 @@ mod statements;
 mod syntax;
 
 pub use clauses::{CLAUSES, STATEMENTS};
+pub use dimensions::{DimensionProblem, DimensionReport};
 pub use error::ModelError;
 pub use reader::{read_model, ModelFile};
 pub use sym::{edit_distance, suggest};

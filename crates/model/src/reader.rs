@@ -30,6 +30,8 @@ pub struct ModelFile {
     /// Byte span of each statement, indexed by [`Origin`].
     statement_spans: Vec<Range<usize>>,
     scope: Scope,
+    /// What the dimension check found (reported by `check`).
+    pub dimensions: crate::dimensions::DimensionReport,
 }
 
 impl ModelFile {
@@ -178,6 +180,7 @@ pub fn read_model(file: &str, text: &str) -> R<ModelFile> {
             }
         }
     }
+    let dimensions = crate::dimensions::check_model(&decls, &scope, &model);
     let file = ModelFile {
         model,
         coordinate_spans,
@@ -185,6 +188,7 @@ pub fn read_model(file: &str, text: &str) -> R<ModelFile> {
         file: src.file.clone(),
         statement_spans: decls.iter().map(|d| d.span.clone()).collect(),
         scope,
+        dimensions,
     };
     whole_model_checks(&src, file, &decls)
 }
@@ -313,7 +317,7 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
         let Some(n) = &d.name else { continue };
         let name = n.name.as_str();
         match &d.kind {
-            Kind::Parameter { latex, unit, .. } => {
+            Kind::Parameter { latex, .. } => {
                 let p = model.cx.parameter(name);
                 let s = symbol_of(model, p);
                 if let Some(l) = latex {
@@ -321,7 +325,6 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
                 }
                 scope.insert(name, p, class::CONST, "a parameter");
                 parameters.push((i, s));
-                let _ = unit;
             }
             Kind::Let { latex, .. } => {
                 let p = model.cx.parameter(name);
@@ -331,8 +334,11 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
                 }
                 lets.insert(name.to_string(), (i, s));
             }
-            Kind::Coordinate { latex, .. } => {
+            Kind::Coordinate { latex, unit, .. } => {
                 let q = model.coordinate(name);
+                if let Some(c) = model.coordinates.last_mut() {
+                    c.dimension = unit.as_ref().map(|u| u.dimension);
+                }
                 let c = model
                     .coordinates
                     .last()
@@ -352,7 +358,7 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
                 }
                 coordinate_spans.push(d.span.clone());
             }
-            Kind::Input { .. } => {
+            Kind::Input { unit, .. } => {
                 let f = model.cx.input(name);
                 let s = symbol_of(model, f);
                 scope.insert(name, f, class::INPUT, "an input");
@@ -369,6 +375,7 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
                 model.inputs.push(Input {
                     symbol: s,
                     definition: None,
+                    dimension: unit.as_ref().map(|u| u.dimension),
                 });
             }
             _ => {}
@@ -441,7 +448,8 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
             model.parameters.push(mech::Parameter {
                 symbol: s,
                 value,
-                unit,
+                unit: unit.as_ref().map(|u| u.text.clone()),
+                dimension: unit.map(|u| u.dimension),
             });
         }
     }
@@ -471,7 +479,7 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
                 model.coordinates[c].initial_rate = rate;
                 c += 1;
             }
-            Kind::Input { definition } => {
+            Kind::Input { definition, .. } => {
                 if let (Some(e), Some(n)) = (definition, &d.name) {
                     let def = scope.build(src, &mut model.cx, e, &scope::INPUT_DEFINITION)?;
                     let sym = model.cx.lookup(&n.name);

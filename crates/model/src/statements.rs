@@ -134,12 +134,19 @@ pub(crate) enum MomentValue {
     Vector(Vector),
 }
 
+/// A unit as written, and its dimension.
+#[derive(Clone, Debug)]
+pub(crate) struct UnitSpec {
+    pub text: String,
+    pub dimension: sym::Dimension,
+}
+
 /// The content of a statement.
 #[derive(Clone, Debug)]
 pub(crate) enum Kind {
     Parameter {
         value: Option<Expr>,
-        unit: Option<String>,
+        unit: Option<UnitSpec>,
         latex: Option<String>,
     },
     Let {
@@ -151,10 +158,12 @@ pub(crate) enum Kind {
         rate: Option<Expr>,
         /// Where to start solving for the initial value, when constraints set it.
         guess: Option<Expr>,
+        unit: Option<UnitSpec>,
         latex: Option<String>,
     },
     Input {
         definition: Option<Expr>,
+        unit: Option<UnitSpec>,
     },
     Particle {
         mass: Expr,
@@ -432,9 +441,7 @@ impl<'s> Stmt<'_, 's> {
         let c = self.clauses(&["unit", "latex"])?;
         Ok(Kind::Parameter {
             value: self.value(c.head)?,
-            unit: c
-                .get("unit")
-                .map(|t| self.r.src.text[span_of(t)].to_string()),
+            unit: self.unit(&c)?,
             latex: self.latex(&c)?,
         })
     }
@@ -457,7 +464,7 @@ impl<'s> Stmt<'_, 's> {
     }
 
     fn coordinate(&self) -> R<Kind> {
-        let c = self.clauses(&["rate", "latex", "guess"])?;
+        let c = self.clauses(&["rate", "latex", "guess", "unit"])?;
         let initial = self.value(c.head)?;
         let guess = self.optional_expr(&c, "guess")?;
         if let (Some(_), Some(sp)) = (&initial, c.keyword_span("guess")) {
@@ -472,15 +479,48 @@ impl<'s> Stmt<'_, 's> {
             initial,
             rate: self.optional_expr(&c, "rate")?,
             guess,
+            unit: self.unit(&c)?,
             latex: self.latex(&c)?,
         })
     }
 
     fn input(&self) -> R<Kind> {
-        let c = self.clauses(&[])?;
+        let c = self.clauses(&["unit"])?;
         Ok(Kind::Input {
             definition: self.value(c.head)?,
+            unit: self.unit(&c)?,
         })
+    }
+
+    /// `unit U`: read as a unit, an error at the part that is not one.
+    fn unit(&self, c: &Clauses<'s>) -> R<Option<UnitSpec>> {
+        let Some(toks) = c.get("unit") else {
+            return Ok(None);
+        };
+        if toks.is_empty() {
+            return Err(self.r.src.err(
+                c.keyword_span("unit").unwrap_or_else(|| self.st.span()),
+                "`unit` needs a unit",
+                "no unit",
+                Some("e.g. `unit kg`, `unit N/m`, `unit rad/s`, `unit 1` (dimensionless)".into()),
+            ));
+        }
+        let span = span_of(toks);
+        let text = self.r.src.text[span.clone()].to_string();
+        match sym::Dimension::parse_unit(&text) {
+            Ok(dimension) => Ok(Some(UnitSpec { text, dimension })),
+            Err(e) => {
+                let start = span.start + e.at;
+                Err(self.r.src.err(
+                    start..(start + e.len).min(span.end),
+                    format!("`{text}` is not a unit I can read: {}", e.message),
+                    "here",
+                    Some(
+                        "units are products and quotients of SI units with powers, e.g. `kg*m^2`, `N/m`, `rad/s`; a pure number is `1`".into(),
+                    ),
+                ))
+            }
+        }
     }
 
     fn particle(&self) -> R<Kind> {

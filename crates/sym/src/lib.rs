@@ -37,6 +37,7 @@
 mod context;
 mod cse;
 mod diff;
+mod dimension;
 mod eval;
 mod expand;
 mod linear;
@@ -54,6 +55,7 @@ mod trig;
 
 pub use context::{Budget, Context, StopReason};
 pub use cse::Cse;
+pub use dimension::{Dimension, DimensionError, Exponent, UnitError, UNIT_NAMES};
 pub use eval::{apply as apply_function, sign};
 pub use expand::{MAX_EXPANDED_POWER, MAX_EXPANDED_TERMS};
 pub use linear::{LinearForm, NotLinear};

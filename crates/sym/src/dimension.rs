@@ -1,0 +1,553 @@
+//! Physical dimensions: SI base exponents, units as written (`kg*m^2/s^2`,
+//! `N/m`, `rad/s`), and the dimension of an expression from those of its symbols.
+//!
+//! Angles are dimensionless (a radian is a metre per metre) but a unit made of
+//! `rad` remembers that it names an angle, for messages.
+
+use crate::context::Context;
+use crate::node::{Func, Node};
+use crate::{Id, SymId};
+use std::fmt;
+
+/// A small exact fraction for exponents (½ from a square root).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Exponent {
+    num: i32,
+    den: i32,
+}
+
+impl Exponent {
+    /// n/d, reduced (d ≠ 0).
+    pub fn new(n: i32, d: i32) -> Exponent {
+        fn gcd(a: i32, b: i32) -> i32 {
+            if b == 0 {
+                a.abs().max(1)
+            } else {
+                gcd(b, a % b)
+            }
+        }
+        let g = gcd(n, d);
+        let s = if d < 0 { -1 } else { 1 };
+        Exponent {
+            num: s * n / g,
+            den: (s * d / g).max(1),
+        }
+    }
+
+    /// Zero.
+    pub const ZERO: Exponent = Exponent { num: 0, den: 1 };
+
+    fn add(self, o: Exponent) -> Exponent {
+        Exponent::new(self.num * o.den + o.num * self.den, self.den * o.den)
+    }
+
+    fn mul(self, o: Exponent) -> Exponent {
+        Exponent::new(self.num * o.num, self.den * o.den)
+    }
+
+    fn is_zero(self) -> bool {
+        self.num == 0
+    }
+}
+
+impl fmt::Display for Exponent {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.den == 1 {
+            write!(f, "{}", self.num)
+        } else {
+            write!(f, "{}/{}", self.num, self.den)
+        }
+    }
+}
+
+/// The SI base quantities, in the order of [`Dimension`]'s exponents.
+const BASE: [&str; 7] = ["kg", "m", "s", "A", "K", "mol", "cd"];
+
+/// A physical dimension: the exponents of kg, m, s, A, K, mol and cd.
+///
+/// ```
+/// use sym::Dimension;
+/// let n = Dimension::parse_unit("kg*m/s^2").unwrap();
+/// assert_eq!(n, Dimension::parse_unit("N").unwrap());
+/// assert_eq!(Dimension::parse_unit("N*m").unwrap(), Dimension::parse_unit("J").unwrap());
+/// assert_eq!(n.to_string(), "N");
+/// assert!(Dimension::parse_unit("rad/s").unwrap().is_angle_rate());
+/// assert!(Dimension::parse_unit("furlong").is_err());
+/// ```
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Dimension {
+    exponents: [Exponent; 7],
+    /// Written with `rad` (an angle, or an angle per something): for messages only.
+    angle: bool,
+}
+
+impl PartialEq for Dimension {
+    fn eq(&self, o: &Dimension) -> bool {
+        self.exponents == o.exponents
+    }
+}
+
+impl Eq for Dimension {}
+
+impl std::hash::Hash for Dimension {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        self.exponents.hash(h);
+    }
+}
+
+/// A unit that could not be read, with the byte offset in its text.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnitError {
+    /// Byte offset of the offending part.
+    pub at: usize,
+    /// Its length.
+    pub len: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for UnitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// The units [`Dimension::parse_unit`] knows, with their dimensions as exponents
+/// of kg, m, s, A, K, mol, cd.
+pub const UNIT_NAMES: &str =
+    "kg, g, m, s, A, K, mol, cd, N, J, W, Pa, Hz, rad, deg, C, V, 1 (dimensionless)";
+
+fn named_unit(name: &str) -> Option<(Dimension, bool)> {
+    let e = |v: [i32; 7]| Dimension {
+        exponents: v.map(|n| Exponent::new(n, 1)),
+        angle: false,
+    };
+    Some(match name {
+        "kg" | "g" => (e([1, 0, 0, 0, 0, 0, 0]), false),
+        "m" => (e([0, 1, 0, 0, 0, 0, 0]), false),
+        "s" => (e([0, 0, 1, 0, 0, 0, 0]), false),
+        "A" => (e([0, 0, 0, 1, 0, 0, 0]), false),
+        "K" => (e([0, 0, 0, 0, 1, 0, 0]), false),
+        "mol" => (e([0, 0, 0, 0, 0, 1, 0]), false),
+        "cd" => (e([0, 0, 0, 0, 0, 0, 1]), false),
+        "N" => (e([1, 1, -2, 0, 0, 0, 0]), false),
+        "J" => (e([1, 2, -2, 0, 0, 0, 0]), false),
+        "W" => (e([1, 2, -3, 0, 0, 0, 0]), false),
+        "Pa" => (e([1, -1, -2, 0, 0, 0, 0]), false),
+        "Hz" => (e([0, 0, -1, 0, 0, 0, 0]), false),
+        "C" => (e([0, 0, 1, 1, 0, 0, 0]), false),
+        "V" => (e([1, 2, -3, -1, 0, 0, 0]), false),
+        "rad" | "deg" => (Dimension::NONE, true),
+        "1" => (Dimension::NONE, false),
+        _ => return None,
+    })
+}
+
+impl Dimension {
+    /// Dimensionless.
+    pub const NONE: Dimension = Dimension {
+        exponents: [Exponent::ZERO; 7],
+        angle: false,
+    };
+
+    /// Length.
+    pub fn length() -> Dimension {
+        Dimension::NONE.with(1, 1)
+    }
+
+    /// Time.
+    pub fn time() -> Dimension {
+        Dimension::NONE.with(2, 1)
+    }
+
+    /// Mass.
+    pub fn mass() -> Dimension {
+        Dimension::NONE.with(0, 1)
+    }
+
+    /// Energy (J, also the dimension of a moment, N·m).
+    pub fn energy() -> Dimension {
+        Dimension::mass()
+            .times(Dimension::length().pow(Exponent::new(2, 1)))
+            .over(Dimension::time().pow(Exponent::new(2, 1)))
+    }
+
+    /// Force (N).
+    pub fn force() -> Dimension {
+        Dimension::energy().over(Dimension::length())
+    }
+
+    fn with(mut self, base: usize, n: i32) -> Dimension {
+        self.exponents[base] = self.exponents[base].add(Exponent::new(n, 1));
+        self
+    }
+
+    /// Is it dimensionless?
+    pub fn is_none(&self) -> bool {
+        self.exponents.iter().all(|e| e.is_zero())
+    }
+
+    /// Was it written as an angle (with `rad`)?
+    pub fn is_angle(&self) -> bool {
+        self.angle && self.is_none()
+    }
+
+    /// An angle per unit of time (`rad/s`)?
+    pub fn is_angle_rate(&self) -> bool {
+        self.angle && *self == Dimension::NONE.with(2, -1)
+    }
+
+    /// The product of two dimensions.
+    pub fn times(self, o: Dimension) -> Dimension {
+        let mut r = self;
+        for i in 0..7 {
+            r.exponents[i] = r.exponents[i].add(o.exponents[i]);
+        }
+        r.angle = self.angle || o.angle;
+        r
+    }
+
+    /// The quotient.
+    pub fn over(self, o: Dimension) -> Dimension {
+        self.times(o.pow(Exponent::new(-1, 1)))
+    }
+
+    /// A power.
+    pub fn pow(self, e: Exponent) -> Dimension {
+        let mut r = self;
+        for x in r.exponents.iter_mut() {
+            *x = x.mul(e);
+        }
+        r
+    }
+
+    /// The same dimension, marked as an angle (or a rate of one) or not.
+    pub fn as_angle(mut self, angle: bool) -> Dimension {
+        self.angle = angle;
+        self
+    }
+
+    /// Reads a unit: names from [`UNIT_NAMES`] joined by `*` (or `·`) and `/`,
+    /// each with an optional integer power `^n` (negative allowed, `^(1/2)` too).
+    pub fn parse_unit(text: &str) -> Result<Dimension, UnitError> {
+        let mut p = UnitParser { s: text, i: 0 };
+        let d = p.product()?;
+        p.skip_space();
+        if p.i < text.len() {
+            return Err(p.error(1, "expected `*`, `/` or the end of the unit"));
+        }
+        Ok(d)
+    }
+}
+
+struct UnitParser<'a> {
+    s: &'a str,
+    i: usize,
+}
+
+impl UnitParser<'_> {
+    fn skip_space(&mut self) {
+        while self.s[self.i..].starts_with(' ') {
+            self.i += 1;
+        }
+    }
+
+    fn error(&self, len: usize, message: &str) -> UnitError {
+        UnitError {
+            at: self.i,
+            len: len.max(1).min(self.s.len().saturating_sub(self.i).max(1)),
+            message: message.to_string(),
+        }
+    }
+
+    fn product(&mut self) -> Result<Dimension, UnitError> {
+        let mut d = self.factor()?;
+        loop {
+            self.skip_space();
+            let rest = &self.s[self.i..];
+            let (divide, len) = if rest.starts_with('*') {
+                (false, 1)
+            } else if rest.starts_with('·') {
+                (false, '·'.len_utf8())
+            } else if rest.starts_with('/') {
+                (true, 1)
+            } else {
+                return Ok(d);
+            };
+            self.i += len;
+            let f = self.factor()?;
+            d = if divide { d.over(f) } else { d.times(f) };
+        }
+    }
+
+    fn factor(&mut self) -> Result<Dimension, UnitError> {
+        self.skip_space();
+        let rest = &self.s[self.i..];
+        if rest.starts_with('(') {
+            self.i += 1;
+            let d = self.product()?;
+            self.skip_space();
+            if !self.s[self.i..].starts_with(')') {
+                return Err(self.error(1, "expected `)`"));
+            }
+            self.i += 1;
+            return self.power(d);
+        }
+        let len = rest
+            .char_indices()
+            .find(|(_, c)| !(c.is_ascii_alphanumeric()))
+            .map_or(rest.len(), |(k, _)| k);
+        if len == 0 {
+            return Err(self.error(1, "expected a unit name"));
+        }
+        let name = &rest[..len];
+        let Some((d, angle)) = named_unit(name) else {
+            return Err(UnitError {
+                at: self.i,
+                len,
+                message: format!("unknown unit `{name}` (known: {UNIT_NAMES})"),
+            });
+        };
+        self.i += len;
+        self.power(d.as_angle(angle))
+    }
+
+    fn power(&mut self, d: Dimension) -> Result<Dimension, UnitError> {
+        self.skip_space();
+        if !self.s[self.i..].starts_with('^') {
+            return Ok(d);
+        }
+        self.i += 1;
+        self.skip_space();
+        let rest = &self.s[self.i..];
+        let (body, wrapped) = if let Some(r) = rest.strip_prefix('(') {
+            match r.find(')') {
+                Some(k) => (&r[..k], true),
+                None => return Err(self.error(1, "expected `)` after the power")),
+            }
+        } else {
+            let len = rest
+                .char_indices()
+                .find(|&(k, c)| !(c.is_ascii_digit() || (k == 0 && c == '-')))
+                .map_or(rest.len(), |(k, _)| k);
+            (&rest[..len], false)
+        };
+        let parsed = match body.split_once('/') {
+            Some((n, m)) => n
+                .trim()
+                .parse::<i32>()
+                .ok()
+                .zip(m.trim().parse::<i32>().ok().filter(|&m| m != 0))
+                .map(|(n, m)| Exponent::new(n, m)),
+            None => body.trim().parse::<i32>().ok().map(|n| Exponent::new(n, 1)),
+        };
+        let Some(e) = parsed.filter(|e| e.num.abs() <= 12) else {
+            return Err(self.error(
+                body.len(),
+                "a unit's power is a small whole number or fraction, e.g. `m^2`, `s^-1`, `m^(1/2)`",
+            ));
+        };
+        self.i += body.len() + if wrapped { 2 } else { 0 };
+        Ok(d.pow(e))
+    }
+}
+
+impl fmt::Display for Dimension {
+    /// SI: a named unit when it is one (N, J, W, Pa, Hz), else base units with
+    /// powers (`kg·m²/s`); `1` (or `rad`) when dimensionless.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.is_none() {
+            return f.write_str(if self.angle { "rad" } else { "1" });
+        }
+        for named in ["N", "J", "W", "Pa", "Hz"] {
+            if let Some((d, _)) = named_unit(named) {
+                if d == *self {
+                    // a moment and an energy share J's dimension
+                    return f.write_str(if named == "J" { "J (or N·m)" } else { named });
+                }
+            }
+        }
+        let sup = |e: Exponent| -> String {
+            let t = e.to_string();
+            if t == "1" {
+                return String::new();
+            }
+            t.chars()
+                .map(|c| match c {
+                    '0' => '⁰',
+                    '1' => '¹',
+                    '2' => '²',
+                    '3' => '³',
+                    '4' => '⁴',
+                    '5' => '⁵',
+                    '6' => '⁶',
+                    '7' => '⁷',
+                    '8' => '⁸',
+                    '9' => '⁹',
+                    '-' => '⁻',
+                    '/' => 'ᐟ',
+                    c => c,
+                })
+                .collect()
+        };
+        let mut num = Vec::new();
+        let mut den = Vec::new();
+        for (k, e) in self.exponents.iter().enumerate() {
+            if e.num > 0 {
+                num.push(format!("{}{}", BASE[k], sup(*e)));
+            } else if e.num < 0 {
+                den.push(format!("{}{}", BASE[k], sup(Exponent::new(-e.num, e.den))));
+            }
+        }
+        let mut text = if num.is_empty() {
+            "1".to_string()
+        } else {
+            num.join("·")
+        };
+        if !den.is_empty() {
+            text.push('/');
+            if den.len() > 1 {
+                text.push_str(&format!("({})", den.join("·")));
+            } else {
+                text.push_str(&den[0]);
+            }
+        }
+        if self.angle {
+            text = format!("rad·{text}");
+        }
+        f.write_str(&text)
+    }
+}
+
+/// Why an expression has no consistent dimension.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum DimensionError {
+    /// Terms of a sum disagree: the term (an expression), its dimension, and the
+    /// dimension of the other terms.
+    Sum {
+        /// The term that disagrees.
+        term: Id,
+        /// Its dimension.
+        found: Dimension,
+        /// The other terms'.
+        expected: Dimension,
+    },
+    /// A function of something that is not dimensionless.
+    Argument {
+        /// The function's argument.
+        argument: Id,
+        /// Its dimension.
+        found: Dimension,
+    },
+}
+
+impl Context {
+    /// The dimension of `e`, from the dimensions of its symbols (`None` for one
+    /// whose dimension is unknown: then so is that of anything built on it, and
+    /// sums check only their known terms). The error names the first
+    /// disagreement found.
+    ///
+    /// ```
+    /// use sym::{Context, Dimension};
+    /// let mut cx = Context::new();
+    /// let e = cx.parse("k*x + m*l^2*w^2*sin(th)").unwrap();
+    /// let dims = |n: &str| Dimension::parse_unit(match n { "k" => "N/m", "x" | "l" => "m", "m" => "kg", "w" => "rad/s", _ => "rad" }).ok();
+    /// let names: Vec<(sym::SymId, Option<Dimension>)> = ["k", "x", "m", "l", "w", "th"].iter()
+    ///     .map(|n| (cx.lookup(n).unwrap(), dims(n))).collect();
+    /// let err = cx.dimension_of(e, &|s| names.iter().find(|p| p.0 == s).and_then(|p| p.1)).unwrap_err();
+    /// assert!(matches!(err, sym::DimensionError::Sum { .. }));
+    /// ```
+    pub fn dimension_of(
+        &self,
+        e: Id,
+        of_symbol: &dyn Fn(SymId) -> Option<Dimension>,
+    ) -> Result<Option<Dimension>, DimensionError> {
+        let mut memo: rustc_hash::FxHashMap<Id, Option<Dimension>> = Default::default();
+        self.dimension_rec(e, of_symbol, &mut memo)
+    }
+
+    fn dimension_rec(
+        &self,
+        e: Id,
+        of_symbol: &dyn Fn(SymId) -> Option<Dimension>,
+        memo: &mut rustc_hash::FxHashMap<Id, Option<Dimension>>,
+    ) -> Result<Option<Dimension>, DimensionError> {
+        if let Some(d) = memo.get(&e) {
+            return Ok(*d);
+        }
+        let d = match self.node(e) {
+            Node::Num(_) | Node::Undefined => Some(Dimension::NONE),
+            Node::Sym(s) => of_symbol(*s),
+            Node::Add(terms) => {
+                let mut known: Option<(Id, Dimension)> = None;
+                let mut any_unknown = false;
+                for &t in terms.iter() {
+                    // a bare number adds to anything dimensionless only; a zero-
+                    // dimension constant term is checked like any other
+                    match self.dimension_rec(t, of_symbol, memo)? {
+                        None => any_unknown = true,
+                        Some(dt) => match known {
+                            None => known = Some((t, dt)),
+                            Some((_, dk)) if dk == dt => {}
+                            Some((_, dk)) => {
+                                return Err(DimensionError::Sum {
+                                    term: t,
+                                    found: dt,
+                                    expected: dk,
+                                })
+                            }
+                        },
+                    }
+                }
+                match known {
+                    Some((_, d)) if !any_unknown => Some(d),
+                    Some((_, d)) => Some(d),
+                    None => None,
+                }
+            }
+            Node::Mul(factors) => {
+                let mut d = Dimension::NONE;
+                for &f in factors.iter() {
+                    match self.dimension_rec(f, of_symbol, memo)? {
+                        Some(df) => d = d.times(df),
+                        None => {
+                            memo.insert(e, None);
+                            return Ok(None);
+                        }
+                    }
+                }
+                Some(d)
+            }
+            Node::Pow(b, r) => {
+                let (n, m) = r.numer_denom();
+                let exp = i32::try_from(n)
+                    .ok()
+                    .zip(i32::try_from(m).ok())
+                    .map(|(n, m)| Exponent::new(n, m));
+                match (self.dimension_rec(*b, of_symbol, memo)?, exp) {
+                    (Some(db), Some(x)) => Some(db.pow(x)),
+                    (Some(db), None) if db.is_none() => Some(Dimension::NONE),
+                    _ => None,
+                }
+            }
+            Node::Fun(f, arg) => {
+                let da = self.dimension_rec(*arg, of_symbol, memo)?;
+                match f {
+                    Func::Abs => da,
+                    Func::Sign => Some(Dimension::NONE),
+                    _ => match da {
+                        Some(d) if !d.is_none() => {
+                            return Err(DimensionError::Argument {
+                                argument: *arg,
+                                found: d,
+                            })
+                        }
+                        _ => Some(Dimension::NONE),
+                    },
+                }
+            }
+        };
+        memo.insert(e, d);
+        Ok(d)
+    }
+}
