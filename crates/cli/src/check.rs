@@ -57,19 +57,96 @@ fn perturbation(
     Ok(None)
 }
 
-/// Runs the comparison; exit 0 when everything agrees, 1 otherwise.
-pub fn run(
-    path: &str,
-    samples: usize,
-    perturb: &Perturb,
-    budget: BudgetArgs,
-) -> Result<ExitCode, Failure> {
+/// What `check` was asked to do beyond comparing the two derivations.
+pub struct CheckArgs<'a> {
+    /// Random states for the positive-definiteness test of M.
+    pub samples: usize,
+    /// Perturbations of the Newton–Euler side (hidden options).
+    pub perturb: &'a Perturb,
+    /// A hand derivation to check step by step.
+    pub given: Option<&'a str>,
+    /// `text` or `json`.
+    pub json: bool,
+}
+
+/// Runs the comparison; exit 0 when everything agrees (and every given step
+/// holds), 1 otherwise.
+pub fn run(path: &str, args: CheckArgs, budget: BudgetArgs) -> Result<ExitCode, Failure> {
     let (mut file, d) = derived(path, budget)?;
+    let hand = match args.given {
+        Some(g) => {
+            let text = std::fs::read_to_string(g)
+                .map_err(|e| Failure::Io(format!("cannot read `{g}`: {e}")))?;
+            let hand = file
+                .read_hand(g, &text)
+                .map_err(|e| Failure::Model(model::LoadError::Model(Box::new(e))))?;
+            let results = mech::verify::verify(&mut file.model, &d, &hand.steps);
+            Some((hand, results))
+        }
+        None => None,
+    };
     let model = &mut file.model;
     let options = mech::CheckOptions {
-        perturbation: perturbation(model, perturb)?,
+        perturbation: perturbation(model, args.perturb)?,
     };
     let r = mech::check(model, &d, &options);
+    let pd = if d.frictions.is_empty() {
+        Some(
+            sim::definiteness(model, &d, args.samples)
+                .map_err(|e| Failure::Input(e.to_string()))?,
+        )
+    } else {
+        None
+    };
+    let derived_dims = mech::dimensions::derivation_dimensions(&file.model, &d);
+    let definite = pd.as_ref().is_none_or(|p| p.positive == p.checked);
+    let dims_hold = file.dimensions.problems.is_empty() && derived_dims.is_empty();
+    let hand_holds = hand.as_ref().is_none_or(|(h, results)| {
+        h.dimensions.problems.is_empty()
+            && results
+                .iter()
+                .all(|x| matches!(x.status, mech::verify::Status::Equal { .. }))
+    });
+    let passed = r.passed() && definite && dims_hold && hand_holds;
+    if args.json {
+        let v = crate::given::json(
+            &mut file,
+            &r,
+            pd.as_ref(),
+            &derived_dims,
+            hand.as_ref(),
+            passed,
+        );
+        let text = serde_json::to_string_pretty(&v).map_err(|e| Failure::Io(e.to_string()))?;
+        println!("{text}");
+    } else {
+        print_text(&mut file, &r, pd.as_ref(), &derived_dims);
+        if let Some((h, results)) = &hand {
+            crate::given::print(&mut file, h, results);
+        }
+        println!(
+            "{}",
+            if passed {
+                "all checks passed"
+            } else {
+                "check FAILED"
+            }
+        );
+    }
+    Ok(if passed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn print_text(
+    file: &mut model::ModelFile,
+    r: &mech::CheckReport,
+    pd: Option<&sim::Definiteness>,
+    derived_dims: &[mech::dimensions::DerivedDimensionProblem],
+) {
+    let model = &mut file.model;
     println!(
         "Checking `{}`: Lagrange's equations against Newton–Euler (Kane's partial velocities)",
         model.name
@@ -91,10 +168,7 @@ pub fn run(
         Some(false) => println!("  mass matrix NOT symmetric"),
         None => println!("  mass matrix symmetry not required (joint friction)"),
     }
-    let mut definite = true;
-    if d.frictions.is_empty() {
-        let pd =
-            sim::definiteness(model, &d, samples).map_err(|e| Failure::Input(e.to_string()))?;
+    if let Some(pd) = pd {
         let around = format!("each coordinate within ±{} of its initial value", pd.radius);
         if pd.checked == 0 {
             println!(
@@ -117,23 +191,16 @@ pub fn run(
                 pd.undefined
             );
         }
-        definite = pd.positive == pd.checked;
     }
-    let dimensions_hold = report_dimensions(&file, &d);
-    if r.passed() && definite && dimensions_hold {
-        println!("all checks passed");
-        Ok(ExitCode::SUCCESS)
-    } else {
-        println!("check FAILED");
-        Ok(ExitCode::from(1))
-    }
+    report_dimensions(file, derived_dims);
 }
 
-/// Prints the dimension check of the model's statements and of the derivation;
-/// true when nothing disagrees (unknown dimensions are listed, not failures).
-fn report_dimensions(file: &model::ModelFile, d: &mech::Derivation) -> bool {
+/// Prints the dimension check of the model's statements and of the derivation.
+fn report_dimensions(
+    file: &model::ModelFile,
+    derived: &[mech::dimensions::DerivedDimensionProblem],
+) {
     let statements = &file.dimensions;
-    let derived = mech::dimensions::derivation_dimensions(&file.model, d);
     if statements.problems.is_empty() && derived.is_empty() {
         println!("  dimensions consistent");
     }
@@ -148,7 +215,7 @@ fn report_dimensions(file: &model::ModelFile, d: &mech::Derivation) -> bool {
         );
         println!("{:?}", miette::Report::new(diagnostic));
     }
-    for p in &derived {
+    for p in derived {
         println!("  dimensions: {} is not consistent: {}", p.what, p.problem);
     }
     if !statements.unknown.is_empty() {
@@ -157,5 +224,4 @@ fn report_dimensions(file: &model::ModelFile, d: &mech::Derivation) -> bool {
             statements.unknown.join(", ")
         );
     }
-    statements.problems.is_empty() && derived.is_empty()
 }

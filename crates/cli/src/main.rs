@@ -7,6 +7,7 @@
 
 mod check;
 mod derive;
+mod given;
 mod load;
 mod outputs;
 mod plot;
@@ -31,6 +32,12 @@ enum FormatArg {
     Text,
     Latex,
     Markdown,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CheckFormat {
+    Text,
     Json,
 }
 
@@ -72,6 +79,12 @@ enum Command {
         /// Scale one element's loads in the Newton–Euler path only (`INDEX=FACTOR`).
         #[arg(long, hide = true)]
         perturb_element: Option<String>,
+        /// A derivation written by hand (docs/hand-format.md) to check step by step.
+        #[arg(long, value_name = "HAND")]
+        given: Option<String>,
+        /// Output format: text, or json for scripts.
+        #[arg(long, value_enum, default_value = "text")]
+        format: CheckFormat,
         #[command(flatten)]
         budget: load::BudgetArgs,
     },
@@ -115,13 +128,19 @@ fn main() -> ExitCode {
             samples,
             perturb_inertia,
             perturb_element,
+            given,
+            format,
             budget,
         } => check::run(
             &model,
-            samples,
-            &check::Perturb {
-                inertia: perturb_inertia,
-                element: perturb_element,
+            check::CheckArgs {
+                samples,
+                perturb: &check::Perturb {
+                    inertia: perturb_inertia,
+                    element: perturb_element,
+                },
+                given: given.as_deref(),
+                json: matches!(format, CheckFormat::Json),
             },
             budget,
         ),

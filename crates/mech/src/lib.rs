@@ -49,6 +49,7 @@ mod model;
 mod newton_euler;
 mod reactions;
 mod validate;
+pub mod verify;
 
 pub use check::{check, CheckOptions, CheckReport, EquationCheck, Perturbation};
 pub use constraints::{

@@ -30,6 +30,7 @@ mod clauses;
 mod dimensions;
 mod error;
 pub mod generate;
+mod hand;
 mod placement;
 mod reader;
 mod scope;
@@ -40,6 +41,7 @@ mod syntax;
 pub use clauses::{CLAUSES, STATEMENTS};
 pub use dimensions::{DimensionProblem, DimensionReport};
 pub use error::ModelError;
+pub use hand::HandFile;
 pub use reader::{read_model, ModelFile};
 pub use sym::{edit_distance, suggest};
 

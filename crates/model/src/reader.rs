@@ -29,7 +29,7 @@ pub struct ModelFile {
     pub file: String,
     /// Byte span of each statement, indexed by [`Origin`].
     statement_spans: Vec<Range<usize>>,
-    scope: Scope,
+    pub(crate) scope: Scope,
     /// What the dimension check found (reported by `check`).
     pub dimensions: crate::dimensions::DimensionReport,
 }
