@@ -65,8 +65,21 @@ pub struct CheckArgs<'a> {
     pub perturb: &'a Perturb,
     /// A hand derivation to check step by step.
     pub given: Option<&'a str>,
-    /// `text` or `json`.
-    pub json: bool,
+    /// How to print the result.
+    pub format: Format,
+}
+
+/// The output formats of `check`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// For the terminal.
+    Text,
+    /// For scripts.
+    Json,
+    /// A report in Markdown.
+    Markdown,
+    /// A report in LaTeX.
+    Latex,
 }
 
 /// Runs the comparison; exit 0 when everything agrees (and every given step
@@ -108,7 +121,13 @@ pub fn run(path: &str, args: CheckArgs, budget: BudgetArgs) -> Result<ExitCode, 
                 .all(|x| matches!(x.status, mech::verify::Status::Equal { .. }))
     });
     let passed = r.passed() && definite && dims_hold && hand_holds;
-    if args.json {
+    if matches!(args.format, Format::Markdown | Format::Latex) {
+        let latex = args.format == Format::Latex;
+        print!(
+            "{}",
+            crate::given::report(&mut file, &r, &derived_dims, hand.as_ref(), passed, latex)
+        );
+    } else if args.format == Format::Json {
         let v = crate::given::json(
             &mut file,
             &r,

@@ -39,6 +39,8 @@ enum FormatArg {
 enum CheckFormat {
     Text,
     Json,
+    Markdown,
+    Latex,
 }
 
 #[derive(Subcommand)]
@@ -82,7 +84,7 @@ enum Command {
         /// A derivation written by hand (docs/hand-format.md) to check step by step.
         #[arg(long, value_name = "HAND")]
         given: Option<String>,
-        /// Output format: text, or json for scripts.
+        /// Output format: text, json (for scripts), markdown or latex (reports).
         #[arg(long, value_enum, default_value = "text")]
         format: CheckFormat,
         #[command(flatten)]
@@ -140,7 +142,12 @@ fn main() -> ExitCode {
                     element: perturb_element,
                 },
                 given: given.as_deref(),
-                json: matches!(format, CheckFormat::Json),
+                format: match format {
+                    CheckFormat::Text => check::Format::Text,
+                    CheckFormat::Json => check::Format::Json,
+                    CheckFormat::Markdown => check::Format::Markdown,
+                    CheckFormat::Latex => check::Format::Latex,
+                },
             },
             budget,
         ),

@@ -296,3 +296,63 @@ fn a_wrong_equation_is_not_mistaken_for_a_rearrangement() {
     assert_eq!(st["findings"][0]["kind"], "sign");
     assert_eq!(st["findings"][0]["text"], "m*l/2*sin(theta)*theta_dot^2");
 }
+
+#[test]
+fn the_report_formats_show_the_users_line_marked() {
+    let run = |format: &str, case: &str, model: &str| {
+        let o = lagrange(&[
+            "check",
+            &format!("examples/{model}.lag"),
+            "--given",
+            &format!("examples/lecture_as_printed/{case}.hand"),
+            "--format",
+            format,
+        ]);
+        assert_eq!(o.status.code(), Some(1));
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let md = run("markdown", "case_d", "cart_pendulum_coulomb");
+    assert!(md.starts_with("# Checking `cart_pendulum_coulomb`"), "{md}");
+    assert!(
+        md.contains("| 14 | `N pivot` | DIFFERS: the first step where it leaves ours |"),
+        "{md}"
+    );
+    // the slipped terms in bold in the user's own line, markdown's marks escaped
+    assert!(
+        md.contains("N pivot = **W\\*sin(theta)** + **M\\*l/2\\*theta\\_dot\\^2** - **M\\*X\\_ddot\\*sin(theta)**"),
+        "{md}"
+    );
+    for (case, model) in [
+        ("case_a", "cart_pendulum"),
+        ("case_d", "cart_pendulum_coulomb"),
+    ] {
+        let tex = run("latex", case, model);
+        assert!(tex.contains("\\underline{"), "{tex}");
+        assert!(
+            !tex.contains('θ') && !tex.contains('·'),
+            "Unicode math leaked into LaTeX:\n{tex}"
+        );
+        if std::process::Command::new("pdflatex")
+            .arg("--version")
+            .output()
+            .is_err()
+        {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "pdflatex is missing under CI: .ci/run installs texlive-latex-base"
+            );
+            eprintln!("SKIPPED: pdflatex is not installed, so the check report was not compiled");
+            continue;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("check.tex"), &tex).unwrap();
+        let out = std::process::Command::new("pdflatex")
+            .args(["-interaction=nonstopmode", "-halt-on-error", "check.tex"])
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        let log = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{case}: {log}");
+        assert!(!log.contains("Overfull"), "{case}: {log}");
+    }
+}

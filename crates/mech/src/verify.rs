@@ -152,8 +152,74 @@ pub struct Finding {
     pub given: Option<(Id, Option<Range<usize>>)>,
     /// Ours.
     pub expected: Option<Id>,
-    /// In words.
+    /// In words (expressions as Unicode).
     pub note: String,
+    /// The same words with the user's term as `{given}` and the expressions and
+    /// dimensions as `{0}`, `{1}`, …, for reports that typeset them.
+    pub template: String,
+    /// What `{0}`, `{1}`, … stand for.
+    pub args: Vec<NoteArg>,
+    /// The user's term as written (or as we print it, when it is not one term).
+    pub given_text: String,
+}
+
+/// A value in a finding's words.
+#[derive(Clone, Debug)]
+pub enum NoteArg {
+    /// An expression.
+    Expr(Id),
+    /// A dimension.
+    Dimension(sym::Dimension),
+    /// A name or a number, as text.
+    Text(String),
+}
+
+/// A finding's words with the user's term and the arguments filled in by
+/// `given` and `arg`.
+pub fn render_note(
+    template: &str,
+    given: &str,
+    args: &[NoteArg],
+    arg: &dyn Fn(&NoteArg) -> String,
+) -> String {
+    let mut out = template.replace("{given}", given);
+    for (k, a) in args.iter().enumerate() {
+        out = out.replace(&format!("{{{k}}}"), &arg(a));
+    }
+    out
+}
+
+fn unicode_arg(cx: &sym::Context, a: &NoteArg) -> String {
+    match a {
+        NoteArg::Expr(e) => cx.to_unicode(*e),
+        NoteArg::Dimension(d) => d.to_string(),
+        NoteArg::Text(t) => t.clone(),
+    }
+}
+
+impl Finding {
+    fn new(
+        cx: &sym::Context,
+        part: Option<String>,
+        kind: FindingKind,
+        given: Option<(Id, Option<Range<usize>>)>,
+        expected: Option<Id>,
+        (template, args, given_text): (String, Vec<NoteArg>, String),
+    ) -> Finding {
+        let note = render_note(&template, &format!("`{given_text}`"), &args, &|a| {
+            unicode_arg(cx, a)
+        });
+        Finding {
+            part,
+            kind,
+            given,
+            expected,
+            note,
+            template,
+            args,
+            given_text,
+        }
+    }
 }
 
 /// The verdict on one step.
@@ -621,17 +687,22 @@ impl Verifier<'_> {
                 }
             } else {
                 if written.len() != ours.len() {
-                    findings.push(Finding {
-                        part: None,
-                        kind: FindingKind::Other,
-                        given: None,
-                        expected: None,
-                        note: format!(
-                            "{} components given, {} expected",
-                            written.len(),
-                            ours.len()
+                    findings.push(Finding::new(
+                        &self.model.cx,
+                        None,
+                        FindingKind::Other,
+                        None,
+                        None,
+                        (
+                            format!(
+                                "{} components given, {} expected",
+                                written.len(),
+                                ours.len()
+                            ),
+                            vec![],
+                            String::new(),
                         ),
-                    });
+                    ));
                 }
                 let reference = if from.is_some() { &expected } else { &ours };
                 for i in 0..n {
@@ -678,67 +749,66 @@ impl Verifier<'_> {
             .iter()
             .map(|(sp, t, text)| (sp.clone(), self.canon(*t), text.clone()))
             .collect();
-        // the user's term as written (its span and text), else as we print it
-        let locate = |t: Id, cx: &mut sym::Context| -> (Option<Range<usize>>, String) {
-            let found = written_terms.iter().find_map(|(sp, x, text)| {
-                let d = cx.sub(*x, t);
-                let d = cx.simplify(d);
-                cx.is_zero(d).then(|| (sp.clone(), text.clone()))
-            });
-            match found {
-                Some((sp, text)) => (Some(sp), format!("`{}`", text.trim())),
-                None => {
-                    // a term with its sign flipped in the user's text
-                    let minus = cx.neg(t);
-                    let flipped = written_terms.iter().find_map(|(sp, x, text)| {
-                        let d = cx.sub(*x, minus);
-                        let d = cx.simplify(d);
-                        cx.is_zero(d).then(|| (sp.clone(), text.clone()))
-                    });
-                    match flipped {
-                        Some((sp, text)) => (Some(sp), format!("`{}`", text.trim())),
-                        None => (None, cx.to_unicode(t)),
-                    }
+        // the user's term as written (its span and text), when one written term
+        // is it (or its negation)
+        let locate = |t: Id, cx: &mut sym::Context| -> (Option<Range<usize>>, Option<String>) {
+            let minus = cx.neg(t);
+            for target in [t, minus] {
+                let found = written_terms.iter().find_map(|(sp, x, text)| {
+                    let d = cx.sub(*x, target);
+                    let d = cx.simplify(d);
+                    cx.is_zero(d).then(|| (sp.clone(), text.clone()))
+                });
+                if let Some((sp, text)) = found {
+                    return (Some(sp), Some(text.trim().to_string()));
                 }
             }
+            (None, None)
         };
         let mut out = Vec::new();
         if g.len() + r.len() > 12 {
             let d = self.model.cx.sub(given, reference);
             let d = self.model.cx.simplify(d);
-            out.push(Finding {
+            out.push(Finding::new(
+                &self.model.cx,
                 part,
-                kind: FindingKind::Other,
-                given: None,
-                expected: None,
-                note: format!("differs by {}", self.model.cx.to_unicode(d)),
-            });
+                FindingKind::Other,
+                None,
+                None,
+                (
+                    "differs by {0}".into(),
+                    vec![NoteArg::Expr(d)],
+                    String::new(),
+                ),
+            ));
             return out;
         }
         // pair the user's terms with ours, the simplest relation first
         loop {
-            let mut best: Option<(u32, usize, usize, FindingKind, String)> = None;
+            let mut best: Option<(u32, usize, usize, FindingKind, String, Vec<NoteArg>)> = None;
             for (a, &tg) in g.iter().enumerate() {
                 for (b, &tr) in r.iter().enumerate() {
-                    if let Some((score, kind, note)) = self.relate(tg, tr) {
+                    if let Some((score, kind, template, args)) = self.relate(tg, tr) {
                         if best.as_ref().is_none_or(|x| score < x.0) {
-                            best = Some((score, a, b, kind, note));
+                            best = Some((score, a, b, kind, template, args));
                         }
                     }
                 }
             }
-            let Some((_, a, b, kind, note)) = best else {
+            let Some((_, a, b, kind, template, args)) = best else {
                 break;
             };
             let (tg, tr) = (g.remove(a), r.remove(b));
             let (span, text) = locate(tg, &mut self.model.cx);
-            out.push(Finding {
-                part: part.clone(),
+            let words = with_term(template, args, tg, text);
+            out.push(Finding::new(
+                &self.model.cx,
+                part.clone(),
                 kind,
-                given: Some((tg, span)),
-                expected: Some(tr),
-                note: note.replace("{given}", &text),
-            });
+                Some((tg, span)),
+                Some(tr),
+                words,
+            ));
         }
         // terms of the wrong dimension, among those paired and extra
         let want = crate::dimensions::dimension_in(self.model, reference)
@@ -774,49 +844,67 @@ impl Verifier<'_> {
         }
         for (tg, span, a, b) in wrong {
             let (_, text) = locate(tg, &mut self.model.cx);
-            out.push(Finding {
-                part: part.clone(),
-                kind: FindingKind::Dimension,
-                given: Some((tg, span)),
-                expected: None,
-                note: format!("{text} is {a} where {b} is needed: a term of the wrong dimension"),
-            });
+            let words = with_term(
+                "{given} is {0} where {1} is needed: a term of the wrong dimension".into(),
+                vec![NoteArg::Dimension(a), NoteArg::Dimension(b)],
+                tg,
+                text,
+            );
+            out.push(Finding::new(
+                &self.model.cx,
+                part.clone(),
+                FindingKind::Dimension,
+                Some((tg, span)),
+                None,
+                words,
+            ));
         }
         for tr in r {
-            let text = self.model.cx.to_unicode(tr);
-            out.push(Finding {
-                part: part.clone(),
-                kind: FindingKind::Missing,
-                given: None,
-                expected: Some(tr),
-                note: format!("the term {text} is missing"),
-            });
+            out.push(Finding::new(
+                &self.model.cx,
+                part.clone(),
+                FindingKind::Missing,
+                None,
+                Some(tr),
+                (
+                    "the term {0} is missing".into(),
+                    vec![NoteArg::Expr(tr)],
+                    String::new(),
+                ),
+            ));
         }
         for tg in g {
             let (span, text) = locate(tg, &mut self.model.cx);
-            out.push(Finding {
-                part: part.clone(),
-                kind: FindingKind::Extra,
-                given: Some((tg, span)),
-                expected: None,
-                note: format!("the term {text} should not be there"),
-            });
+            let words = with_term(
+                "the term {given} should not be there".into(),
+                vec![],
+                tg,
+                text,
+            );
+            out.push(Finding::new(
+                &self.model.cx,
+                part.clone(),
+                FindingKind::Extra,
+                Some((tg, span)),
+                None,
+                words,
+            ));
         }
         out
     }
 
     /// How a term the user wrote relates to one of ours, with a score (lower is a
     /// simpler explanation): a sign, a number, sin for cos, a factor.
-    fn relate(&mut self, tg: Id, tr: Id) -> Option<(u32, FindingKind, String)> {
+    fn relate(&mut self, tg: Id, tr: Id) -> Option<(u32, FindingKind, String, Vec<NoteArg>)> {
         let cx = &mut self.model.cx;
-        let show = |cx: &sym::Context, e: Id| cx.to_unicode(e);
         let sum = cx.add2(tg, tr);
         let sum = cx.simplify(sum);
         if cx.is_zero(sum) {
             return Some((
                 0,
                 FindingKind::Sign,
-                "{given} has the wrong sign".to_string(),
+                "{given} has the wrong sign".into(),
+                vec![],
             ));
         }
         let ratio = cx.div(tg, tr);
@@ -825,12 +913,8 @@ impl Verifier<'_> {
             return Some((
                 1,
                 FindingKind::NumericFactor,
-                format!(
-                    "{} has the factor {} where {} is right",
-                    "{given}",
-                    q,
-                    show(cx, tr)
-                ),
+                "{given} has the factor {0} where {1} is right".into(),
+                vec![NoteArg::Text(q.to_string()), NoteArg::Expr(tr)],
             ));
         }
         for (from, to, what) in [
@@ -845,7 +929,8 @@ impl Verifier<'_> {
                     return Some((
                         2,
                         FindingKind::TrigSwap,
-                        format!("{} has {what}", "{given}"),
+                        format!("{{given}} has {what}"),
+                        vec![],
                     ));
                 }
                 // with the sign wrong too
@@ -855,7 +940,8 @@ impl Verifier<'_> {
                     return Some((
                         3,
                         FindingKind::TrigSwap,
-                        format!("{} has {what} and the wrong sign", "{given}"),
+                        format!("{{given}} has {what} and the wrong sign"),
+                        vec![],
                     ));
                 }
             }
@@ -879,24 +965,27 @@ impl Verifier<'_> {
         if !simple(cx, ratio) {
             return None;
         }
-        let note = match symbol_swap(cx, ratio) {
-            Some((a, b)) => format!(
-                "{} has {} where {} is right",
-                "{given}",
-                cx.symbol(a).name,
-                cx.symbol(b).name
+        let (template, args) = match symbol_swap(cx, ratio) {
+            Some((a, b)) => (
+                "{given} has {0} where {1} is right".to_string(),
+                vec![NoteArg::Expr(cx.sym(a)), NoteArg::Expr(cx.sym(b))],
             ),
             None => {
                 let inverse = cx.pow(ratio, sym::Rational::int(-1));
-                let (over, under) = (show(cx, ratio), show(cx, inverse));
-                if over.len() <= under.len() {
-                    format!("{} has a factor {over} too many", "{given}")
+                if cx.to_unicode(ratio).len() <= cx.to_unicode(inverse).len() {
+                    (
+                        "{given} has a factor {0} too many".to_string(),
+                        vec![NoteArg::Expr(ratio)],
+                    )
                 } else {
-                    format!("{} lacks a factor {under}", "{given}")
+                    (
+                        "{given} lacks a factor {0}".to_string(),
+                        vec![NoteArg::Expr(inverse)],
+                    )
                 }
             }
         };
-        Some((4 + factors as u32, FindingKind::Factor, note))
+        Some((4 + factors as u32, FindingKind::Factor, template, args))
     }
 
     /// An equation: equal up to a rearrangement, or following from earlier steps,
@@ -1229,13 +1318,18 @@ impl Verifier<'_> {
                 }
             }
         } else {
-            findings.push(Finding {
-                part: None,
-                kind: FindingKind::Other,
-                given: None,
-                expected: None,
-                note: format!("{} entries given, {} expected", given.len(), correct.len()),
-            });
+            findings.push(Finding::new(
+                &self.model.cx,
+                None,
+                FindingKind::Other,
+                None,
+                None,
+                (
+                    format!("{} entries given, {} expected", given.len(), correct.len()),
+                    vec![],
+                    String::new(),
+                ),
+            ));
         }
         let model_order: Vec<usize> = (0..n).collect();
         if order != model_order && equal {
@@ -1303,6 +1397,28 @@ fn cancel(cx: &mut sym::Context, e: Id) -> Id {
     }
     let r = cx.div(n, d);
     cx.simplify(r)
+}
+
+/// A finding's words about the user's term `t`: as written (`{given}`) when
+/// its text is known, else as an expression argument.
+fn with_term(
+    template: String,
+    mut args: Vec<NoteArg>,
+    t: Id,
+    text: Option<String>,
+) -> (String, Vec<NoteArg>, String) {
+    match text {
+        Some(text) => (template, args, text),
+        None => {
+            let k = args.len();
+            args.push(NoteArg::Expr(t));
+            (
+                template.replace("{given}", &format!("{{{k}}}")),
+                args,
+                String::new(),
+            )
+        }
+    }
 }
 
 fn is_one(cx: &sym::Context, e: Id) -> bool {

@@ -352,6 +352,52 @@ impl UnitParser<'_> {
     }
 }
 
+impl Dimension {
+    /// The dimension in LaTeX math (`\mathrm{kg\,m^{2}/s}`; named units by name).
+    pub fn to_latex(&self) -> String {
+        if self.is_none() {
+            return if self.angle { "\\mathrm{rad}" } else { "1" }.to_string();
+        }
+        for named in ["N", "J", "W", "Pa", "Hz"] {
+            if let Some((d, _)) = named_unit(named) {
+                if d == *self {
+                    return format!("\\mathrm{{{named}}}");
+                }
+            }
+        }
+        let power = |e: Exponent| {
+            if e == Exponent::new(1, 1) {
+                String::new()
+            } else {
+                format!("^{{{e}}}")
+            }
+        };
+        let mut num = Vec::new();
+        let mut den = Vec::new();
+        for (k, e) in self.exponents.iter().enumerate() {
+            if e.num > 0 {
+                num.push(format!("{}{}", BASE[k], power(*e)));
+            } else if e.num < 0 {
+                den.push(format!(
+                    "{}{}",
+                    BASE[k],
+                    power(Exponent::new(-e.num, e.den))
+                ));
+            }
+        }
+        let num = if num.is_empty() {
+            "1".to_string()
+        } else {
+            num.join("\\,")
+        };
+        if den.is_empty() {
+            format!("\\mathrm{{{num}}}")
+        } else {
+            format!("\\mathrm{{{num}/{}}}", den.join("\\,"))
+        }
+    }
+}
+
 impl fmt::Display for Dimension {
     /// SI: a named unit when it is one (N, J, W, Pa, Hz), else base units with
     /// powers (`kg·m²/s`); `1` (or `rad`) when dimensionless.
