@@ -5,6 +5,7 @@
 //! file error, an unknown option value, a missing parameter value); 3 the
 //! simulation failed (the rows computed so far are kept).
 
+mod analysis;
 mod check;
 mod derive;
 mod given;
@@ -27,7 +28,7 @@ struct Cli {
     command: Command,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+#[derive(Clone, Copy, Debug, ValueEnum)]
 enum FormatArg {
     Text,
     Latex,
@@ -90,6 +91,11 @@ enum Command {
         #[command(flatten)]
         budget: load::BudgetArgs,
     },
+    /// Linearize about an operating point: M₀, C₀, K₀, B₀, the state space A, B,
+    /// C, D, the natural frequencies and mode shapes, and the stability.
+    Linearize(analysis::LinearizeArgs),
+    /// Find the equilibria (q̇ = 0, q̈ = 0, inputs held) and their stability.
+    Equilibria(analysis::EquilibriaArgs),
     /// Write the model file of a generated example system.
     Example {
         /// Which family: `chain` (an N-link pendulum on a spring-mounted cart).
@@ -162,6 +168,8 @@ fn main() -> ExitCode {
             ))),
         },
         Command::Simulate(args) => simulate::run(args),
+        Command::Linearize(args) => analysis::linearize(args),
+        Command::Equilibria(args) => analysis::equilibria(args),
     };
     match result {
         Ok(code) => code,

@@ -160,3 +160,63 @@ pub fn draw(path: &str, format: PlotFormat, data: &VecSink, sys: &System) -> Res
         ),
     }
 }
+
+/// Draws the undamped mode shapes of a linearization: one line per mode over
+/// the coordinates (numbered as listed in `names`).
+pub fn mode_shapes(
+    path: &str,
+    format: PlotFormat,
+    names: &[String],
+    modes: &[(String, Vec<f64>)],
+) -> Result<(), String> {
+    register_font();
+    let s: Vec<Series> = modes
+        .iter()
+        .map(|(label, shape)| {
+            (
+                label.clone(),
+                shape
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &y)| ((i + 1) as f64, y))
+                    .collect(),
+            )
+        })
+        .collect();
+    let xlabel = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| format!("{} = {n}", i + 1))
+        .collect::<Vec<_>>()
+        .join(", ");
+    match format {
+        PlotFormat::Svg => draw_modes(
+            SVGBackend::new(path, (900, 500)).into_drawing_area(),
+            &xlabel,
+            &s,
+        ),
+        PlotFormat::Png => draw_modes(
+            BitMapBackend::new(path, (900, 500)).into_drawing_area(),
+            &xlabel,
+            &s,
+        ),
+    }
+}
+
+fn draw_modes<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    xlabel: &str,
+    s: &[Series],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| e.to_string())?;
+    panel(
+        &area,
+        "mode shapes (largest component 1)",
+        &format!("coordinate: {xlabel}"),
+        s,
+    )?;
+    area.present().map_err(|e| e.to_string())
+}

@@ -41,13 +41,13 @@ pub fn chain(links: usize) -> String {
         let _ = writeln!(w, "parameter l{i} = 0.4 unit m");
     }
     let _ = writeln!(w);
-    let _ = writeln!(w, "coordinate X = 0.1");
+    let _ = writeln!(w, "coordinate X = 0.1 unit m");
     for i in 1..=links {
         // 0.3 + 0.05 (i − 1), written exactly
         let hundredths = 30 + 5 * (i - 1);
         let angle = format!("{}.{:02}", hundredths / 100, hundredths % 100);
         let rate = if i == 1 { " rate 0.5" } else { "" };
-        let _ = writeln!(w, "coordinate theta{i} = {angle}{rate}");
+        let _ = writeln!(w, "coordinate theta{i} = {angle}{rate} unit rad");
     }
     let _ = writeln!(w);
     let _ = writeln!(w, "particle cart mass M at (X, 0)");

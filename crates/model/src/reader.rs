@@ -94,29 +94,51 @@ impl ModelFile {
             };
             return Err(format!("`{name}` is not an input of the model; {known}"));
         }
+        self.command_line(&format!("--input {name}"), text, &scope::INPUT_DEFINITION)
+    }
+
+    /// Builds a constant from expression text given on a command line (an
+    /// operating point's value, `theta=pi`): numbers, parameters, constant
+    /// `let`s and π.
+    ///
+    /// ```
+    /// let mut f = model::read_model("m.lag", "parameter l = 2\ncoordinate x\nparticle p mass 1 at (x, 0)").unwrap();
+    /// let e = f.constant("--about x", "l/2 + pi").unwrap();
+    /// assert_eq!(f.model.cx.to_plain(e), "l/2 + pi");
+    /// assert!(f.constant("--about x", "x").unwrap_err().contains("may not depend"));
+    /// ```
+    pub fn constant(&mut self, what: &str, text: &str) -> Result<Id, String> {
+        self.command_line(what, text, &scope::POINT_VALUE)
+    }
+
+    /// Builds an expression of the motion from command-line text (an output
+    /// `y = h(q, q̇, u)`): it may use the coordinates, their rates, inputs, `t`
+    /// and constants, not accelerations.
+    pub fn motion_expression(&mut self, what: &str, text: &str) -> Result<Id, String> {
+        self.command_line(what, text, &scope::OUTPUT)
+    }
+
+    fn command_line(&mut self, what: &str, text: &str, role: &scope::Role) -> Result<Id, String> {
         let src = Source {
-            file: format!("--input {name}"),
+            file: what.to_string(),
             text: Arc::from(text),
         };
         let ast = sym::parse_expression(text)
-            .map_err(|e| format!("--input {name}: {e} (at column {})", e.column(text)))?;
+            .map_err(|e| format!("{what}: {e} (at column {})", e.column(text)))?;
         let expr = crate::clauses::Expr {
             ast,
             offset: 0,
             span: 0..text.len(),
         };
         self.scope
-            .build(&src, &mut self.model.cx, &expr, &scope::INPUT_DEFINITION)
+            .build(&src, &mut self.model.cx, &expr, role)
             .map_err(|e| {
                 let hint = e
                     .hint
                     .as_deref()
                     .map(|h| format!(" ({h})"))
                     .unwrap_or_default();
-                format!(
-                    "--input {name}: {} (at column {}){hint}",
-                    e.message, e.column
-                )
+                format!("{what}: {} (at column {}){hint}", e.message, e.column)
             })
     }
 }

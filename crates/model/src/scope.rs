@@ -159,6 +159,17 @@ pub(crate) const RATE_CONSTRAINT: Role = Role {
     allowed: CONST | TIME | COORD | RATE | INPUT,
     hint: "a constraint on rates is linear in them; accelerations follow from the equations",
 };
+pub(crate) const POINT_VALUE: Role = Role {
+    what: "a value of the operating point",
+    allowed: CONST,
+    hint: "give numbers, parameters or pi: `--about theta=pi`",
+};
+pub(crate) const OUTPUT: Role = Role {
+    what: "an output",
+    allowed: CONST | TIME | COORD | RATE | INPUT,
+    hint:
+        "outputs may depend on the coordinates, their rates, inputs and time, not on accelerations",
+};
 pub(crate) const FORCE: Role = Role {
     what: "a force",
     allowed: CONST | TIME | COORD | RATE | INPUT,

@@ -14,7 +14,13 @@ pub struct Label {
 }
 
 impl Label {
-    fn new(text: impl Into<String>, latex: impl Into<String>) -> Label {
+    /// A label with its Unicode and LaTeX forms.
+    ///
+    /// ```
+    /// let l = report::Label::new("M₀", "M_0");
+    /// assert_eq!(l.latex, "M_0");
+    /// ```
+    pub fn new(text: impl Into<String>, latex: impl Into<String>) -> Label {
         Label {
             text: text.into(),
             latex: latex.into(),
@@ -35,6 +41,10 @@ pub enum Item {
     Relation(Id, Id),
     /// A sentence of explanation.
     Note(String),
+    /// `label = ` a matrix of any shape.
+    Table(Label, Vec<Vec<Id>>),
+    /// `label = ` a matrix of numbers (shown to 6 significant digits).
+    Numbers(Label, Vec<Vec<f64>>),
     /// `M q̈ = f`.
     MatrixForm {
         /// Rows of M.
@@ -60,6 +70,8 @@ pub struct Section {
 pub struct Document {
     /// Title (the model's name).
     pub title: String,
+    /// What the document is of the model: "Equations of motion", "Linearization".
+    pub subject: String,
     /// Sections in order.
     pub sections: Vec<Section>,
 }
@@ -404,6 +416,7 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
     }
 
     Document {
+        subject: "Equations of motion".into(),
         title: model.name.clone(),
         sections,
     }

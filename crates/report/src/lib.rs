@@ -17,6 +17,7 @@ mod render;
 
 pub use document::{build as build_document, Document, Item, Label, Section};
 pub use json::{to_json, SCHEMA};
+pub use render::{latex as render_latex, markdown as render_markdown, number, text as render_text};
 
 /// Output formats of [`render`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -15,10 +15,12 @@ fn acc_latex(cx: &Context, s: SymId) -> String {
 /// Unicode text for a terminal.
 pub fn text(cx: &Context, doc: &Document) -> String {
     let mut out = String::new();
-    out.push_str(&format!(
-        "Equations of motion of `{}` by Lagrange's equations\n",
-        doc.title
-    ));
+    let by = if doc.subject == "Equations of motion" {
+        " by Lagrange's equations"
+    } else {
+        ""
+    };
+    out.push_str(&format!("{} of `{}`{by}\n", doc.subject, doc.title));
     for s in &doc.sections {
         out.push('\n');
         out.push_str(&s.title);
@@ -47,6 +49,21 @@ pub fn text(cx: &Context, doc: &Document) -> String {
                     cx.to_unicode(*a),
                     cx.to_unicode(*b)
                 )),
+                Item::Table(l, m) => {
+                    out.push_str(&format!("  {} =\n", l.text));
+                    for row in m {
+                        let r: Vec<String> = row.iter().map(|&e| cx.to_unicode(e)).collect();
+                        out.push_str(&format!("    [ {} ]\n", r.join(",  ")));
+                    }
+                }
+                Item::Numbers(l, m) => {
+                    out.push_str(&format!("  {} =\n", l.text));
+                    for row in m {
+                        let r: Vec<String> =
+                            row.iter().map(|&x| format!("{:>12}", number(x))).collect();
+                        out.push_str(&format!("    [{} ]\n", r.join(" ")));
+                    }
+                }
                 Item::MatrixForm {
                     mass,
                     accelerations,
@@ -117,6 +134,47 @@ fn latex_prose(s: &str) -> String {
         }
     }
     out
+}
+
+/// A number to 6 significant digits (exponent form outside 1e-4 … 1e6), never `-0`.
+///
+/// ```
+/// assert_eq!(report::number(3.14159265), "3.14159");
+/// assert_eq!(report::number(-0.0), "0");
+/// assert_eq!(report::number(2.0), "2");
+/// assert_eq!(report::number(1.5e-7), "1.50000e-7");
+/// assert_eq!(report::number(0.21333333), "0.213333");
+/// ```
+pub fn number(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() && x.is_nan() {
+        return if x.is_nan() { "NaN".into() } else { "0".into() };
+    }
+    if !x.is_finite() {
+        return if x > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    if x.abs() >= 1e6 || x.abs() < 1e-4 {
+        return format!("{x:.5e}");
+    }
+    let decimals = (5 - x.abs().log10().floor() as i64).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+fn latex_number(x: f64) -> String {
+    let s = number(x);
+    match s.split_once('e') {
+        Some((m, e)) => format!("{m} \\times 10^{{{}}}", e.trim_start_matches('+')),
+        None => s,
+    }
 }
 
 /// Terms per line when a long sum is broken across lines of an `align*`.
@@ -220,6 +278,31 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
                     latex_rows(cx, &rows)
                 ));
             }
+            Item::Table(l, m) => {
+                open(out, &mut in_align);
+                out.push_str(&format!(
+                    "{} &= \\begin{{bmatrix}} {} \\end{{bmatrix}} \\\\\n",
+                    l.latex,
+                    latex_rows(cx, m)
+                ));
+            }
+            Item::Numbers(l, m) => {
+                open(out, &mut in_align);
+                let rows: Vec<String> = m
+                    .iter()
+                    .map(|r| {
+                        r.iter()
+                            .map(|&x| latex_number(x))
+                            .collect::<Vec<_>>()
+                            .join(" & ")
+                    })
+                    .collect();
+                out.push_str(&format!(
+                    "{} &= \\begin{{bmatrix}} {} \\end{{bmatrix}} \\\\\n",
+                    l.latex,
+                    rows.join(" \\\\ ")
+                ));
+            }
             Item::Relation(a, b) => {
                 open(out, &mut in_align);
                 out.push_str(&format!(
@@ -263,7 +346,8 @@ pub fn latex(cx: &Context, doc: &Document) -> String {
     out.push_str("\\allowdisplaybreaks\n");
     out.push_str("\\setlength{\\textwidth}{6.5in}\\setlength{\\oddsidemargin}{0in}\n");
     out.push_str(&format!(
-        "\\title{{Equations of motion of \\texttt{{{}}}}}\n\\date{{}}\n",
+        "\\title{{{} of \\texttt{{{}}}}}\n\\date{{}}\n",
+        latex_escape_text(&doc.subject),
         latex_escape_text(&doc.title)
     ));
     out.push_str("\\begin{document}\n\\maketitle\n");
@@ -277,7 +361,7 @@ pub fn latex(cx: &Context, doc: &Document) -> String {
 
 /// Markdown with `$$…$$` display math (GitHub, Pandoc, Jupyter).
 pub fn markdown(cx: &Context, doc: &Document) -> String {
-    let mut out = format!("# Equations of motion of `{}`\n\n", doc.title);
+    let mut out = format!("# {} of `{}`\n\n", doc.subject, doc.title);
     for s in &doc.sections {
         out.push_str(&format!("## {}\n\n", s.title));
         latex_lines(cx, &s.items, &mut out, true);

@@ -912,10 +912,66 @@ impl Context {
         }
     }
 
-    /// `f(x)` in canonical form (`sin(0) = 0`, `cos(-x) = cos(x)`, `abs(-2) = 2`, …).
+    /// x as y + m·π/2 with m in 0..4 (mod 4), when x has a term that is a
+    /// multiple of π/2: (m, y).
+    fn quarter_turns(&mut self, x: Id) -> Option<(i64, Id)> {
+        let pi = self.lookup("pi")?;
+        let of_pi = |cx: &Context, t: Id| -> Option<Rational> {
+            match cx.node(t) {
+                Node::Sym(s) if *s == pi => Some(Rational::ONE),
+                Node::Mul(fs) if fs.len() == 2 => match (cx.node(fs[0]), cx.node(fs[1])) {
+                    (Node::Num(q), Node::Sym(s)) if *s == pi => Some(q.clone()),
+                    _ => None,
+                },
+                _ => None,
+            }
+        };
+        let (q, rest) = if let Some(q) = of_pi(self, x) {
+            (q, self.zero())
+        } else if let Node::Add(ts) = self.node(x).clone() {
+            let k = ts.iter().position(|&t| of_pi(self, t).is_some())?;
+            let q = of_pi(self, ts[k])?;
+            let others: Vec<Id> = ts
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != k)
+                .map(|(_, &t)| t)
+                .collect();
+            (q, self.add(&others))
+        } else {
+            return None;
+        };
+        let twice = q.mul(&Rational::int(2));
+        if !twice.is_integer() {
+            return None;
+        }
+        let m = twice.to_i64()?.rem_euclid(4);
+        Some((m, rest))
+    }
+
+    /// `f(x)` in canonical form (`sin(0) = 0`, `cos(-x) = cos(x)`, `abs(-2) = 2`,
+    /// `sin(x + pi) = -sin(x)`, …).
     pub fn fun(&mut self, f: Func, x: Id) -> Id {
         if matches!(self.node(x), Node::Undefined) {
             return x;
+        }
+        // sin, cos, tan of y + mπ/2: quarter turns taken out exactly
+        if matches!(f, Func::Sin | Func::Cos | Func::Tan) {
+            if let Some((m, rest)) = self.quarter_turns(x) {
+                let tan_odd = f == Func::Tan && m % 2 == 1;
+                if !tan_odd {
+                    let (g, minus) = match (f, m) {
+                        (Func::Sin, 0) | (Func::Cos, 0) | (Func::Tan, _) => (f, false),
+                        (Func::Sin, 1) => (Func::Cos, false),
+                        (Func::Sin, 2) | (Func::Cos, 2) => (f, true),
+                        (Func::Sin, _) => (Func::Cos, true),
+                        (Func::Cos, 1) => (Func::Sin, true),
+                        (_, _) => (Func::Sin, false),
+                    };
+                    let v = self.fun(g, rest);
+                    return if minus { self.neg(v) } else { v };
+                }
+            }
         }
         let neg = self.has_negative_sign(x);
         let num = self.as_number(x).cloned();

@@ -44,6 +44,17 @@ impl Rational {
         Self::from_i128(num as i128, den as i128)
     }
 
+    /// The exact value of a finite double (`None` for NaN and infinities).
+    ///
+    /// ```
+    /// use sym::Rational;
+    /// assert_eq!(Rational::from_f64(0.75), Some(Rational::new(3, 4)));
+    /// assert_eq!(Rational::from_f64(f64::NAN), None);
+    /// ```
+    pub fn from_f64(x: f64) -> Option<Rational> {
+        num_rational::BigRational::from_float(x).map(Self::from_big)
+    }
+
     /// An integer.
     pub fn int(n: i64) -> Rational {
         Rational::Small(n, 1)

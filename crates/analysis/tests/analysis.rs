@@ -1,0 +1,180 @@
+//! Linearization, modes and equilibria against results derived independently:
+//! the seed case's two frequencies from its characteristic equation worked by
+//! hand, the pendulum's and the double pendulum's equilibria and their stability
+//! by inspection of the potential, and the N-link chain's eigenvalues against
+//! those of a finite-difference Jacobian of the simulator's right-hand side.
+
+use nalgebra::DMatrix;
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+
+fn read(text: &str) -> (model::ModelFile, mech::Derivation) {
+    let mut f = model::read_model("m.lag", text).expect("reads");
+    let d = mech::derive(&mut f.model).expect("derives");
+    (f, d)
+}
+
+fn example(name: &str) -> String {
+    std::fs::read_to_string(format!("{ROOT}/examples/{name}.lag")).unwrap()
+}
+
+#[test]
+fn the_seed_case_frequencies_are_the_roots_of_its_characteristic_equation() {
+    // about X = 0, θ = 0: M₀ = [[M + m, ml/2], [ml/2, ml²/3]], K₀ = diag(k, mgl/2)
+    // (T and V expanded to second order by hand), so det(K₀ − ω² M₀) = 0 reads
+    // a ω⁴ + b ω² + c = 0 with a = (M + m) ml²/3 − m²l²/4,
+    // b = −(k ml²/3 + (M + m) mgl/2), c = k mgl/2.
+    let (mut f, d) = read(&example("cart_pendulum"));
+    let values = f.model.parameter_values(&[]);
+    let zero = f.model.cx.zero();
+    let point = analysis::Point::at_rest(&mut f.model, vec![zero, zero]);
+    let lin = analysis::linearize(&mut f.model, &d, &point, &[], &values).unwrap();
+    assert!(lin.equilibrium);
+    let modes = analysis::modes(&lin);
+    let (big_m, m, l, k, g) = (2.0f64, 1.0f64, 0.8f64, 50.0f64, 9.81f64);
+    let a = (big_m + m) * m * l * l / 3.0 - m * m * l * l / 4.0;
+    let b = -(k * m * l * l / 3.0 + (big_m + m) * m * g * l / 2.0);
+    let c = k * m * g * l / 2.0;
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let w2 = [(-b - disc) / (2.0 * a), (-b + disc) / (2.0 * a)];
+    assert_eq!(modes.undamped.len(), 2);
+    for (mode, w2) in modes.undamped.iter().zip(w2) {
+        let w = w2.sqrt();
+        assert!((mode.omega - w).abs() < 1e-9 * w, "{} vs {w}", mode.omega);
+    }
+    assert_eq!(modes.stability, analysis::Stability::Stable);
+    // the symbolic matrices are those above
+    let s = lin.symbolic.as_ref().expect("an exact equilibrium");
+    let cx = &f.model.cx;
+    let text: Vec<String> = s.mass.iter().flatten().map(|&e| cx.to_plain(e)).collect();
+    assert_eq!(text, ["m + M", "l*m/2", "l*m/2", "l^2*m/3"]);
+    let text: Vec<String> = s
+        .stiffness
+        .iter()
+        .flatten()
+        .map(|&e| cx.to_plain(e))
+        .collect();
+    assert_eq!(text, ["k", "0", "0", "g*l*m/2"]);
+}
+
+const PENDULUM: &str = "parameter m = 1 unit kg\nparameter l = 1 unit m\nparameter g = 9.81 unit m/s^2\n\
+    coordinate theta = 0.3 unit rad\nparticle bob mass m at (l*sin(theta), -l*cos(theta))\ngravity g\n";
+
+fn rest_point(f: &mut model::ModelFile) -> analysis::Point {
+    let zero = f.model.cx.zero();
+    let n = f.model.coordinates.len();
+    analysis::Point::at_rest(&mut f.model, vec![zero; n])
+}
+
+#[test]
+fn the_pendulum_rests_hanging_stably_and_inverted_unstably() {
+    let (mut f, d) = read(PENDULUM);
+    let values = f.model.parameter_values(&[]);
+    let point = rest_point(&mut f);
+    let eq = analysis::equilibria(&mut f.model, &d, &point, &values, &Default::default()).unwrap();
+    let found: Vec<(f64, analysis::Stability)> =
+        eq.iter().map(|e| (e.q[0], e.stability())).collect();
+    assert_eq!(found.len(), 2, "{found:?}");
+    assert!(found[0].0.abs() < 1e-12);
+    assert_eq!(found[0].1, analysis::Stability::Stable);
+    assert!((found[1].0 - std::f64::consts::PI).abs() < 1e-12);
+    assert_eq!(found[1].1, analysis::Stability::Unstable);
+    // inverted, the linearization is symbolic too: K₀ = −m g l, and the motion
+    // diverges at the rate √(g/l)
+    let inverted = &eq[1];
+    let k = &inverted.linearization.symbolic.as_ref().unwrap().stiffness[0][0];
+    assert_eq!(f.model.cx.to_plain(*k), "-g*l*m");
+    let growth = inverted
+        .modes
+        .eigenvalues
+        .iter()
+        .map(|e| e.re)
+        .fold(f64::MIN, f64::max);
+    assert!((growth - 9.81f64.sqrt()).abs() < 1e-9);
+}
+
+#[test]
+fn the_double_pendulum_has_four_equilibria_one_stable() {
+    let (mut f, d) = read(&example("double_pendulum"));
+    let values = f.model.parameter_values(&[]);
+    let point = rest_point(&mut f);
+    let eq = analysis::equilibria(&mut f.model, &d, &point, &values, &Default::default()).unwrap();
+    let pi = std::f64::consts::PI;
+    let at = |e: &analysis::Equilibrium| {
+        e.q.iter()
+            .map(|&x| {
+                if x.abs() < 1e-9 {
+                    0
+                } else if (x - pi).abs() < 1e-9 {
+                    1
+                } else {
+                    9
+                }
+            })
+            .collect::<Vec<_>>()
+    };
+    let found: Vec<(Vec<i32>, analysis::Stability)> =
+        eq.iter().map(|e| (at(e), e.stability())).collect();
+    use analysis::Stability::{Stable, Unstable};
+    // both down is the minimum of V; any link up is a saddle or a maximum
+    assert_eq!(
+        found,
+        vec![
+            (vec![0, 0], Stable),
+            (vec![0, 1], Unstable),
+            (vec![1, 0], Unstable),
+            (vec![1, 1], Unstable),
+        ]
+    );
+}
+
+#[test]
+fn the_chain_eigenvalues_are_those_of_the_simulators_jacobian() {
+    for links in [1, 3, 5] {
+        let text = model::generate::chain(links);
+        let (mut f, d) = read(&text);
+        let values = f.model.parameter_values(&[]);
+        let point = rest_point(&mut f);
+        let lin = analysis::linearize(&mut f.model, &d, &point, &[], &values).unwrap();
+        assert!(lin.equilibrium);
+        let ours = analysis::modes(&lin).eigenvalues;
+        // an independent computation: central differences of the compiled
+        // right-hand side at the equilibrium (t = 0), then its eigenvalues
+        let mut sys = sim::System::compile(&mut f.model, &d, &Default::default()).unwrap();
+        let n = f.model.coordinates.len();
+        let dim = 2 * n;
+        let y0 = vec![0.0; dim + 1];
+        let mut jac = DMatrix::zeros(dim, dim);
+        let mut plus = vec![0.0; dim + 1];
+        let mut minus = vec![0.0; dim + 1];
+        for j in 0..dim {
+            let h = 1e-6;
+            let mut y = y0.clone();
+            y[j] = h;
+            sys.rhs(0.0, &y, &mut plus).unwrap();
+            y[j] = -h;
+            sys.rhs(0.0, &y, &mut minus).unwrap();
+            for i in 0..dim {
+                jac[(i, j)] = (plus[i] - minus[i]) / (2.0 * h);
+            }
+        }
+        let mut theirs: Vec<(f64, f64)> = jac
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| (z.re, z.im))
+            .collect();
+        theirs.sort_by(|a, b| {
+            a.0.hypot(a.1)
+                .total_cmp(&b.0.hypot(b.1))
+                .then(a.1.total_cmp(&b.1))
+        });
+        assert_eq!(ours.len(), theirs.len());
+        for (o, t) in ours.iter().zip(&theirs) {
+            let size = o.natural().max(1.0);
+            assert!(
+                (o.re - t.0).abs() < 1e-7 * size && (o.im - t.1).abs() < 1e-7 * size,
+                "{links} links: {o:?} vs {t:?}"
+            );
+        }
+    }
+}

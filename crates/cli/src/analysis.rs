@@ -1,0 +1,644 @@
+//! `lagrange linearize` and `lagrange equilibria`: the linearized equations,
+//! state space, modes and stability about an operating point; every equilibrium
+//! with its stability.
+
+use crate::load::{derive, load, write_output, BudgetArgs, Failure};
+use crate::outputs::{check_distinct, plot_format, Role};
+use analysis::{Equilibrium, Linearization, Modes};
+use report::{Document, Item, Label, Section};
+use serde_json::{json, Value};
+use std::process::ExitCode;
+use sym::Id;
+
+/// Options shared by both commands.
+#[derive(clap::Args, Clone, Debug)]
+pub struct PointArgs {
+    /// Override a parameter's value, e.g. `--set k=60` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
+    /// Hold an input at a constant, e.g. `--input f1=0.5` (repeatable; default: its
+    /// definition at t = 0, or 0).
+    #[arg(long, value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub input: Vec<String>,
+    /// The time at which time-dependent terms are taken.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub time: f64,
+}
+
+/// `lagrange linearize` options.
+#[derive(clap::Args, Clone, Debug)]
+pub struct LinearizeArgs {
+    /// The model file.
+    pub model: String,
+    /// The operating point, e.g. `--about X=0,theta=pi` (coordinates; rates with
+    /// `theta_dot=…`); by default the equilibrium nearest the initial configuration.
+    #[arg(long, value_name = "Q=VALUE,…", allow_hyphen_values = true)]
+    pub about: Option<String>,
+    /// An output y = h(q, q̇, u) for C and D, e.g. `--output 'tip=X + l*sin(theta)'`
+    /// (repeatable; default: the coordinates).
+    #[arg(long, value_name = "[NAME=]EXPR", allow_hyphen_values = true)]
+    pub output: Vec<String>,
+    #[command(flatten)]
+    pub point: PointArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: crate::FormatArg,
+    /// Write to this file instead of standard output.
+    #[arg(long, short)]
+    pub out: Option<String>,
+    /// Plot the mode shapes, .png or .svg.
+    #[arg(long)]
+    pub plot: Option<String>,
+    #[command(flatten)]
+    pub budget: BudgetArgs,
+}
+
+/// `lagrange equilibria` options.
+#[derive(clap::Args, Clone, Debug)]
+pub struct EquilibriaArgs {
+    /// The model file.
+    pub model: String,
+    #[command(flatten)]
+    pub point: PointArgs,
+    /// Search a coordinate over a range, e.g. `--range X=-2:2` (repeatable;
+    /// default: an angle over one period, another ten times its scale about its
+    /// initial value).
+    #[arg(long, value_name = "Q=LOW:HIGH", allow_hyphen_values = true)]
+    pub range: Vec<String>,
+    /// Starting points of the search.
+    #[arg(long, default_value_t = 256)]
+    pub starts: usize,
+    /// Output format: text or json.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: crate::FormatArg,
+    /// Write to this file instead of standard output.
+    #[arg(long, short)]
+    pub out: Option<String>,
+    #[command(flatten)]
+    pub budget: BudgetArgs,
+}
+
+fn pair<'a>(s: &'a str, flag: &str) -> Result<(&'a str, &'a str), Failure> {
+    s.split_once('=')
+        .map(|(a, b)| (a.trim(), b.trim()))
+        .filter(|(a, b)| !a.is_empty() && !b.is_empty())
+        .ok_or_else(|| Failure::Input(format!("{flag} expects NAME=VALUE, got `{s}`")))
+}
+
+fn number(s: &str, flag: &str) -> Result<f64, Failure> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| Failure::Input(format!("{flag}: `{s}` is not a number")))
+}
+
+/// Splits `a=1,b=f(x, y)` at the commas outside parentheses.
+fn split_top(s: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let (mut depth, mut start) = (0i32, 0);
+    for (i, c) in s.char_indices() {
+        match c {
+            '(' => depth += 1,
+            ')' => depth -= 1,
+            ',' if depth == 0 => {
+                out.push(&s[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    out.push(&s[start..]);
+    out.into_iter().filter(|x| !x.trim().is_empty()).collect()
+}
+
+/// The parameter values (with `--set`) and the point's inputs and time.
+fn values_and_point(
+    file: &mut model::ModelFile,
+    args: &PointArgs,
+) -> Result<(std::collections::HashMap<sym::SymId, f64>, analysis::Point), Failure> {
+    let mut overrides = Vec::new();
+    for s in &args.set {
+        let (k, v) = pair(s, "--set")?;
+        let p = file
+            .model
+            .parameters
+            .iter()
+            .find(|p| file.model.cx.symbol(p.symbol).name == k)
+            .ok_or_else(|| {
+                Failure::Input(format!("--set: `{k}` is not a parameter of the model"))
+            })?;
+        overrides.push((p.symbol, number(v, "--set")?));
+    }
+    let values = file.model.parameter_values(&overrides);
+    let n = file.model.coordinates.len();
+    let zero = file.model.cx.zero();
+    let mut point = analysis::Point::at_rest(&mut file.model, vec![zero; n]);
+    for s in &args.input {
+        let (k, v) = pair(s, "--input")?;
+        let e = file.input_definition(k, v).map_err(Failure::Input)?;
+        let i = file
+            .model
+            .inputs
+            .iter()
+            .position(|i| file.model.cx.symbol(i.symbol).name == k)
+            .ok_or_else(|| Failure::Input(format!("--input: `{k}` is not an input")))?;
+        point.u[i] = e;
+    }
+    let t = sym::Rational::from_f64(args.time).unwrap_or(sym::Rational::ZERO);
+    point.t = file.model.cx.num(t);
+    Ok((values, point))
+}
+
+fn coordinate_index(model: &mech::Model, name: &str) -> Option<(usize, bool)> {
+    model.coordinates.iter().enumerate().find_map(|(i, c)| {
+        if model.cx.symbol(c.symbol).name == name {
+            Some((i, false))
+        } else if model.cx.symbol(c.velocity).name == name {
+            Some((i, true))
+        } else {
+            None
+        }
+    })
+}
+
+fn analysis_failure(file: &model::ModelFile, e: analysis::AnalysisError) -> Failure {
+    Failure::Input(format!("{}: {e}", file.file))
+}
+
+/// Runs `linearize`.
+pub fn linearize(args: LinearizeArgs) -> Result<ExitCode, Failure> {
+    let mut file = load(&args.model)?;
+    let mut roles = vec![Role {
+        what: "the model",
+        path: &file.file,
+    }];
+    if let Some(o) = &args.out {
+        roles.push(Role {
+            what: "-o",
+            path: o,
+        });
+    }
+    if let Some(p) = &args.plot {
+        roles.push(Role {
+            what: "--plot",
+            path: p,
+        });
+    }
+    let model_path = file.file.clone();
+    roles[0].path = &model_path;
+    check_distinct(&roles)?;
+    let plot = args.plot.as_deref().map(plot_format).transpose()?;
+    let d = derive(&mut file, args.budget)?;
+    analysis::linearizable(&d).map_err(|e| analysis_failure(&file, e))?;
+    let (values, mut point) = values_and_point(&mut file, &args.point)?;
+    match &args.about {
+        Some(about) => {
+            for part in split_top(about) {
+                let (k, v) = pair(part, "--about")?;
+                let (i, rate) = coordinate_index(&file.model, k).ok_or_else(|| {
+                    Failure::Input(format!(
+                        "--about: `{k}` is not a coordinate or a rate of the model"
+                    ))
+                })?;
+                let e = file
+                    .constant(&format!("--about {k}"), v)
+                    .map_err(Failure::Input)?;
+                if rate {
+                    point.qd[i] = e;
+                } else {
+                    point.q[i] = e;
+                }
+            }
+        }
+        None => {
+            // the equilibrium nearest the initial configuration
+            let options = analysis::Options {
+                ranges: Vec::new(),
+                starts: 0,
+            };
+            let eq = analysis::equilibria(&mut file.model, &d, &point, &values, &options)
+                .map_err(|e| analysis_failure(&file, e))?;
+            let e = eq.first().ok_or_else(|| {
+                Failure::Input(format!(
+                    "{}: no equilibrium near the initial configuration; give the operating point with --about",
+                    file.file
+                ))
+            })?;
+            point.q = e.exact.clone();
+        }
+    }
+    let mut outputs = Vec::new();
+    for (k, o) in args.output.iter().enumerate() {
+        let (name, text) = match o.split_once('=') {
+            Some((n, t)) if !n.trim().is_empty() && !n.contains(['(', '*', '+']) => {
+                (n.trim().to_string(), t)
+            }
+            _ => (format!("y{}", k + 1), o.as_str()),
+        };
+        let e = file
+            .motion_expression(&format!("--output {name}"), text)
+            .map_err(Failure::Input)?;
+        outputs.push((name, e));
+    }
+    let lin = analysis::linearize(&mut file.model, &d, &point, &outputs, &values)
+        .map_err(|e| analysis_failure(&file, e))?;
+    let modes = analysis::modes(&lin);
+    let text = match args.format {
+        crate::FormatArg::Json => {
+            let v = linearization_json(&file.model, &lin, &modes);
+            format!(
+                "{}\n",
+                serde_json::to_string_pretty(&v).map_err(|e| Failure::Io(e.to_string()))?
+            )
+        }
+        f => {
+            let doc = linearization_document(&mut file.model, &lin, &modes);
+            match f {
+                crate::FormatArg::Latex => report::render_latex(&file.model.cx, &doc),
+                crate::FormatArg::Markdown => report::render_markdown(&file.model.cx, &doc),
+                _ => report::render_text(&file.model.cx, &doc),
+            }
+        }
+    };
+    write_output(args.out.as_deref(), &text)?;
+    if let (Some(path), Some(format)) = (&args.plot, plot) {
+        let names: Vec<String> = lin.states[..lin.numeric.mass.len()].to_vec();
+        let shapes: Vec<(String, Vec<f64>)> = modes
+            .undamped
+            .iter()
+            .enumerate()
+            .map(|(k, m)| {
+                (
+                    format!("mode {}: {} Hz", k + 1, report::number(m.hertz())),
+                    m.shape.clone(),
+                )
+            })
+            .collect();
+        crate::plot::mode_shapes(path, format, &names, &shapes)
+            .map_err(|e| Failure::Io(format!("cannot draw `{path}`: {e}")))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn numbers(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+fn display(cx: &mut sym::Context, m: &[Vec<Id>]) -> Vec<Vec<Id>> {
+    m.iter()
+        .map(|r| r.iter().map(|&e| cx.display_form(e)).collect())
+        .collect()
+}
+
+fn point_items(model: &mut mech::Model, lin: &Linearization) -> Vec<Item> {
+    let mut items = Vec::new();
+    let coords = model.coordinates.clone();
+    for (i, c) in coords.iter().enumerate() {
+        let q = model.cx.sym(c.symbol);
+        items.push(Item::Relation(q, lin.point.q[i]));
+    }
+    for (i, c) in coords.iter().enumerate() {
+        if !model.cx.is_zero(lin.point.qd[i]) {
+            let v = model.cx.sym(c.velocity);
+            items.push(Item::Relation(v, lin.point.qd[i]));
+        }
+    }
+    for (k, i) in model.inputs.clone().iter().enumerate() {
+        let u = model.cx.sym(i.symbol);
+        items.push(Item::Relation(u, lin.point.u[k]));
+    }
+    items
+}
+
+fn mode_notes(lin: &Linearization, modes: &Modes) -> Vec<Item> {
+    let n = lin.numeric.mass.len();
+    let mut items = Vec::new();
+    if modes.undamped.is_empty() {
+        items.push(Item::Note(
+            "No undamped modes: M₀ or K₀ is not symmetric.".into(),
+        ));
+    }
+    for (k, m) in modes.undamped.iter().enumerate() {
+        let shape: Vec<String> = (0..n)
+            .map(|i| format!("{} {}", lin.states[i], report::number(m.shape[i])))
+            .collect();
+        let what = if m.omega_squared >= 0.0 {
+            format!(
+                "Mode {}: ω = {} rad/s ({} Hz); shape {}.",
+                k + 1,
+                report::number(m.omega),
+                report::number(m.hertz()),
+                shape.join(", ")
+            )
+        } else {
+            format!(
+                "Mode {}: ω² = {} < 0, a divergent motion (growth rate {} 1/s); shape {}.",
+                k + 1,
+                report::number(m.omega_squared),
+                report::number((-m.omega_squared).sqrt()),
+                shape.join(", ")
+            )
+        };
+        items.push(Item::Note(what));
+    }
+    let eig: Vec<String> = modes
+        .eigenvalues
+        .iter()
+        .map(|e| {
+            // round-off in a real part beside a frequency is no damping
+            let e = analysis::Eigenvalue {
+                re: if e.re.abs() <= 1e-12 * e.natural() {
+                    0.0
+                } else {
+                    e.re
+                },
+                im: e.im,
+            };
+            let z = if e.im == 0.0 {
+                report::number(e.re)
+            } else {
+                format!(
+                    "{} {} {}i",
+                    report::number(e.re),
+                    if e.im < 0.0 { "−" } else { "+" },
+                    report::number(e.im.abs())
+                )
+            };
+            if e.im > 0.0 && e.natural() > 0.0 {
+                format!(
+                    "{z} (ζ = {}, ωₙ = {} rad/s)",
+                    report::number(e.damping_ratio()),
+                    report::number(e.natural())
+                )
+            } else {
+                z
+            }
+        })
+        .collect();
+    items.push(Item::Note(format!("Eigenvalues of A: {}.", eig.join("; "))));
+    items.push(Item::Note(format!(
+        "The operating point is {}.",
+        modes.stability.describe()
+    )));
+    items
+}
+
+/// The linearization as a report document.
+fn linearization_document(model: &mut mech::Model, lin: &Linearization, modes: &Modes) -> Document {
+    let mut sections = Vec::new();
+    let mut items = vec![Item::Note(if lin.equilibrium {
+        "An equilibrium (q̇ = 0, q̈ = 0):".into()
+    } else {
+        "An operating point that is not an equilibrium (the accelerations there enter K₀):".into()
+    })];
+    items.extend(point_items(model, lin));
+    sections.push(Section {
+        title: "Operating point".into(),
+        items,
+    });
+    let mut items = vec![Item::Note(
+        "M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu, with M₀ = ∂E/∂q̈, C₀ = ∂E/∂q̇, K₀ = ∂E/∂q, B₀ = −∂E/∂u at the point (E = 0 the equations of motion), rows and columns in the order of the coordinates:".into(),
+    )];
+    let label = |t: &str, l: &str| Label::new(t.to_string(), l.to_string());
+    if let Some(s) = &lin.symbolic {
+        let parts = [
+            ("M₀", "M_0", &s.mass),
+            ("C₀", "C_0", &s.damping),
+            ("K₀", "K_0", &s.stiffness),
+            ("B₀", "B_0", &s.input),
+        ];
+        for (t, l, m) in parts {
+            if m.first().is_some_and(|r| !r.is_empty()) {
+                let shown = display(&mut model.cx, m);
+                items.push(Item::Table(label(t, l), shown));
+            }
+        }
+        items.push(Item::Note("With the parameter values:".into()));
+    }
+    for (t, l, m) in [
+        ("M₀", "M_0", &lin.numeric.mass),
+        ("C₀", "C_0", &lin.numeric.damping),
+        ("K₀", "K_0", &lin.numeric.stiffness),
+        ("B₀", "B_0", &lin.numeric.input),
+    ] {
+        if m.first().is_some_and(|r| !r.is_empty()) {
+            items.push(Item::Numbers(label(t, l), m.clone()));
+        }
+    }
+    sections.push(Section {
+        title: "Linearized equations".into(),
+        items,
+    });
+    let mut items = vec![Item::Note(format!(
+        "ẋ = A x + B u, y = C x + D u with x = ({}), u = ({}), y = ({}):",
+        lin.states.join(", "),
+        lin.inputs.join(", "),
+        lin.outputs.join(", ")
+    ))];
+    items.push(Item::Numbers(label("A", "A"), numbers(&lin.a)));
+    if lin.b.ncols() > 0 {
+        items.push(Item::Numbers(label("B", "B"), numbers(&lin.b)));
+    }
+    items.push(Item::Numbers(label("C", "C"), numbers(&lin.c)));
+    if lin.d.ncols() > 0 {
+        items.push(Item::Numbers(label("D", "D"), numbers(&lin.d)));
+    }
+    sections.push(Section {
+        title: "State space".into(),
+        items,
+    });
+    sections.push(Section {
+        title: "Modes and stability".into(),
+        items: mode_notes(lin, modes),
+    });
+    Document {
+        title: model.name.clone(),
+        subject: "Linearization".into(),
+        sections,
+    }
+}
+
+fn eigen_json(modes: &Modes) -> Value {
+    json!({
+        "stability": format!("{:?}", modes.stability).to_lowercase(),
+        "undamped": modes.undamped.iter().map(|m| json!({
+            "omega_squared": m.omega_squared,
+            "omega": if m.omega.is_finite() { json!(m.omega) } else { Value::Null },
+            "frequency_hz": if m.omega.is_finite() { json!(m.hertz()) } else { Value::Null },
+            "shape": m.shape,
+        })).collect::<Vec<_>>(),
+        "eigenvalues": modes.eigenvalues.iter().map(|e| json!({
+            "re": e.re,
+            "im": e.im,
+            "natural_frequency": e.natural(),
+            "damping_ratio": if e.damping_ratio().is_finite() { json!(e.damping_ratio()) } else { Value::Null },
+        })).collect::<Vec<_>>(),
+    })
+}
+
+fn linearization_json(model: &mech::Model, lin: &Linearization, modes: &Modes) -> Value {
+    let cx = &model.cx;
+    let n = lin.numeric.mass.len();
+    let sym = |m: &[Vec<Id>]| -> Value {
+        json!(m
+            .iter()
+            .map(|r| r.iter().map(|&e| cx.to_plain(e)).collect::<Vec<_>>())
+            .collect::<Vec<_>>())
+    };
+    let about: serde_json::Map<String, Value> = (0..n)
+        .map(|i| (lin.states[i].clone(), json!(cx.to_plain(lin.point.q[i]))))
+        .chain((0..n).map(|i| {
+            (
+                lin.states[n + i].clone(),
+                json!(cx.to_plain(lin.point.qd[i])),
+            )
+        }))
+        .collect();
+    json!({
+        "model": model.name,
+        "about": about,
+        "equilibrium": lin.equilibrium,
+        "states": lin.states,
+        "inputs": lin.inputs,
+        "outputs": lin.outputs,
+        "symbolic": lin.symbolic.as_ref().map(|s| json!({
+            "M0": sym(&s.mass), "C0": sym(&s.damping), "K0": sym(&s.stiffness), "B0": sym(&s.input),
+        })),
+        "M0": lin.numeric.mass,
+        "C0": lin.numeric.damping,
+        "K0": lin.numeric.stiffness,
+        "B0": lin.numeric.input,
+        "A": numbers(&lin.a),
+        "B": numbers(&lin.b),
+        "C": numbers(&lin.c),
+        "D": numbers(&lin.d),
+        "modes": eigen_json(modes),
+    })
+}
+
+/// Runs `equilibria`.
+pub fn equilibria(args: EquilibriaArgs) -> Result<ExitCode, Failure> {
+    let mut file = load(&args.model)?;
+    if let Some(o) = &args.out {
+        check_distinct(&[
+            Role {
+                what: "the model",
+                path: &file.file.clone(),
+            },
+            Role {
+                what: "-o",
+                path: o,
+            },
+        ])?;
+    }
+    let d = derive(&mut file, args.budget)?;
+    analysis::linearizable(&d).map_err(|e| analysis_failure(&file, e))?;
+    let (values, point) = values_and_point(&mut file, &args.point)?;
+    let mut ranges = Vec::new();
+    for r in &args.range {
+        let (k, v) = pair(r, "--range")?;
+        let (i, rate) = coordinate_index(&file.model, k)
+            .ok_or_else(|| Failure::Input(format!("--range: `{k}` is not a coordinate")))?;
+        if rate {
+            return Err(Failure::Input(format!(
+                "--range: `{k}` is a rate; equilibria are at rest"
+            )));
+        }
+        let (lo, hi) = v
+            .split_once(':')
+            .ok_or_else(|| Failure::Input(format!("--range expects Q=LOW:HIGH, got `{r}`")))?;
+        let (lo, hi) = (number(lo, "--range")?, number(hi, "--range")?);
+        if lo >= hi {
+            return Err(Failure::Input(format!(
+                "--range {k}: LOW must be below HIGH"
+            )));
+        }
+        ranges.push((i, lo, hi));
+    }
+    let options = analysis::Options {
+        ranges,
+        starts: args.starts,
+    };
+    let found = analysis::equilibria(&mut file.model, &d, &point, &values, &options)
+        .map_err(|e| analysis_failure(&file, e))?;
+    let text = match args.format {
+        crate::FormatArg::Json => {
+            let v = equilibria_json(&file.model, &found);
+            format!(
+                "{}\n",
+                serde_json::to_string_pretty(&v).map_err(|e| Failure::Io(e.to_string()))?
+            )
+        }
+        _ => equilibria_text(&file.model, &found),
+    };
+    write_output(args.out.as_deref(), &text)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn equilibria_text(model: &mech::Model, found: &[Equilibrium]) -> String {
+    let mut out = format!(
+        "Equilibria of `{}` (q̇ = 0, q̈ = 0): {} found\n",
+        model.name,
+        found.len()
+    );
+    for (k, e) in found.iter().enumerate() {
+        let at: Vec<String> = model
+            .coordinates
+            .iter()
+            .zip(&e.exact)
+            .map(|(c, &x)| {
+                format!(
+                    "{} = {}",
+                    sym::unicode_name(&model.cx.symbol(c.symbol).name),
+                    model.cx.to_unicode(x)
+                )
+            })
+            .collect();
+        out.push_str(&format!(
+            "  {}. {}: {}",
+            k + 1,
+            at.join(", "),
+            e.stability().describe()
+        ));
+        let w: Vec<String> = e
+            .modes
+            .undamped
+            .iter()
+            .map(|m| {
+                if m.omega_squared >= 0.0 {
+                    format!("{} rad/s", report::number(m.omega))
+                } else {
+                    format!(
+                        "divergent, rate {} 1/s",
+                        report::number((-m.omega_squared).sqrt())
+                    )
+                }
+            })
+            .collect();
+        if !w.is_empty() {
+            out.push_str(&format!(" (modes: {})", w.join(", ")));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn equilibria_json(model: &mech::Model, found: &[Equilibrium]) -> Value {
+    let names: Vec<String> = model
+        .coordinates
+        .iter()
+        .map(|c| model.cx.symbol(c.symbol).name.clone())
+        .collect();
+    json!({
+        "model": model.name,
+        "coordinates": names,
+        "equilibria": found.iter().map(|e| json!({
+            "q": e.q,
+            "exact": e.exact.iter().map(|&x| model.cx.to_plain(x)).collect::<Vec<_>>(),
+            "stability": format!("{:?}", e.stability()).to_lowercase(),
+            "modes": eigen_json(&e.modes),
+        })).collect::<Vec<_>>(),
+    })
+}
