@@ -6,7 +6,8 @@
 use libfuzzer_sys::fuzz_target;
 
 /// Do the numbers of `e` print as literals the parser takes (within double
-/// precision and the literal length)? Exact arithmetic on the input can leave it.
+/// precision, the literal length and the exponent limit)? Exact arithmetic on
+/// the input can leave them: `(x^41)^41` is `x^1681`, past `sym::MAX_EXPONENT`.
 fn literals_read_back(cx: &sym::Context, e: sym::Id) -> bool {
     let mut stack = vec![e];
     while let Some(x) = stack.pop() {
@@ -17,6 +18,16 @@ fn literals_read_back(cx: &sym::Context, e: sym::Id) -> bool {
             // `p/q` prints as two literals, each of which must be a double
             let finite = v.is_finite() && (q.is_zero() || v.abs() >= f64::MIN_POSITIVE);
             if !finite || digits > 308 {
+                return false;
+            }
+        }
+        if let sym::Node::Pow(_, q) = cx.node(x) {
+            let (p, r) = q.numer_denom();
+            let small = |v: String| {
+                let digits = v.trim_start_matches('-');
+                digits.parse::<i64>().is_ok_and(|v| v <= sym::MAX_EXPONENT)
+            };
+            if !(small(p.to_string()) && small(r.to_string())) {
                 return false;
             }
         }

@@ -8,6 +8,7 @@
 mod analysis;
 mod check;
 mod derive;
+mod export;
 mod given;
 mod load;
 mod outputs;
@@ -96,6 +97,12 @@ enum Command {
     Linearize(analysis::LinearizeArgs),
     /// Find the equilibria (q̇ = 0, q̈ = 0, inputs held) and their stability.
     Equilibria(analysis::EquilibriaArgs),
+    /// Write a self-contained module (C, Rust, Python, Julia or MATLAB) that
+    /// evaluates M, f, the right-hand side, its Jacobians, the reactions and the
+    /// energies, with a usage example.
+    Codegen(export::CodegenArgs),
+    /// Write an FMI 2.0 FMU (Model Exchange and Co-Simulation, Linux x86-64).
+    Fmu(export::FmuArgs),
     /// Write the model file of a generated example system.
     Example {
         /// Which family: `chain` (an N-link pendulum on a spring-mounted cart).
@@ -170,6 +177,8 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Linearize(args) => analysis::linearize(args),
         Command::Equilibria(args) => analysis::equilibria(args),
+        Command::Codegen(args) => export::codegen(args),
+        Command::Fmu(args) => export::fmu(args),
     };
     match result {
         Ok(code) => code,

@@ -21,6 +21,6 @@ pub use error::{SetupError, SimError};
 pub use integrate::{Method, OdeRhs, Stats, Stepper};
 pub use linalg::{cholesky_solve, lu_solve, Singular};
 pub use native::NativeProgram;
-pub use program::{Binding, CompileError, Program};
+pub use program::{Binding, CompileError, Function, Instruction, Operand, Program};
 pub use simulate::{simulate, Event, EventKind, Failure, Options, Sink, Summary, VecSink};
 pub use system::{FrictionJoint, Mode, Settings, System};

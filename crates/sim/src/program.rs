@@ -43,6 +43,59 @@ enum Op {
     Sign(u32),
 }
 
+/// An operand of a [`Program::listing`] instruction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Operand {
+    /// The program's input slot.
+    Input(usize),
+    /// A number.
+    Constant(f64),
+    /// The result of an earlier instruction (by its index).
+    Temp(usize),
+}
+
+/// The functions a listing calls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Function {
+    /// √x.
+    Sqrt,
+    /// sin x.
+    Sin,
+    /// cos x.
+    Cos,
+    /// tan x.
+    Tan,
+    /// eˣ.
+    Exp,
+    /// ln x.
+    Ln,
+    /// |x|.
+    Abs,
+    /// sgn x (−1, 0, 1).
+    Sign,
+}
+
+/// One instruction of a [`Program::listing`]; it defines the next temporary.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Instruction {
+    /// a + b.
+    Add(Operand, Operand),
+    /// a − b.
+    Sub(Operand, Operand),
+    /// a · b.
+    Mul(Operand, Operand),
+    /// a / b.
+    Div(Operand, Operand),
+    /// −a.
+    Neg(Operand),
+    /// aᵏ, k an integer.
+    Powi(Operand, i32),
+    /// aᵏ, k a fraction.
+    Powf(Operand, f64),
+    /// f(a).
+    Call(Function, Operand),
+}
+
 /// Why an expression could not be compiled.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum CompileError {
@@ -625,6 +678,57 @@ impl Program {
         for (o, &k) in out.iter_mut().zip(&self.outputs[..self.stage1_outputs]) {
             *o = regs[k as usize];
         }
+    }
+
+    /// The program as a straight-line listing, for printing it in another
+    /// language: each instruction defines the next temporary.
+    ///
+    /// ```
+    /// use sim::{Binding, Operand, Program};
+    /// let mut cx = sym::Context::new();
+    /// let e = cx.parse("x*x + sin(x)").unwrap();
+    /// let x = cx.lookup("x").unwrap();
+    /// let p = Program::compile(&cx, &[e], &|s| (s == x).then_some(Binding::Input(0))).unwrap();
+    /// let (code, outputs) = p.listing();
+    /// assert!(!code.is_empty());
+    /// assert!(matches!(outputs[0], Operand::Temp(_)));
+    /// ```
+    pub fn listing(&self) -> (Vec<Instruction>, Vec<Operand>) {
+        let n_in = self.n_inputs;
+        let first = n_in + self.constants.len();
+        let operand = |r: u32| -> Operand {
+            let r = r as usize;
+            if r < n_in {
+                Operand::Input(r)
+            } else if r < first {
+                Operand::Constant(self.constants[r - n_in])
+            } else {
+                Operand::Temp(r - first)
+            }
+        };
+        let code = self
+            .ops
+            .iter()
+            .map(|op| match *op {
+                Op::Add(a, b) => Instruction::Add(operand(a), operand(b)),
+                Op::Sub(a, b) => Instruction::Sub(operand(a), operand(b)),
+                Op::Mul(a, b) => Instruction::Mul(operand(a), operand(b)),
+                Op::Div(a, b) => Instruction::Div(operand(a), operand(b)),
+                Op::Neg(a) => Instruction::Neg(operand(a)),
+                Op::Powi(a, k) => Instruction::Powi(operand(a), k),
+                Op::Powf(a, k) => Instruction::Powf(operand(a), k),
+                Op::Sqrt(a) => Instruction::Call(Function::Sqrt, operand(a)),
+                Op::Sin(a) => Instruction::Call(Function::Sin, operand(a)),
+                Op::Cos(a) => Instruction::Call(Function::Cos, operand(a)),
+                Op::Tan(a) => Instruction::Call(Function::Tan, operand(a)),
+                Op::Exp(a) => Instruction::Call(Function::Exp, operand(a)),
+                Op::Ln(a) => Instruction::Call(Function::Ln, operand(a)),
+                Op::Abs(a) => Instruction::Call(Function::Abs, operand(a)),
+                Op::Sign(a) => Instruction::Call(Function::Sign, operand(a)),
+            })
+            .collect();
+        let outputs = self.outputs.iter().map(|&o| operand(o)).collect();
+        (code, outputs)
     }
 
     /// C source of the program: `void NAME_first(const double *in, double *out)`

@@ -187,6 +187,24 @@ impl Dimension {
         self.exponents.iter().all(|e| e.is_zero())
     }
 
+    /// The whole-number exponents of kg, m, s, A, K, mol and cd, with whether
+    /// it was written with `rad`; `None` when an exponent is a fraction.
+    ///
+    /// ```
+    /// let n = sym::Dimension::parse_unit("rad/s^2").unwrap();
+    /// assert_eq!(n.integer_exponents(), Some(([0, 0, -2, 0, 0, 0, 0], true)));
+    /// ```
+    pub fn integer_exponents(&self) -> Option<([i32; 7], bool)> {
+        let mut out = [0; 7];
+        for (o, e) in out.iter_mut().zip(&self.exponents) {
+            if e.den != 1 {
+                return None;
+            }
+            *o = e.num;
+        }
+        Some((out, self.angle))
+    }
+
     /// Was it written as an angle (with `rad`)?
     pub fn is_angle(&self) -> bool {
         self.angle && self.is_none()
