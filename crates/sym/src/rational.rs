@@ -144,9 +144,15 @@ impl Rational {
         Some(self.mul(&o.recip()?))
     }
 
-    /// Integer power; `None` for `0^negative` or an exponent too large to be sensible.
+    /// Integer power; `None` for `0^negative` or when the result would be too
+    /// large to be sensible (an exponent past 4096, or more than
+    /// [`Rational::MAX_POWER_BITS`] bits: a 2000-digit decimal to the 333rd
+    /// power stays a power instead of taking a minute).
     pub fn pow(&self, e: i64) -> Option<Rational> {
-        if e.unsigned_abs() > 4096 && !(self.is_one() || self.is_zero() || *self == Self::MINUS_ONE)
+        let trivial = self.is_one() || self.is_zero() || *self == Self::MINUS_ONE;
+        if !trivial
+            && (e.unsigned_abs() > 4096
+                || self.bits().saturating_mul(e.unsigned_abs()) > Self::MAX_POWER_BITS)
         {
             return None;
         }
@@ -166,6 +172,20 @@ impl Rational {
             }
         }
         Some(result)
+    }
+
+    /// The most bits (numerator and denominator together) a power may have.
+    pub const MAX_POWER_BITS: u64 = 1 << 14;
+
+    /// Bits of the numerator and the denominator together.
+    fn bits(&self) -> u64 {
+        match self {
+            Rational::Small(n, d) => {
+                u64::from(64 - n.unsigned_abs().leading_zeros())
+                    + u64::from(64 - d.unsigned_abs().leading_zeros())
+            }
+            Rational::Big(b) => b.numer().bits() + b.denom().bits(),
+        }
     }
 
     /// Is this 0?

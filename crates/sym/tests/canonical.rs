@@ -368,6 +368,28 @@ fn long_flat_sums_and_deep_nesting() {
 }
 
 #[test]
+fn powers_of_long_decimals_stay_powers() {
+    // found by fuzzing: a 2000-digit decimal to the 333rd power is a number of
+    // 660 000 digits, which took a minute to compute exactly; past
+    // Rational::MAX_POWER_BITS the power is kept as a power, whose value is the
+    // same in double precision
+    let mut cx = Context::new();
+    let digits = format!("0.3{}", "4".repeat(2000));
+    let e = cx.parse(&format!("{digits}^333")).unwrap();
+    assert!(
+        matches!(cx.node(e), sym::Node::Pow(..)),
+        "{}",
+        cx.to_plain(e)
+    );
+    let expected = (0.3 + 4.0 / 90.0_f64).powi(333);
+    let got = cx.eval(e, &|_| None);
+    assert!((got / expected - 1.0).abs() < 1e-12, "{got} vs {expected}");
+    // a short decimal's power is still exact
+    let e = cx.parse("0.5^20").unwrap();
+    assert_eq!(cx.to_plain(e), "1/1048576");
+}
+
+#[test]
 fn number_literals_outside_double_precision_are_errors() {
     let mut cx = Context::new();
     for lit in ["1e400", "1e4096", "1e-400", "1e99999999999999999999"] {
