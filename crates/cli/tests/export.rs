@@ -16,14 +16,17 @@ const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 fn codegen_writes_a_module_whose_example_builds_and_runs() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("gen");
-    let o = lagrange(&[
-        "codegen",
-        "examples/double_pendulum.lag",
-        "--lang",
-        "c",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let codegen = || {
+        lagrange(&[
+            "codegen",
+            "examples/double_pendulum.lag",
+            "--lang",
+            "c",
+            "-o",
+            out.to_str().unwrap(),
+        ])
+    };
+    let o = codegen();
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     for f in ["double_pendulum.h", "double_pendulum.c", "example.c"] {
         assert!(out.join(f).is_file(), "{f}");
@@ -45,14 +48,7 @@ fn codegen_writes_a_module_whose_example_builds_and_runs() {
         "{text}"
     );
     // again: its own files are rewritten
-    let o = lagrange(&[
-        "codegen",
-        "examples/double_pendulum.lag",
-        "--lang",
-        "c",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let o = codegen();
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 

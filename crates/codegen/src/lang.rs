@@ -308,9 +308,30 @@ impl Sizes {
 
     /// Outputs of the Jacobian program: M, f, ∂f/∂q, ∂f/∂q̇, ∂M/∂q, ∂f/∂u.
     fn jacobian_outputs(&self) -> usize {
-        let n = self.n;
-        n * n + n + 2 * n * n + n * n * n + n * self.m
+        self.jacobian_layout().fu + self.n * self.m
     }
+
+    /// Where each block of the Jacobian program's outputs starts (0-based).
+    fn jacobian_layout(&self) -> JacobianLayout {
+        let (n, nn) = (self.n, self.n * self.n);
+        JacobianLayout {
+            f: nn,
+            fq: nn + n,
+            fqd: 2 * nn + n,
+            mq: 3 * nn + n,
+            fu: 3 * nn + n + nn * n,
+        }
+    }
+}
+
+/// The offsets of f, ∂f/∂q, ∂f/∂q̇, ∂M/∂q and ∂f/∂u after M in the Jacobian
+/// program's outputs (see `System::jacobian`).
+struct JacobianLayout {
+    f: usize,
+    fq: usize,
+    fqd: usize,
+    mq: usize,
+    fu: usize,
 }
 
 /// The names of the reaction components, `joint.x`, `joint.y`(, `joint.z`).
@@ -394,6 +415,7 @@ fn numbers(lang: Language, values: impl IntoIterator<Item = f64>) -> Vec<String>
 fn emit_c(sys: &System) -> Result<Vec<File>, CodegenError> {
     let l = Language::C;
     let z = Sizes::of(sys);
+    let o = z.jacobian_layout();
     let (n, m) = (z.n, z.m);
     let name = &sys.name;
     let up = name.to_ascii_uppercase();
@@ -553,10 +575,10 @@ fn emit_c(sys: &System) -> Result<Vec<File>, CodegenError> {
         nk = n * k,
         n2 = 2 * n,
         m1 = m.max(1),
-        fq = n * n + n,
-        fqd = 2 * n * n + n,
-        mq = 3 * n * n + n,
-        fu = 3 * n * n + n + n * n * n,
+        fq = o.fq,
+        fqd = o.fqd,
+        mq = o.mq,
+        fu = o.fu,
     );
     let _ = write!(
         c,
@@ -611,6 +633,7 @@ fn emit_c(sys: &System) -> Result<Vec<File>, CodegenError> {
 fn emit_rust(sys: &System) -> Result<Vec<File>, CodegenError> {
     let l = Language::Rust;
     let z = Sizes::of(sys);
+    let o = z.jacobian_layout();
     let (n, m) = (z.n, z.m);
     let name = &sys.name;
     let ind = "    ";
@@ -747,10 +770,10 @@ fn emit_rust(sys: &System) -> Result<Vec<File>, CodegenError> {
         nn = n * n,
         nk = n * k,
         n2 = 2 * n,
-        fq = n * n + n,
-        fqd = 2 * n * n + n,
-        mq = 3 * n * n + n,
-        fu = 3 * n * n + n + n * n * n,
+        fq = o.fq,
+        fqd = o.fqd,
+        mq = o.mq,
+        fu = o.fu,
     );
     let _ = write!(
         s,
@@ -811,6 +834,7 @@ fn list_literal(items: &[String], empty: &str) -> String {
 fn emit_python(sys: &System) -> Result<Vec<File>, CodegenError> {
     let l = Language::Python;
     let z = Sizes::of(sys);
+    let o = z.jacobian_layout();
     let (n, m) = (z.n, z.m);
     let name = &sys.name;
     let ind = "    ";
@@ -879,10 +903,10 @@ fn emit_python(sys: &System) -> Result<Vec<File>, CodegenError> {
          \x20   return A, B\n\n\n",
         body(sys, l, &sys.jacobian, Frame::State, "w", ind, "the Jacobian")?,
         w = z.jacobian_outputs(),
-        e1 = nn + n,
-        e2 = 2 * nn + n,
-        e3 = 3 * nn + n,
-        e4 = 3 * nn + n + nn * n,
+        e1 = o.fq,
+        e2 = o.fqd,
+        e3 = o.mq,
+        e4 = o.fu,
         n2 = 2 * n,
     );
     let _ = write!(
@@ -933,6 +957,7 @@ fn emit_python(sys: &System) -> Result<Vec<File>, CodegenError> {
 fn emit_julia(sys: &System) -> Result<Vec<File>, CodegenError> {
     let l = Language::Julia;
     let z = Sizes::of(sys);
+    let o = z.jacobian_layout();
     let (n, m) = (z.n, z.m);
     let name = &sys.name;
     let module = module_name(name);
@@ -1005,15 +1030,15 @@ fn emit_julia(sys: &System) -> Result<Vec<File>, CodegenError> {
          \x20   return A, B\nend\n\n",
         body(sys, l, &sys.jacobian, Frame::State, "w", ind, "the Jacobian")?,
         w = z.jacobian_outputs(),
-        a = nn + 1,
-        b = nn + n,
-        b1 = nn + n + 1,
-        c = 2 * nn + n,
-        c1 = 2 * nn + n + 1,
-        d = 3 * nn + n,
-        d1 = 3 * nn + n + 1,
-        e = 3 * nn + n + nn * n,
-        e1 = 3 * nn + n + nn * n + 1,
+        a = o.f + 1,
+        b = o.fq,
+        b1 = o.fq + 1,
+        c = o.fqd,
+        c1 = o.fqd + 1,
+        d = o.mq,
+        d1 = o.mq + 1,
+        e = o.fu,
+        e1 = o.fu + 1,
         n1 = n + 1,
         n2 = 2 * n,
         n21 = 2 * n + 1,
@@ -1067,6 +1092,7 @@ fn module_name(name: &str) -> String {
 fn emit_matlab(sys: &System) -> Result<Vec<File>, CodegenError> {
     let l = Language::Matlab;
     let z = Sizes::of(sys);
+    let o = z.jacobian_layout();
     let (n, m) = (z.n, z.m);
     let name = &sys.name;
     let ind = "    ";
@@ -1147,15 +1173,15 @@ fn emit_matlab(sys: &System) -> Result<Vec<File>, CodegenError> {
             head("A = d ydot / dy (2n x 2n), B = d ydot / du (2n x nu)."),
             body(sys, l, &sys.jacobian, Frame::State, "w", ind, "the Jacobian")?,
             w = z.jacobian_outputs(),
-            a = nn + 1,
-            b = nn + n,
-            b1 = nn + n + 1,
-            c = 2 * nn + n,
-            c1 = 2 * nn + n + 1,
-            d = 3 * nn + n,
-            d1 = 3 * nn + n + 1,
-            e = 3 * nn + n + nn * n,
-            e1 = 3 * nn + n + nn * n + 1,
+            a = o.f + 1,
+            b = o.fq,
+            b1 = o.fq + 1,
+            c = o.fqd,
+            c1 = o.fqd + 1,
+            d = o.mq,
+            d1 = o.mq + 1,
+            e = o.fu,
+            e1 = o.fu + 1,
             n2 = 2 * n,
             n21 = 2 * n + 1,
         ),
