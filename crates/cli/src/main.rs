@@ -14,6 +14,7 @@ mod load;
 mod outputs;
 mod plot;
 mod simulate;
+mod sweep;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::process::ExitCode;
@@ -116,6 +117,9 @@ enum Command {
     },
     /// Integrate the equations of motion; write CSV rows and plots.
     Simulate(simulate::Args),
+    /// Simulate every combination of parameter and initial values, in parallel;
+    /// one CSV row per run.
+    Sweep(sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
@@ -175,6 +179,7 @@ fn main() -> ExitCode {
             ))),
         },
         Command::Simulate(args) => simulate::run(args),
+        Command::Sweep(args) => sweep::run(args),
         Command::Linearize(args) => analysis::linearize(args),
         Command::Equilibria(args) => analysis::equilibria(args),
         Command::Codegen(args) => export::codegen(args),

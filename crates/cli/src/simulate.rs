@@ -14,21 +14,8 @@ use std::process::ExitCode;
 pub struct Args {
     /// The model file.
     pub model: String,
-    /// End time.
-    #[arg(long, allow_hyphen_values = true)]
-    pub t_end: f64,
-    /// Sample spacing of the output.
-    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
-    pub dt_out: f64,
-    /// Relative tolerance (0 for a purely absolute one).
-    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
-    pub rtol: f64,
-    /// Absolute tolerance (0 for a purely relative one).
-    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
-    pub atol: f64,
-    /// Integration method: dopri5 (default), dop853 (tight tolerances), ros2 (stiff).
-    #[arg(long, default_value = "dopri5")]
-    pub method: String,
+    #[command(flatten)]
+    pub integration: Integration,
     /// Override a parameter's value, e.g. `--set k=60` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
@@ -50,6 +37,26 @@ pub struct Args {
     pub native: bool,
     #[command(flatten)]
     pub budget: BudgetArgs,
+}
+
+/// The integration flags `simulate` and `sweep` share.
+#[derive(clap::Args, Clone, Debug)]
+pub struct Integration {
+    /// End time.
+    #[arg(long, allow_hyphen_values = true)]
+    pub t_end: f64,
+    /// Sample spacing of the output.
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
+    pub dt_out: f64,
+    /// Relative tolerance (0 for a purely absolute one).
+    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
+    pub rtol: f64,
+    /// Absolute tolerance (0 for a purely relative one).
+    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
+    pub atol: f64,
+    /// Integration method: dopri5 (default), dop853 (tight tolerances), ros2 (stiff).
+    #[arg(long, default_value = "dopri5")]
+    pub method: String,
 }
 
 /// Output rows above which a run is warned about (its CSV would be gigabytes).
@@ -137,7 +144,7 @@ fn number(text: &str, flag: &str) -> Result<f64, Failure> {
 }
 
 /// The integration options, each value checked on its own.
-fn options(args: &Args) -> Result<Options, Failure> {
+pub fn options(args: &Integration) -> Result<Options, Failure> {
     let method = Method::from_name(&args.method).ok_or_else(|| {
         Failure::Input(format!(
             "unknown method `{}`: use dopri5, dop853 or ros2",
@@ -209,7 +216,7 @@ fn check_outputs(args: &Args, model_path: &str) -> Result<Vec<PlotFormat>, Failu
 
 /// Runs `simulate`.
 pub fn run(args: Args) -> Result<ExitCode, Failure> {
-    let options = options(&args)?;
+    let options = options(&args.integration)?;
     let mut file = load(&args.model)?;
     let formats = check_outputs(&args, &file.file.clone())?;
     let mut settings = Settings::default();
@@ -257,7 +264,7 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         out,
         plot: (!args.plot.is_empty()).then(PlotRows::new),
         progress,
-        t_end: args.t_end,
+        t_end: args.integration.t_end,
     };
     let result = sim::simulate(&mut system, &options, &mut sink);
     if let Some(p) = &sink.progress {
