@@ -163,4 +163,10 @@ pub enum SimError {
     /// Writing output failed.
     #[error("cannot write output: {0}")]
     Output(String),
+    /// Stopped on request ([`crate::Options::interrupt`]).
+    #[error("interrupted at t = {t}")]
+    Interrupted {
+        /// Time reached.
+        t: f64,
+    },
 }

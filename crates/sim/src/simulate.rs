@@ -29,6 +29,9 @@ pub struct Options {
     pub max_events: usize,
     /// Most accepted steps before giving up (none: the stall watch alone).
     pub max_steps: Option<u64>,
+    /// Set from another thread to stop the run after its current step (Ctrl-C
+    /// in a host such as Python); the run ends with [`SimError::Interrupted`].
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl Default for Options {
@@ -43,6 +46,7 @@ impl Default for Options {
             h_min: 1e-13,
             max_events: 100_000,
             max_steps: None,
+            interrupt: None,
         }
     }
 }
@@ -375,6 +379,13 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
                 t: t1,
                 limit: stepper.stats.steps,
             });
+        }
+        if opts
+            .interrupt
+            .as_ref()
+            .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+        {
+            return Err(SimError::Interrupted { t });
         }
         let t_stop = first.map_or(t1, |(te, _)| te);
         while next_out(k_out) <= t_stop + 1e-12 * t_stop.abs().max(1.0)

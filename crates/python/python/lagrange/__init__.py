@@ -1,0 +1,360 @@
+"""lagrange: equations of motion by Lagrange's equations, from Python.
+
+Read a model, derive its equations step by step (exactly), check them against
+Newton–Euler, simulate them, sweep them over parameters, and generate code —
+the same engine as the ``lagrange`` command line, without leaving a notebook::
+
+    import lagrange
+    model = lagrange.Model.from_file("examples/cart_pendulum.lag")
+    d = model.derive()             # shows as LaTeX in a notebook
+    d.mass_matrix                  # [['m + M', 'l*m*cos(theta)/2'], ...]
+    M, f = d.to_sympy()            # SymPy matrices in dynamicsymbols form
+    run = model.simulate(10.0, dt_out=0.01, set={"k": 60})
+    run["theta"]                   # a NumPy array
+    frame = lagrange.sweep(model, {"k": [10, 20, 30], "c": [0.0, 0.5]}, t_end=10.0)
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import os
+from typing import Any, Iterable, Mapping, Sequence
+
+import numpy as np
+
+from . import _lagrange
+from ._lagrange import DerivationError, LagrangeError, ModelError, SimulationError
+
+__all__ = [
+    "Model",
+    "Derivation",
+    "CheckResult",
+    "SimulationResult",
+    "sweep",
+    "LagrangeError",
+    "ModelError",
+    "DerivationError",
+    "SimulationError",
+]
+
+
+class Model:
+    """A model read from a ``.lag`` file or its text.
+
+    Reading checks the whole file; an error raises :class:`ModelError` with the
+    file, line, column and message the CLI prints::
+
+        >>> Model.from_str("coordinate x = 0\\nparticle p mass 1 at (x, 0)\\n").states
+        ['x', 'x_dot']
+    """
+
+    def __init__(self, text: str, file: str = "model.lag") -> None:
+        info = _lagrange.read(text, file)
+        self.text: str = text
+        self.file: str = file
+        self.name: str = info["name"]
+        #: The state's names: the coordinates, then their rates.
+        self.states: list[str] = info["states"]
+        #: Parameter values by name.
+        self.parameters: dict[str, float] = info["parameters"]
+        #: Input names.
+        self.inputs: list[str] = info["inputs"]
+
+    @classmethod
+    def from_file(cls, path: str | os.PathLike[str]) -> "Model":
+        """Reads the model file at ``path``."""
+        path = os.fspath(path)
+        with open(path, encoding="utf-8") as f:
+            return cls(f.read(), path)
+
+    @classmethod
+    def from_str(cls, text: str, name: str = "model.lag") -> "Model":
+        """Reads a model from its text; ``name`` is the file name errors give."""
+        return cls(text, name)
+
+    def __repr__(self) -> str:
+        return f"Model({self.name!r}: states {self.states})"
+
+    def derive(self) -> "Derivation":
+        """The equations of motion, every step (raises :class:`DerivationError`)."""
+        return Derivation(_lagrange.derive(self.text, self.file))
+
+    def check(self) -> "CheckResult":
+        """Derives the equations a second way (Newton–Euler) and compares."""
+        return CheckResult(_lagrange.check(self.text, self.file))
+
+    def simulate(
+        self,
+        t_end: float,
+        dt_out: float = 0.01,
+        set: Mapping[str, float] | None = None,
+        init: Mapping[str, float] | None = None,
+        inputs: Mapping[str, str] | None = None,
+        method: str = "dopri5",
+        rtol: float = 1e-8,
+        atol: float = 1e-10,
+    ) -> "SimulationResult":
+        """Integrates from the initial state to ``t_end``, sampling every ``dt_out``.
+
+        ``set`` overrides parameters, ``init`` initial coordinates or rates,
+        ``inputs`` defines inputs as expressions of ``t``. The GIL is released
+        while integrating; Ctrl-C stops the run. A run that stops early raises
+        :class:`SimulationError` with ``.t``, ``.state`` and the samples so far
+        in ``.partial`` (a :class:`SimulationResult`).
+        """
+        try:
+            out = _lagrange.simulate(
+                self.text,
+                self.file,
+                float(t_end),
+                float(dt_out),
+                float(rtol),
+                float(atol),
+                method,
+                _pairs(set),
+                _pairs(init),
+                [(k, str(v)) for k, v in (inputs or {}).items()],
+            )
+        except SimulationError as e:
+            e.partial = SimulationResult(e.partial)
+            raise
+        return SimulationResult(out)
+
+    def codegen(self, lang: str) -> dict[str, str]:
+        """The module ``lagrange codegen`` writes, as ``{file name: text}``."""
+        return _lagrange.codegen(self.text, self.file, lang)
+
+
+def _pairs(values: Mapping[str, float] | None) -> list[tuple[str, float]]:
+    return [(str(k), float(v)) for k, v in (values or {}).items()]
+
+
+class Derivation:
+    """The derivation: every step as the CLI's JSON, and its reports.
+
+    Expressions are strings in the model file's syntax; :meth:`to_sympy` turns
+    the equations into SymPy. In a notebook the derivation shows as LaTeX.
+    """
+
+    def __init__(self, raw: Mapping[str, str]) -> None:
+        #: The CLI's ``derive --format json`` document.
+        self.json: dict[str, Any] = json.loads(raw["json"])
+        #: The text report (what ``lagrange derive`` prints).
+        self.text: str = raw["text"]
+        #: The LaTeX report.
+        self.latex: str = raw["latex"]
+        #: The Markdown report.
+        self.markdown: str = raw["markdown"]
+
+    @property
+    def coordinates(self) -> list[str]:
+        return [c["name"] for c in self.json["coordinates"]]
+
+    @property
+    def mass_matrix(self) -> list[list[str]]:
+        return self.json["mass_matrix"]
+
+    @property
+    def forcing(self) -> list[str]:
+        return self.json["forcing"]
+
+    @property
+    def reactions(self) -> list[dict[str, Any]]:
+        return self.json["reactions"]
+
+    @property
+    def steps(self) -> dict[str, Any]:
+        """T, V, L, the Lagrange terms per coordinate, the generalized forces and the equations."""
+        keys = [
+            "kinetic_energy",
+            "potential_energy",
+            "lagrangian",
+            "lagrange_terms",
+            "generalized_forces",
+            "equations",
+        ]
+        return {k: self.json[k] for k in keys}
+
+    def __str__(self) -> str:
+        return self.text
+
+    def _repr_markdown_(self) -> str:
+        return self.markdown
+
+    def _repr_latex_(self) -> str:
+        m = self.json
+        rows = " \\\\ ".join(" & ".join(_latex(e) for e in row) for row in m["mass_matrix"])
+        f = " \\\\ ".join(_latex(e) for e in m["forcing"])
+        q = " \\\\ ".join(f"\\ddot{{{c}}}" for c in self.coordinates)
+        return (
+            f"$$\\begin{{pmatrix}} {rows} \\end{{pmatrix}}"
+            f"\\begin{{pmatrix}} {q} \\end{{pmatrix}} = \\begin{{pmatrix}} {f} \\end{{pmatrix}}$$"
+        )
+
+    def to_sympy(self) -> tuple[Any, Any]:
+        """``(M, f)`` as SymPy matrices, coordinates and inputs as
+        ``dynamicsymbols`` (functions of ``t``), rates as their derivatives."""
+        import sympy
+        from sympy.physics.mechanics import dynamicsymbols
+        from sympy.parsing.sympy_parser import convert_xor, parse_expr, standard_transformations
+
+        t = dynamicsymbols._t
+        names: dict[str, Any] = {
+            "t": t,
+            "pi": sympy.pi,
+            "sin": sympy.sin,
+            "cos": sympy.cos,
+            "tan": sympy.tan,
+            "exp": sympy.exp,
+            "ln": sympy.log,
+            "sqrt": sympy.sqrt,
+            "abs": sympy.Abs,
+            "sign": sympy.sign,
+        }
+        for p in self.json["parameters"]:
+            names[p["name"]] = sympy.Symbol(p["name"])
+        for d in self.json.get("definitions", []):
+            names[d["name"]] = sympy.Symbol(d["name"])
+        for c in self.json["coordinates"]:
+            q = dynamicsymbols(c["name"])
+            names[c["name"]] = q
+            names[c["velocity"]] = q.diff(t)
+            names[c["acceleration"]] = q.diff(t, 2)
+        for u in self.json.get("inputs", []):
+            name = u["name"] if isinstance(u, dict) else u
+            v = dynamicsymbols(name)
+            names[name] = v
+            names[f"{name}_dot"] = v.diff(t)
+        transformations = standard_transformations + (convert_xor,)
+
+        def parse(e: str) -> Any:
+            return parse_expr(e, local_dict=names, transformations=transformations)
+
+        M = sympy.Matrix([[parse(e) for e in row] for row in self.json["mass_matrix"]])
+        f = sympy.Matrix([parse(e) for e in self.json["forcing"]])
+        return M, f
+
+
+def _latex(e: str) -> str:
+    """A model-syntax expression in LaTeX (plain, for the notebook preview)."""
+    return e.replace("*", " ").replace("_ddot", "''").replace("_dot", "'")
+
+
+class CheckResult:
+    """Lagrange against Newton–Euler: ``passed``, and per coordinate whether the
+    equations agree and their difference."""
+
+    def __init__(self, raw: Mapping[str, Any]) -> None:
+        self.passed: bool = raw["passed"]
+        self.symmetric: bool | None = raw["symmetric"]
+        self.equations: list[dict[str, Any]] = raw["equations"]
+
+    def __bool__(self) -> bool:
+        return self.passed
+
+    def __repr__(self) -> str:
+        return f"CheckResult(passed={self.passed})"
+
+
+class SimulationResult:
+    """The samples of a run: a NumPy array per column (``result["theta"]``)."""
+
+    def __init__(self, raw: Mapping[str, Any]) -> None:
+        self.columns: list[str] = list(raw["columns"])
+        rows = np.asarray(raw["rows"], dtype=float).reshape(-1, len(self.columns))
+        #: Every column, by name.
+        self.data: dict[str, np.ndarray] = {c: rows[:, i].copy() for i, c in enumerate(self.columns)}
+        #: Steps, rejections, evaluations, the energy balance error, the time reached.
+        self.summary: dict[str, Any] = dict(raw["summary"])
+
+    def __getitem__(self, column: str) -> np.ndarray:
+        return self.data[column]
+
+    def __len__(self) -> int:
+        return len(self.data[self.columns[0]]) if self.columns else 0
+
+    def to_pandas(self) -> Any:
+        """The samples as a pandas DataFrame, one column each."""
+        import pandas as pd
+
+        return pd.DataFrame(self.data, columns=self.columns)
+
+    def __repr__(self) -> str:
+        return f"SimulationResult({len(self)} samples of {self.columns})"
+
+
+def _runs(grid: Mapping[str, Iterable[float]] | None, samples: Any) -> list[list[tuple[str, float]]]:
+    if (grid is None) == (samples is None):
+        raise ValueError("give exactly one of grid (name -> values) or samples (rows of name -> value)")
+    if grid is not None:
+        names = list(grid)
+        values = [list(map(float, grid[n])) for n in names]
+        return [list(zip(names, combo)) for combo in itertools.product(*values)]
+    if hasattr(samples, "to_dict"):  # a pandas DataFrame
+        samples = samples.to_dict("records")
+    return [[(str(k), float(v)) for k, v in row.items()] for row in samples]
+
+
+def _run_batch(
+    text: str, file: str, runs: list[list[tuple[str, float]]], t_end: float, dt_out: float,
+    rtol: float, atol: float, method: str,
+) -> list[dict[str, Any]]:
+    """One Dask task: a batch of runs, in parallel in Rust."""
+    return _lagrange.sweep_runs(text, file, runs, t_end, dt_out, rtol, atol, method)
+
+
+def sweep(
+    model: Model,
+    grid: Mapping[str, Iterable[float]] | None = None,
+    samples: Any = None,
+    t_end: float = 10.0,
+    dt_out: float = 0.01,
+    outputs: Sequence[str] | None = None,
+    client: Any = None,
+    batch_size: int = 500,
+    method: str = "dopri5",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+) -> Any:
+    """Simulates ``model`` for every combination of ``grid`` (name -> values) or
+    every row of ``samples`` (a DataFrame or dicts of name -> value; names are
+    parameters, coordinates or rates) and returns one pandas DataFrame, a row
+    per run: its values, ``error`` (None, or why it stopped), ``t_reached``,
+    ``final_<state>``, ``max_<state>`` (largest magnitude), ``energy_error``,
+    ``events`` and ``steps`` (``outputs`` keeps a subset of these).
+
+    Without ``client`` the runs go in parallel on every local core (in Rust, no
+    Python per run). With a ``dask.distributed.Client`` they are cut into
+    batches of ``batch_size``, one Dask task each, and gathered. A failed run is
+    a row with its error; the sweep goes on.
+    """
+    import pandas as pd
+
+    runs = _runs(grid, samples)
+    args = (model.text, model.file)
+    rest = (float(t_end), float(dt_out), float(rtol), float(atol), method)
+    if client is None:
+        results = _lagrange.sweep_runs(*args, runs, *rest)
+    else:
+        batches = [runs[i : i + batch_size] for i in range(0, len(runs), batch_size)]
+        futures = client.map(_run_batch, *zip(*[(*args, b, *rest) for b in batches]), pure=False)
+        results = [r for batch in client.gather(futures) for r in batch]
+    rows = []
+    for r in results:
+        row: dict[str, Any] = dict(r["assignments"])
+        row["error"] = r["error"]
+        row["t_reached"] = r["t_reached"]
+        for name, v in zip(model.states, r["final_state"]):
+            row[f"final_{name}"] = v
+        for name, v in zip(model.states, r["maxima"]):
+            row[f"max_{name}"] = v
+        row["energy_error"] = r["energy_error"]
+        row["events"] = r["events"]
+        row["steps"] = r["steps"]
+        rows.append(row)
+    frame = pd.DataFrame(rows)
+    if outputs is not None:
+        assigned = [name for name, _ in runs[0]] if runs else []
+        frame = frame[assigned + ["error"] + [o for o in outputs if o != "error"]]
+    return frame

@@ -1,0 +1,47 @@
+"""Types of the native module (see lagrange/__init__.py for the documented API)."""
+
+from typing import Any
+
+class LagrangeError(Exception): ...
+
+class ModelError(LagrangeError):
+    file: str
+    line: int
+    column: int
+    message: str
+    hint: str | None
+    report: str
+
+class DerivationError(LagrangeError): ...
+
+class SimulationError(LagrangeError):
+    t: float
+    state: list[float]
+    partial: dict[str, Any]
+
+def read(text: str, file: str) -> dict[str, Any]: ...
+def derive(text: str, file: str) -> dict[str, str]: ...
+def check(text: str, file: str) -> dict[str, Any]: ...
+def simulate(
+    text: str,
+    file: str,
+    t_end: float,
+    dt_out: float,
+    rtol: float,
+    atol: float,
+    method: str,
+    set: list[tuple[str, float]],
+    init: list[tuple[str, float]],
+    inputs: list[tuple[str, str]],
+) -> dict[str, Any]: ...
+def sweep_runs(
+    text: str,
+    file: str,
+    runs: list[list[tuple[str, float]]],
+    t_end: float,
+    dt_out: float,
+    rtol: float,
+    atol: float,
+    method: str,
+) -> list[dict[str, Any]]: ...
+def codegen(text: str, file: str, lang: str) -> dict[str, str]: ...

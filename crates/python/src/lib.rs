@@ -1,0 +1,414 @@
+//! The native module `lagrange._lagrange` behind the Python package: every
+//! function takes a model as its file text and name, reads and derives it in
+//! Rust, and returns plain Python data (the package's Python layer wraps it in
+//! classes, NumPy arrays and pandas frames). Simulations and sweeps run with the
+//! GIL released; Ctrl-C stops them after the current step.
+
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+create_exception!(
+    _lagrange,
+    LagrangeError,
+    PyException,
+    "Base of lagrange's errors."
+);
+create_exception!(
+    _lagrange,
+    ModelError,
+    LagrangeError,
+    "A model file that cannot be read: `.file`, `.line`, `.column`, `.message`, `.hint` and `.report` (what the CLI prints)."
+);
+create_exception!(
+    _lagrange,
+    DerivationError,
+    LagrangeError,
+    "A model whose equations cannot be derived (a budget exhausted, an inconsistent constraint)."
+);
+create_exception!(
+    _lagrange,
+    SimulationError,
+    LagrangeError,
+    "A simulation that stopped early: `.t`, `.state` and the data computed so far in `.partial`."
+);
+
+/// A model error as a `ModelError` with its place as attributes.
+fn model_error(py: Python<'_>, e: &model::ModelError) -> PyErr {
+    let report = format!(
+        "{:?}",
+        miette::Report::new(model::LoadError::Model(Box::new(e.clone())))
+    );
+    let err = ModelError::new_err(e.one_line());
+    let value = err.value(py);
+    let _ = value.setattr("file", e.file.clone());
+    let _ = value.setattr("line", e.line);
+    let _ = value.setattr("column", e.column);
+    let _ = value.setattr("message", e.message.clone());
+    let _ = value.setattr("hint", e.hint.clone());
+    let _ = value.setattr("report", report);
+    err
+}
+
+/// Why work on a model's own thread failed.
+enum Failed {
+    /// The model file (with its place).
+    Model(Box<model::ModelError>),
+    /// The derivation.
+    Derive(String),
+    /// Setting up the run.
+    Other(String),
+}
+
+impl Failed {
+    fn into_py(self, py: Python<'_>) -> PyErr {
+        match self {
+            Failed::Model(e) => model_error(py, &e),
+            Failed::Derive(m) => DerivationError::new_err(m),
+            Failed::Other(m) => PyValueError::new_err(m),
+        }
+    }
+}
+
+/// Reads and derives a model off the interpreter's thread.
+fn derived_detached(
+    text: &str,
+    file: &str,
+) -> Result<(model::ModelFile, mech::Derivation), Failed> {
+    let mut f = model::read_model(file, text).map_err(|e| Failed::Model(Box::new(e)))?;
+    let d = mech::derive(&mut f.model).map_err(|e| match f.locate(&e) {
+        Some(place) => Failed::Model(Box::new(place)),
+        None => Failed::Derive(e.to_string()),
+    })?;
+    Ok((f, d))
+}
+
+/// Reads and derives a model.
+fn derived(
+    py: Python<'_>,
+    text: &str,
+    file: &str,
+) -> PyResult<(model::ModelFile, mech::Derivation)> {
+    derived_detached(text, file).map_err(|e| e.into_py(py))
+}
+
+/// `read(text, file)`: the model's names (coordinates, rates, parameters with
+/// values, inputs), or `ModelError`.
+#[pyfunction]
+fn read<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<'py, PyDict>> {
+    let mut f = model::read_model(file, text).map_err(|e| model_error(py, &e))?;
+    let m = &mut f.model;
+    let out = PyDict::new(py);
+    out.set_item("name", m.name.clone())?;
+    out.set_item("states", sweep::state_names(m))?;
+    let values = m.parameter_values(&[]);
+    let params = PyDict::new(py);
+    for p in &m.parameters {
+        params.set_item(
+            m.cx.symbol(p.symbol).name.clone(),
+            values.get(&p.symbol).copied().unwrap_or(f64::NAN),
+        )?;
+    }
+    out.set_item("parameters", params)?;
+    let inputs: Vec<String> = m
+        .inputs
+        .iter()
+        .map(|i| m.cx.symbol(i.symbol).name.clone())
+        .collect();
+    out.set_item("inputs", inputs)?;
+    Ok(out)
+}
+
+/// `derive(text, file)`: the derivation as the CLI's JSON (a string) and its
+/// text, LaTeX and Markdown reports.
+#[pyfunction]
+fn derive<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<'py, PyDict>> {
+    let (mut f, d) = derived(py, text, file)?;
+    let out = PyDict::new(py);
+    for (key, format) in [
+        ("json", report::Format::Json),
+        ("text", report::Format::Text),
+        ("latex", report::Format::Latex),
+        ("markdown", report::Format::Markdown),
+    ] {
+        out.set_item(key, report::render(&mut f.model, &d, format))?;
+    }
+    Ok(out)
+}
+
+/// `check(text, file)`: `{"passed", "symmetric", "equations": [{"coordinate",
+/// "agrees", "difference"}]}` — Lagrange against Newton–Euler.
+#[pyfunction]
+fn check<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<'py, PyDict>> {
+    let (mut f, d) = derived(py, text, file)?;
+    let r = mech::check(&mut f.model, &d, &Default::default());
+    let out = PyDict::new(py);
+    out.set_item("passed", r.passed())?;
+    out.set_item("symmetric", r.symmetric)?;
+    let eqs = PyList::empty(py);
+    for e in &r.equations {
+        let x = PyDict::new(py);
+        x.set_item("coordinate", e.coordinate.clone())?;
+        x.set_item("agrees", e.agrees)?;
+        x.set_item("difference", f.model.cx.to_plain(e.difference))?;
+        eqs.append(x)?;
+    }
+    out.set_item("equations", eqs)?;
+    Ok(out)
+}
+
+/// Integration options from the keyword arguments.
+fn options(t_end: f64, dt_out: f64, rtol: f64, atol: f64, method: &str) -> PyResult<sim::Options> {
+    let method = sim::Method::from_name(method).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "unknown method `{method}`: use dopri5, dop853 or ros2"
+        ))
+    })?;
+    if !(t_end.is_finite() && t_end > 0.0 && dt_out.is_finite() && dt_out > 0.0) {
+        return Err(PyValueError::new_err("t_end and dt_out must be positive"));
+    }
+    if !(rtol >= 0.0 && atol >= 0.0 && rtol + atol > 0.0) {
+        return Err(PyValueError::new_err(
+            "rtol and atol must be zero or positive, and not both zero",
+        ));
+    }
+    Ok(sim::Options {
+        t_end,
+        dt_out,
+        rtol,
+        atol,
+        method,
+        ..Default::default()
+    })
+}
+
+/// Runs `work` on a thread of its own with the GIL released, checking for
+/// Ctrl-C every 50 ms; on one, sets the interrupt flag, waits for the run to
+/// stop and raises `KeyboardInterrupt`.
+fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    flag: Arc<AtomicBool>,
+    work: impl FnOnce() -> T + Send + 'static,
+) -> PyResult<T> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    let handle = std::thread::spawn(move || {
+        let _ = tx.send(work());
+    });
+    let mut rx = rx;
+    loop {
+        // the receiver moves into the GIL-free closure and back out
+        let (got, back) = py.detach(move || {
+            let got = rx.recv_timeout(std::time::Duration::from_millis(50));
+            (got, rx)
+        });
+        rx = back;
+        match got {
+            Ok(v) => {
+                let _ = handle.join();
+                return Ok(v);
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(LagrangeError::new_err(
+                    "the run's thread ended without a result",
+                ));
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+        }
+        if let Err(e) = py.check_signals() {
+            flag.store(true, Ordering::Relaxed);
+            let _ = py.detach(|| handle.join());
+            return Err(if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                e
+            } else {
+                PyKeyboardInterrupt::new_err("interrupted")
+            });
+        }
+    }
+}
+
+/// What a simulation run sends back from its thread.
+struct Simulated {
+    columns: Vec<String>,
+    rows: Vec<Vec<f64>>,
+    error: Option<(String, f64, Vec<f64>)>,
+    summary: (u64, u64, u64, f64, f64),
+}
+
+/// `simulate(text, file, t_end, dt_out, rtol, atol, method, set, init, inputs)`:
+/// `(columns, rows, summary)`; raises `SimulationError` (with `.t`, `.state` and
+/// `.partial = (columns, rows)`) when the run stops early.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (text, file, t_end, dt_out, rtol, atol, method, set, init, inputs))]
+fn simulate<'py>(
+    py: Python<'py>,
+    text: &str,
+    file: &str,
+    t_end: f64,
+    dt_out: f64,
+    rtol: f64,
+    atol: f64,
+    method: &str,
+    set: Vec<(String, f64)>,
+    init: Vec<(String, f64)>,
+    inputs: Vec<(String, String)>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut opts = options(t_end, dt_out, rtol, atol, method)?;
+    let flag = Arc::new(AtomicBool::new(false));
+    opts.interrupt = Some(flag.clone());
+    let (text, file) = (text.to_string(), file.to_string());
+    let result = interruptible(py, flag, move || -> Result<Simulated, Failed> {
+        let (mut f, d) = derived_detached(&text, &file)?;
+        let mut settings = sim::Settings {
+            parameters: set,
+            initial: init,
+            ..Default::default()
+        };
+        for (name, expr) in inputs {
+            let e =
+                f.model.cx.parse(&expr).map_err(|e| {
+                    Failed::Other(format!("input `{name}`: `{expr}`: {}", e.message))
+                })?;
+            settings.inputs.push((name, e));
+        }
+        let mut sys = sim::System::compile(&mut f.model, &d, &settings)
+            .map_err(|e| Failed::Other(e.to_string()))?;
+        let mut sink = sim::VecSink::default();
+        let n = f.model.coordinates.len();
+        let (summary, error) = match sim::simulate(&mut sys, &opts, &mut sink) {
+            Ok(s) => (s, None),
+            Err(failure) => {
+                let t = failure.summary.t_reached;
+                let state = sink
+                    .rows
+                    .last()
+                    .map(|r| r[1..1 + 2 * n].to_vec())
+                    .unwrap_or_default();
+                let s = failure.summary.clone();
+                (s, Some((failure.error.to_string(), t, state)))
+            }
+        };
+        Ok(Simulated {
+            columns: sink.columns,
+            rows: sink.rows,
+            error,
+            summary: (
+                summary.stats.steps,
+                summary.stats.rejected,
+                summary.stats.evaluations,
+                summary.max_energy_balance_error,
+                summary.t_reached,
+            ),
+        })
+    })?
+    .map_err(|e| e.into_py(py))?;
+    let out = PyDict::new(py);
+    out.set_item("columns", result.columns.clone())?;
+    out.set_item("rows", result.rows.clone())?;
+    let (steps, rejected, evaluations, energy, t_reached) = result.summary;
+    let summary = PyDict::new(py);
+    summary.set_item("steps", steps)?;
+    summary.set_item("rejected", rejected)?;
+    summary.set_item("evaluations", evaluations)?;
+    summary.set_item("max_energy_balance_error", energy)?;
+    summary.set_item("t_reached", t_reached)?;
+    out.set_item("summary", summary)?;
+    if let Some((message, t, state)) = result.error {
+        let err = SimulationError::new_err(message);
+        let v = err.value(py);
+        v.setattr("t", t)?;
+        v.setattr("state", state)?;
+        v.setattr("partial", out)?;
+        return Err(err);
+    }
+    Ok(out)
+}
+
+/// `sweep(text, file, runs, t_end, dt_out, rtol, atol, method)`: one dict per
+/// run (in order) with `assignments`, `error`, `t_reached`, `final_state`,
+/// `maxima`, `energy_error`, `events`, `steps`; in parallel on every core.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn sweep_runs<'py>(
+    py: Python<'py>,
+    text: &str,
+    file: &str,
+    runs: Vec<Vec<(String, f64)>>,
+    t_end: f64,
+    dt_out: f64,
+    rtol: f64,
+    atol: f64,
+    method: &str,
+) -> PyResult<Bound<'py, PyList>> {
+    let mut opts = options(t_end, dt_out, rtol, atol, method)?;
+    derived(py, text, file)?;
+    let flag = Arc::new(AtomicBool::new(false));
+    opts.interrupt = Some(flag.clone());
+    let (text, file) = (text.to_string(), file.to_string());
+    let outcomes = interruptible(py, flag, move || {
+        let build = || {
+            let mut f = model::read_model(&file, &text).map_err(|e| e.one_line())?;
+            let d = mech::derive(&mut f.model).map_err(|e| e.to_string())?;
+            Ok((f.model, d))
+        };
+        sweep::run(&build, &runs, &opts, &|_| {})
+    })?
+    .map_err(PyValueError::new_err)?;
+    let out = PyList::empty(py);
+    for o in outcomes {
+        let x = PyDict::new(py);
+        x.set_item("assignments", o.assignments)?;
+        x.set_item("error", o.error)?;
+        x.set_item("t_reached", o.t_reached)?;
+        x.set_item("final_state", o.final_state)?;
+        x.set_item("maxima", o.maxima)?;
+        x.set_item("energy_error", o.energy_error)?;
+        x.set_item("events", o.events)?;
+        x.set_item("steps", o.steps)?;
+        out.append(x)?;
+    }
+    Ok(out)
+}
+
+/// `codegen(text, file, lang)`: `{file name: text}` of the generated module.
+#[pyfunction]
+#[pyo3(name = "codegen")]
+fn generate_code<'py>(
+    py: Python<'py>,
+    text: &str,
+    file: &str,
+    lang: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let language = ::codegen::Language::from_name(lang).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "unknown language `{lang}`: use c, rust, python, julia or matlab"
+        ))
+    })?;
+    let (mut f, d) = derived(py, text, file)?;
+    let files = ::codegen::generate(&mut f.model, &d, language)
+        .map_err(|e| LagrangeError::new_err(e.to_string()))?;
+    let out = PyDict::new(py);
+    for file in files {
+        out.set_item(file.name, file.text)?;
+    }
+    Ok(out)
+}
+
+/// The native module.
+#[pymodule]
+fn _lagrange(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("LagrangeError", m.py().get_type::<LagrangeError>())?;
+    m.add("ModelError", m.py().get_type::<ModelError>())?;
+    m.add("DerivationError", m.py().get_type::<DerivationError>())?;
+    m.add("SimulationError", m.py().get_type::<SimulationError>())?;
+    m.add_function(wrap_pyfunction!(read, m)?)?;
+    m.add_function(wrap_pyfunction!(derive, m)?)?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_runs, m)?)?;
+    m.add_function(wrap_pyfunction!(generate_code, m)?)?;
+    Ok(())
+}

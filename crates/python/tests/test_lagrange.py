@@ -1,0 +1,235 @@
+"""The Python package against the command line (its JSON and CSV), SymPy and
+hand results. Run by .ci/run after `cargo test` (which builds the CLI binary
+these tests compare with): `pytest crates/python/tests`."""
+
+import csv
+import io
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+
+import lagrange
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+EXAMPLES = os.path.join(ROOT, "examples")
+SEED_CASES = ["cart_pendulum", "cart_pendulum_forced", "cart_pendulum_damped", "cart_pendulum_coulomb"]
+
+
+def cli(*args):
+    """The lagrange binary's stdout (LAGRANGE_BIN, else the debug build)."""
+    binary = os.environ.get("LAGRANGE_BIN", os.path.join(ROOT, "target", "debug", "lagrange"))
+    assert os.path.exists(binary), f"{binary}: run `cargo build` (or cargo test) first"
+    out = subprocess.run([binary, *args], capture_output=True, text=True)
+    return out
+
+
+def example(name):
+    return os.path.join(EXAMPLES, f"{name}.lag")
+
+
+def test_a_model_reads_from_a_file_or_a_string():
+    m = lagrange.Model.from_file(example("cart_pendulum"))
+    assert m.name == "cart_pendulum"
+    assert m.states == ["X", "theta", "X_dot", "theta_dot"]
+    assert m.parameters == {"M": 2.0, "m": 1.0, "l": 0.8, "k": 50.0, "g": 9.81}
+    s = lagrange.Model.from_str("coordinate x = 0\nparticle p mass 1 at (x, 0)\n", "free.lag")
+    assert s.states == ["x", "x_dot"] and s.inputs == []
+    assert lagrange.Model.from_file(example("cart_pendulum_forced")).inputs == ["f1", "f2"]
+
+
+def test_a_bad_model_raises_model_error_with_the_place_and_the_clis_message():
+    text = "coordinate x = 0\nparticle p mass 1 at (y, 0)\n"
+    with pytest.raises(lagrange.ModelError) as info:
+        lagrange.Model.from_str(text, "bad.lag")
+    e = info.value
+    assert (e.file, e.line, e.column) == ("bad.lag", 2, 23)
+    assert e.message == "unknown symbol `y`"
+    assert isinstance(e, lagrange.LagrangeError)
+    # the CLI prints the same report for the same file
+    path = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"bad-{os.getpid()}.lag")
+    with open(path, "w") as f:
+        f.write(text)
+    try:
+        out = cli("derive", path)
+        assert out.returncode == 2
+        assert e.report.replace("bad.lag", path) in out.stderr
+    finally:
+        os.remove(path)
+    with pytest.raises(OSError):
+        lagrange.Model.from_file(os.path.join(EXAMPLES, "no_such_model.lag"))
+
+
+def test_the_derivation_is_the_clis_json_and_its_reports():
+    m = lagrange.Model.from_file(example("cart_pendulum"))
+    d = m.derive()
+    import json
+
+    theirs = json.loads(cli("derive", example("cart_pendulum"), "--format", "json").stdout)
+    assert d.json == theirs
+    assert d.mass_matrix == [["m + M", "l*m*cos(theta)/2"], ["l*m*cos(theta)/2", "l^2*m/3"]]
+    assert d.forcing == theirs["forcing"]
+    assert d.reactions[0]["joint"] == "pivot"
+    assert set(d.steps) >= {"kinetic_energy", "lagrange_terms", "equations"}
+    assert d.coordinates == ["X", "theta"]
+    assert str(d) == cli("derive", example("cart_pendulum")).stdout
+    assert "\\ddot{theta}" in d._repr_latex_()
+    assert d._repr_markdown_() == cli("derive", example("cart_pendulum"), "--format", "markdown").stdout
+    assert "\\begin{document}" in d.latex or "\\[" in d.latex or "$$" in d.latex
+
+
+def test_to_sympy_agrees_with_the_json_and_with_the_hand_derivation():
+    import sympy
+    from sympy.physics.mechanics import dynamicsymbols
+
+    d = lagrange.Model.from_file(example("cart_pendulum")).derive()
+    M, f = d.to_sympy()
+    t = dynamicsymbols._t
+    X, th = dynamicsymbols("X theta")
+    Mc, mr, l, k, g = sympy.symbols("M m l k g")
+    # the lecture's case (a), derived by hand: T = (M+m)Ẋ²/2 + m l cosθ Ẋθ̇/2 + m l² θ̇²/6
+    assert sympy.simplify(M - sympy.Matrix([[Mc + mr, mr * l * sympy.cos(th) / 2],
+                                            [mr * l * sympy.cos(th) / 2, mr * l**2 / 3]])) == sympy.zeros(2, 2)
+    hand_f = sympy.Matrix([-k * X + mr * l * sympy.sin(th) * th.diff(t) ** 2 / 2, -g * mr * l * sympy.sin(th) / 2])
+    assert sympy.simplify(f - hand_f) == sympy.zeros(2, 1)
+    # and the JSON's strings read by SymPy directly, with plain symbols for the rates
+    plain = {X: sympy.Symbol("X"), th: sympy.Symbol("theta")}
+    rates = {X.diff(t): sympy.Symbol("X_dot"), th.diff(t): sympy.Symbol("theta_dot")}
+    for ours, text in zip(list(f), d.forcing):
+        theirs = sympy.sympify(text.replace("^", "**"))
+        assert sympy.simplify(ours.subs(rates).subs(plain) - theirs) == 0
+
+
+def test_check_agrees_for_every_shipped_example_it_can_take():
+    for name in SEED_CASES + ["double_pendulum", "heavy_top"]:
+        r = lagrange.Model.from_file(example(name)).check()
+        assert r.passed and bool(r), name
+        assert all(e["agrees"] and e["difference"] == "0" for e in r.equations)
+
+
+def read_csv(text):
+    rows = list(csv.reader(io.StringIO(text)))
+    return rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
+
+
+@pytest.mark.parametrize("name", SEED_CASES)
+def test_simulate_matches_the_clis_csv(name):
+    run = lagrange.Model.from_file(example(name)).simulate(3.0, dt_out=0.05)
+    header, rows = read_csv(cli("simulate", example(name), "--t-end", "3", "--dt-out", "0.05").stdout)
+    assert run.columns == header
+    assert len(run) == len(rows)
+    for i, c in enumerate(header):
+        assert np.max(np.abs(run[c] - rows[:, i])) <= 1e-12 * max(1.0, np.max(np.abs(rows[:, i]))), c
+    frame = run.to_pandas()
+    assert list(frame.columns) == header and frame.shape == rows.shape
+    assert run.summary["t_reached"] == 3.0
+
+
+def test_simulate_takes_set_init_inputs_and_method():
+    m = lagrange.Model.from_file(example("cart_pendulum_forced"))
+    run = m.simulate(1.0, dt_out=0.1, set={"k": 60}, init={"theta": 0.3},
+                     inputs={"f1": "sin(t)", "f2": "0"}, method="dop853", rtol=1e-10, atol=1e-12)
+    header, rows = read_csv(cli("simulate", example("cart_pendulum_forced"), "--t-end", "1", "--dt-out", "0.1",
+                                "--set", "k=60", "--init", "theta=0.3", "--input", "f1=sin(t)", "--input", "f2=0",
+                                "--method", "dop853", "--rtol", "1e-10", "--atol", "1e-12").stdout)
+    for i, c in enumerate(header):
+        assert np.allclose(run[c], rows[:, i], rtol=1e-12, atol=1e-12), c
+    with pytest.raises(ValueError):
+        m.simulate(1.0, method="euler")
+
+
+def test_a_failed_run_raises_simulation_error_with_where_and_what_it_had():
+    m = lagrange.Model.from_file(example("cart_pendulum_damped"))
+    with pytest.raises(lagrange.SimulationError) as info:
+        m.simulate(1.0, set={"m": 0.0})  # a massless rod: M is singular
+    e = info.value
+    assert "singular" in str(e) or "mass matrix" in str(e)
+    assert e.t == 0.0 and isinstance(e.partial, lagrange.SimulationResult)
+
+
+def test_ctrl_c_stops_a_long_run():
+    script = textwrap.dedent(f"""
+        import lagrange, time
+        m = lagrange.Model.from_file({example('cart_pendulum')!r})
+        print('started', flush=True)
+        try:
+            m.simulate(1e6, dt_out=1e3)  # ~6e7 steps: a minute's work
+        except KeyboardInterrupt:
+            print('interrupted', flush=True)
+    """)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(1.0)
+    started = time.time()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
+    assert "interrupted" in out
+    assert time.time() - started < 5
+
+
+def test_codegen_gives_the_clis_files():
+    files = lagrange.Model.from_file(example("double_pendulum")).codegen("python")
+    assert set(files) == {"double_pendulum.py", "example.py"}
+    assert "def rhs(t, y, u, p):" in files["double_pendulum.py"]
+    with pytest.raises(ValueError):
+        lagrange.Model.from_file(example("double_pendulum")).codegen("cobol")
+
+
+def grid_runs():
+    ks = np.linspace(10.0, 100.0, 100)
+    cs = np.linspace(0.0, 2.0, 100)
+    return {"k": ks, "c": cs}
+
+
+def test_a_sweep_is_the_same_locally_and_on_dask_and_failed_runs_are_rows():
+    from dask.distributed import Client, LocalCluster
+
+    m = lagrange.Model.from_file(example("cart_pendulum_damped"))
+    grid = grid_runs()
+    samples = [{"k": k, "c": c} for k in grid["k"] for c in grid["c"]]
+    samples.append({"k": 50.0, "c": 0.5, "m": 0.0})  # singular: a row with its error
+    assert len(samples) == 10_001
+    t0 = time.perf_counter()
+    local = lagrange.sweep(m, samples=samples, t_end=10.0)
+    t_local = time.perf_counter() - t0
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            t0 = time.perf_counter()
+            remote = lagrange.sweep(m, samples=samples, t_end=10.0, client=client, batch_size=500)
+            t_dask = time.perf_counter() - t0
+    assert len(local) == 10_001 and list(local.columns) == list(remote.columns)
+    assert local.drop(columns=["error"]).equals(remote.drop(columns=["error"]))
+    assert list(local["error"].isna()) == list(remote["error"].isna())
+    assert local["error"].isna().sum() == 10_000
+    failed = local.iloc[-1]
+    assert "singular" in failed["error"] or "mass matrix" in failed["error"]
+    # each row is the single run with its values
+    one = m.simulate(10.0, set={"k": samples[1234]["k"], "c": samples[1234]["c"]})
+    row = local.iloc[1234]
+    for s in m.states:
+        assert row[f"final_{s}"] == one[s][-1]
+        assert row[f"max_{s}"] == np.max(np.abs(one[s]))
+    # the figures for the record
+    t0 = time.perf_counter()
+    for _ in range(20):
+        m.simulate(10.0)
+    t_single = (time.perf_counter() - t0) / 20
+    print(f"\nsweep of 10 001 runs: local {10_001 / t_local:.0f} runs/s ({t_local:.2f} s), "
+          f"Dask LocalCluster (2 workers) {10_001 / t_dask:.0f} runs/s ({t_dask:.2f} s); "
+          f"one simulate call {t_single * 1e3:.2f} ms, i.e. {t_single * 10_001 / t_local:.1f}x the sweep's per-run wall time")
+
+
+def test_a_grid_sweep_and_its_outputs():
+    m = lagrange.Model.from_file(example("cart_pendulum_damped"))
+    frame = lagrange.sweep(m, {"k": [20, 40], "theta": [0.1, 0.5]}, t_end=1.0, outputs=["final_theta", "energy_error"])
+    assert list(frame.columns) == ["k", "theta", "error", "final_theta", "energy_error"]
+    assert len(frame) == 4 and frame["error"].isna().all()
+    with pytest.raises(ValueError):
+        lagrange.sweep(m, {"kk": [1.0]}, t_end=1.0)
+    with pytest.raises(ValueError):
+        lagrange.sweep(m, t_end=1.0)
