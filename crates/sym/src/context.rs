@@ -875,14 +875,18 @@ impl Context {
                 let root = self.num(root);
                 return self.pow(root, Rational::int(p));
             }
+            let whole = p.div_euclid(r as i64);
             if !q.is_negative() && p.unsigned_abs() > r as u64 {
-                // 2^(3/2) -> 2 * 2^(1/2): integer part of the exponent folded out
-                let whole = p.div_euclid(r as i64);
-                let frac = Rational::new(p.rem_euclid(r as i64), r as i64);
-                let a = self.pow_number(q.clone(), Rational::int(whole));
-                let b = self.num(q);
-                let b = self.intern(Node::Pow(b, frac));
-                return self.mul(&[a, b]);
+                // 2^(3/2) -> 2 * 2^(1/2): integer part of the exponent folded out,
+                // when it is a number (else the product would merge back into
+                // this power, and so on without end)
+                if let Some(a) = q.pow(whole) {
+                    let frac = Rational::new(p.rem_euclid(r as i64), r as i64);
+                    let a = self.num(a);
+                    let b = self.num(q);
+                    let b = self.intern(Node::Pow(b, frac));
+                    return self.mul(&[a, b]);
+                }
             }
         }
         let b = self.num(q);

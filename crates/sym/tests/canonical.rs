@@ -387,6 +387,11 @@ fn powers_of_long_decimals_stay_powers() {
     // a short decimal's power is still exact
     let e = cx.parse("0.5^20").unwrap();
     assert_eq!(cx.to_plain(e), "1/1048576");
+    // and a fractional power of such a number neither loops nor overflows the
+    // stack splitting off its whole part (found by fuzzing the reader)
+    let e = cx.parse(&format!("{digits}^(7/3)*{digits}^(1/3)")).unwrap();
+    let expected = (0.3 + 4.0 / 90.0_f64).powf(8.0 / 3.0);
+    assert!((cx.eval(e, &|_| None) / expected - 1.0).abs() < 1e-12);
 }
 
 #[test]
