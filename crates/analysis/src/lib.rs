@@ -21,6 +21,7 @@
 
 mod equilibria;
 mod error;
+pub mod json;
 mod linearize;
 mod modes;
 

@@ -6,7 +6,6 @@ use crate::load::{derive, load, write_output, BudgetArgs, Failure};
 use crate::outputs::{check_distinct, plot_format, Role};
 use analysis::{Equilibrium, Linearization, Modes};
 use report::{Document, Item, Label, Section};
-use serde_json::{json, Value};
 use std::process::ExitCode;
 use sym::Id;
 
@@ -245,7 +244,7 @@ pub fn linearize(args: LinearizeArgs) -> Result<ExitCode, Failure> {
     let modes = analysis::modes(&lin);
     let text = match args.format {
         crate::FormatArg::Json => {
-            let v = linearization_json(&file.model, &lin, &modes);
+            let v = analysis::json::linearization(&file.model, &lin, &modes);
             format!(
                 "{}\n",
                 serde_json::to_string_pretty(&v).map_err(|e| Failure::Io(e.to_string()))?
@@ -278,12 +277,6 @@ pub fn linearize(args: LinearizeArgs) -> Result<ExitCode, Failure> {
             .map_err(|e| Failure::Io(format!("cannot draw `{path}`: {e}")))?;
     }
     Ok(ExitCode::SUCCESS)
-}
-
-fn numbers(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows())
-        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-        .collect()
 }
 
 fn display(cx: &mut sym::Context, m: &[Vec<Id>]) -> Vec<Vec<Id>> {
@@ -437,13 +430,25 @@ fn linearization_document(model: &mut mech::Model, lin: &Linearization, modes: &
         lin.inputs.join(", "),
         lin.outputs.join(", ")
     ))];
-    items.push(Item::Numbers(label("A", "A"), numbers(&lin.a)));
+    items.push(Item::Numbers(
+        label("A", "A"),
+        analysis::json::numbers(&lin.a),
+    ));
     if lin.b.ncols() > 0 {
-        items.push(Item::Numbers(label("B", "B"), numbers(&lin.b)));
+        items.push(Item::Numbers(
+            label("B", "B"),
+            analysis::json::numbers(&lin.b),
+        ));
     }
-    items.push(Item::Numbers(label("C", "C"), numbers(&lin.c)));
+    items.push(Item::Numbers(
+        label("C", "C"),
+        analysis::json::numbers(&lin.c),
+    ));
     if lin.d.ncols() > 0 {
-        items.push(Item::Numbers(label("D", "D"), numbers(&lin.d)));
+        items.push(Item::Numbers(
+            label("D", "D"),
+            analysis::json::numbers(&lin.d),
+        ));
     }
     sections.push(Section {
         title: "State space".into(),
@@ -458,64 +463,6 @@ fn linearization_document(model: &mut mech::Model, lin: &Linearization, modes: &
         subject: "Linearization".into(),
         sections,
     }
-}
-
-fn eigen_json(modes: &Modes) -> Value {
-    json!({
-        "stability": format!("{:?}", modes.stability).to_lowercase(),
-        "undamped": modes.undamped.iter().map(|m| json!({
-            "omega_squared": m.omega_squared,
-            "omega": if m.omega.is_finite() { json!(m.omega) } else { Value::Null },
-            "frequency_hz": if m.omega.is_finite() { json!(m.hertz()) } else { Value::Null },
-            "shape": m.shape,
-        })).collect::<Vec<_>>(),
-        "eigenvalues": modes.eigenvalues.iter().map(|e| json!({
-            "re": e.re,
-            "im": e.im,
-            "natural_frequency": e.natural(),
-            "damping_ratio": if e.damping_ratio().is_finite() { json!(e.damping_ratio()) } else { Value::Null },
-        })).collect::<Vec<_>>(),
-    })
-}
-
-fn linearization_json(model: &mech::Model, lin: &Linearization, modes: &Modes) -> Value {
-    let cx = &model.cx;
-    let n = lin.numeric.mass.len();
-    let sym = |m: &[Vec<Id>]| -> Value {
-        json!(m
-            .iter()
-            .map(|r| r.iter().map(|&e| cx.to_plain(e)).collect::<Vec<_>>())
-            .collect::<Vec<_>>())
-    };
-    let about: serde_json::Map<String, Value> = (0..n)
-        .map(|i| (lin.states[i].clone(), json!(cx.to_plain(lin.point.q[i]))))
-        .chain((0..n).map(|i| {
-            (
-                lin.states[n + i].clone(),
-                json!(cx.to_plain(lin.point.qd[i])),
-            )
-        }))
-        .collect();
-    json!({
-        "model": model.name,
-        "about": about,
-        "equilibrium": lin.equilibrium,
-        "states": lin.states,
-        "inputs": lin.inputs,
-        "outputs": lin.outputs,
-        "symbolic": lin.symbolic.as_ref().map(|s| json!({
-            "M0": sym(&s.mass), "C0": sym(&s.damping), "K0": sym(&s.stiffness), "B0": sym(&s.input),
-        })),
-        "M0": lin.numeric.mass,
-        "C0": lin.numeric.damping,
-        "K0": lin.numeric.stiffness,
-        "B0": lin.numeric.input,
-        "A": numbers(&lin.a),
-        "B": numbers(&lin.b),
-        "C": numbers(&lin.c),
-        "D": numbers(&lin.d),
-        "modes": eigen_json(modes),
-    })
 }
 
 /// Runs `equilibria`.
@@ -565,7 +512,7 @@ pub fn equilibria(args: EquilibriaArgs) -> Result<ExitCode, Failure> {
         .map_err(|e| analysis_failure(&file, e))?;
     let text = match args.format {
         crate::FormatArg::Json => {
-            let v = equilibria_json(&file.model, &found);
+            let v = analysis::json::equilibria(&file.model, &found);
             format!(
                 "{}\n",
                 serde_json::to_string_pretty(&v).map_err(|e| Failure::Io(e.to_string()))?
@@ -623,22 +570,4 @@ fn equilibria_text(model: &mech::Model, found: &[Equilibrium]) -> String {
         out.push('\n');
     }
     out
-}
-
-fn equilibria_json(model: &mech::Model, found: &[Equilibrium]) -> Value {
-    let names: Vec<String> = model
-        .coordinates
-        .iter()
-        .map(|c| model.cx.symbol(c.symbol).name.clone())
-        .collect();
-    json!({
-        "model": model.name,
-        "coordinates": names,
-        "equilibria": found.iter().map(|e| json!({
-            "q": e.q,
-            "exact": e.exact.iter().map(|&x| model.cx.to_plain(x)).collect::<Vec<_>>(),
-            "stability": format!("{:?}", e.stability()).to_lowercase(),
-            "modes": eigen_json(&e.modes),
-        })).collect::<Vec<_>>(),
-    })
 }

@@ -397,6 +397,142 @@ fn generate_code<'py>(
     Ok(out)
 }
 
+/// The parameter values (the model's, with `set` overriding) and the point at
+/// rest at q = 0 with the inputs held at `inputs` (constants), as the CLI's
+/// `--set` and `--input` give them.
+fn values_and_point(
+    f: &mut model::ModelFile,
+    set: &[(String, f64)],
+    inputs: &[(String, String)],
+) -> PyResult<(std::collections::HashMap<sym::SymId, f64>, analysis::Point)> {
+    let mut overrides = Vec::new();
+    for (k, v) in set {
+        let p = f
+            .model
+            .parameters
+            .iter()
+            .find(|p| f.model.cx.symbol(p.symbol).name == *k)
+            .ok_or_else(|| {
+                PyValueError::new_err(format!("`{k}` is not a parameter of the model"))
+            })?;
+        overrides.push((p.symbol, *v));
+    }
+    let values = f.model.parameter_values(&overrides);
+    let n = f.model.coordinates.len();
+    let zero = f.model.cx.zero();
+    let mut point = analysis::Point::at_rest(&mut f.model, vec![zero; n]);
+    for (k, v) in inputs {
+        let e = f.input_definition(k, v).map_err(PyValueError::new_err)?;
+        let i = f
+            .model
+            .inputs
+            .iter()
+            .position(|i| f.model.cx.symbol(i.symbol).name == *k)
+            .ok_or_else(|| PyValueError::new_err(format!("`{k}` is not an input")))?;
+        point.u[i] = e;
+    }
+    Ok((values, point))
+}
+
+/// `linearize(text, file, about, set, inputs, outputs)`: the JSON of
+/// `lagrange linearize --format json` (about: `[(coordinate or rate, value)]`;
+/// empty: the equilibrium nearest the initial configuration).
+#[pyfunction]
+fn linearize(
+    py: Python<'_>,
+    text: &str,
+    file: &str,
+    about: Vec<(String, String)>,
+    set: Vec<(String, f64)>,
+    inputs: Vec<(String, String)>,
+    outputs: Vec<(String, String)>,
+) -> PyResult<String> {
+    let (mut f, d) = derived(py, text, file)?;
+    let fail = |e: analysis::AnalysisError| LagrangeError::new_err(e.to_string());
+    analysis::linearizable(&d).map_err(fail)?;
+    let (values, mut point) = values_and_point(&mut f, &set, &inputs)?;
+    if about.is_empty() {
+        let options = analysis::Options {
+            ranges: Vec::new(),
+            starts: 0,
+        };
+        let eq = analysis::equilibria(&mut f.model, &d, &point, &values, &options).map_err(fail)?;
+        let e = eq.first().ok_or_else(|| {
+            LagrangeError::new_err("no equilibrium near the initial configuration: give `about`")
+        })?;
+        point.q = e.exact.clone();
+    }
+    for (k, v) in &about {
+        let e = f
+            .constant(&format!("about {k}"), v)
+            .map_err(PyValueError::new_err)?;
+        let m = &f.model;
+        match m.coordinates.iter().enumerate().find_map(|(i, c)| {
+            if m.cx.symbol(c.symbol).name == *k {
+                Some((i, false))
+            } else if m.cx.symbol(c.velocity).name == *k {
+                Some((i, true))
+            } else {
+                None
+            }
+        }) {
+            Some((i, false)) => point.q[i] = e,
+            Some((i, true)) => point.qd[i] = e,
+            None => {
+                return Err(PyValueError::new_err(format!(
+                    "about: `{k}` is not a coordinate or a rate of the model"
+                )))
+            }
+        }
+    }
+    let mut outs = Vec::new();
+    for (name, expr) in &outputs {
+        let e = f
+            .motion_expression(&format!("output {name}"), expr)
+            .map_err(PyValueError::new_err)?;
+        outs.push((name.clone(), e));
+    }
+    let lin = analysis::linearize(&mut f.model, &d, &point, &outs, &values).map_err(fail)?;
+    let modes = analysis::modes(&lin);
+    Ok(analysis::json::linearization(&f.model, &lin, &modes).to_string())
+}
+
+/// `equilibria(text, file, set, inputs, starts)`: the JSON of
+/// `lagrange equilibria --format json`.
+#[pyfunction]
+fn equilibria(
+    py: Python<'_>,
+    text: &str,
+    file: &str,
+    set: Vec<(String, f64)>,
+    inputs: Vec<(String, String)>,
+    starts: usize,
+) -> PyResult<String> {
+    let (mut f, d) = derived(py, text, file)?;
+    let fail = |e: analysis::AnalysisError| LagrangeError::new_err(e.to_string());
+    analysis::linearizable(&d).map_err(fail)?;
+    let (values, point) = values_and_point(&mut f, &set, &inputs)?;
+    let options = analysis::Options {
+        ranges: Vec::new(),
+        starts,
+    };
+    let found = analysis::equilibria(&mut f.model, &d, &point, &values, &options).map_err(fail)?;
+    Ok(analysis::json::equilibria(&f.model, &found).to_string())
+}
+
+/// `fmu(text, file, path, cc)`: builds the FMU `lagrange fmu` builds, at `path`.
+#[pyfunction]
+fn fmu(py: Python<'_>, text: &str, file: &str, path: &str, cc: &str) -> PyResult<usize> {
+    let (mut f, d) = derived(py, text, file)?;
+    let sys =
+        ::codegen::system(&mut f.model, &d).map_err(|e| LagrangeError::new_err(e.to_string()))?;
+    let work = tempfile::tempdir().map_err(|e| LagrangeError::new_err(e.to_string()))?;
+    let bytes = ::codegen::build_fmu(&sys, cc, work.path())
+        .map_err(|e| LagrangeError::new_err(e.to_string()))?;
+    std::fs::write(path, &bytes).map_err(|e| LagrangeError::new_err(format!("{path}: {e}")))?;
+    Ok(bytes.len())
+}
+
 /// The native module.
 #[pymodule]
 fn _lagrange(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -410,5 +546,8 @@ fn _lagrange(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_runs, m)?)?;
     m.add_function(wrap_pyfunction!(generate_code, m)?)?;
+    m.add_function(wrap_pyfunction!(linearize, m)?)?;
+    m.add_function(wrap_pyfunction!(equilibria, m)?)?;
+    m.add_function(wrap_pyfunction!(fmu, m)?)?;
     Ok(())
 }

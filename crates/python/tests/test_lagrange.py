@@ -233,3 +233,41 @@ def test_a_grid_sweep_and_its_outputs():
         lagrange.sweep(m, {"kk": [1.0]}, t_end=1.0)
     with pytest.raises(ValueError):
         lagrange.sweep(m, t_end=1.0)
+
+
+def test_linearize_and_equilibria_are_the_clis():
+    import json
+
+    m = lagrange.Model.from_file(example("cart_pendulum"))
+    lin = m.linearize(about={"X": 0, "theta": 0})
+    theirs = json.loads(cli("linearize", example("cart_pendulum"), "--about", "X=0,theta=0", "--format", "json").stdout)
+    assert lin.json == theirs
+    assert lin.equilibrium and lin.stability == theirs["modes"]["stability"]
+    assert lin.M0.shape == (2, 2) and lin.A.shape == (4, 4)
+    # seed case (a), by hand: det(K0 - w^2 M0) = 0 with M0 = [[M+m, ml/2], [ml/2, ml^2/3]], K0 = diag(k, mgl/2)
+    M, mm, l, k, g = 2.0, 1.0, 0.8, 50.0, 9.81
+    a = (M + mm) * mm * l**2 / 3 - mm**2 * l**2 / 4
+    b = -(k * mm * l**2 / 3 + (M + mm) * mm * g * l / 2)
+    c = k * mm * g * l / 2
+    w2 = sorted([(-b - np.sqrt(b * b - 4 * a * c)) / (2 * a), (-b + np.sqrt(b * b - 4 * a * c)) / (2 * a)])
+    assert np.allclose(sorted(lin.frequencies), np.sqrt(w2), rtol=1e-9)
+    inverted = m.linearize(about={"X": 0, "theta": "pi"})
+    assert inverted.stability == "unstable"
+    found = m.equilibria()
+    theirs = json.loads(cli("equilibria", example("cart_pendulum"), "--format", "json").stdout)["equilibria"]
+    assert found == theirs
+    assert {e["stability"] for e in found} == {"stable", "unstable"}
+
+
+def test_fmu_writes_the_clis_fmu(tmp_path):
+    import zipfile
+
+    m = lagrange.Model.from_file(example("double_pendulum"))
+    size = m.fmu(tmp_path / "dp.fmu")
+    assert size == os.path.getsize(tmp_path / "dp.fmu")
+    names = zipfile.ZipFile(tmp_path / "dp.fmu").namelist()
+    assert "modelDescription.xml" in names and "binaries/linux64/double_pendulum.so" in names
+    cli("fmu", example("double_pendulum"), "-o", str(tmp_path / "cli.fmu"))
+    ours = zipfile.ZipFile(tmp_path / "dp.fmu").read("modelDescription.xml")
+    theirs = zipfile.ZipFile(tmp_path / "cli.fmu").read("modelDescription.xml")
+    assert ours == theirs

@@ -30,6 +30,7 @@ __all__ = [
     "Model",
     "Derivation",
     "CheckResult",
+    "Linearization",
     "SimulationResult",
     "sweep",
     "LagrangeError",
@@ -124,6 +125,44 @@ class Model:
     def codegen(self, lang: str) -> dict[str, str]:
         """The module ``lagrange codegen`` writes, as ``{file name: text}``."""
         return _lagrange.codegen(self.text, self.file, lang)
+
+    def fmu(self, path: str | os.PathLike[str], cc: str = "cc") -> int:
+        """Builds the FMI 2.0 FMU ``lagrange fmu`` builds at ``path``; its size in bytes."""
+        return _lagrange.fmu(self.text, self.file, os.fspath(path), cc)
+
+    def linearize(
+        self,
+        about: Mapping[str, Any] | None = None,
+        set: Mapping[str, float] | None = None,
+        inputs: Mapping[str, Any] | None = None,
+        outputs: Mapping[str, str] | None = None,
+    ) -> "Linearization":
+        """M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu about ``about`` (coordinates and rates,
+        values or expressions such as ``"pi"``; default: the equilibrium nearest
+        the initial configuration), the state space A, B, C, D (``outputs``:
+        name -> expression; default the coordinates) and the modes."""
+        raw = _lagrange.linearize(
+            self.text,
+            self.file,
+            [(k, str(v)) for k, v in (about or {}).items()],
+            _pairs(set),
+            [(k, str(v)) for k, v in (inputs or {}).items()],
+            [(k, str(v)) for k, v in (outputs or {}).items()],
+        )
+        return Linearization(json.loads(raw))
+
+    def equilibria(
+        self,
+        set: Mapping[str, float] | None = None,
+        inputs: Mapping[str, Any] | None = None,
+        starts: int = 256,
+    ) -> list[dict[str, Any]]:
+        """Every equilibrium found from ``starts`` starting points, each with
+        ``q``, ``exact`` (strings), ``stability`` and ``modes``."""
+        raw = _lagrange.equilibria(
+            self.text, self.file, _pairs(set), [(k, str(v)) for k, v in (inputs or {}).items()], int(starts)
+        )
+        return json.loads(raw)["equilibria"]
 
 
 def _pairs(values: Mapping[str, float] | None) -> list[tuple[str, float]]:
@@ -239,6 +278,31 @@ class Derivation:
 def _latex(e: str) -> str:
     """A model-syntax expression in LaTeX (plain, for the notebook preview)."""
     return e.replace("*", " ").replace("_ddot", "''").replace("_dot", "'")
+
+
+class Linearization:
+    """A linearization: the matrices as NumPy arrays (``M0``, ``C0``, ``K0``,
+    ``B0``, ``A``, ``B``, ``C``, ``D``), ``symbolic`` (strings, at an exact
+    equilibrium), ``frequencies`` (rad/s), ``eigenvalues`` (complex),
+    ``stability``; ``json`` is what ``lagrange linearize --format json`` writes."""
+
+    def __init__(self, raw: Mapping[str, Any]) -> None:
+        self.json: dict[str, Any] = dict(raw)
+        for key in ["M0", "C0", "K0", "B0", "A", "B", "C", "D"]:
+            setattr(self, key, np.array(raw[key], dtype=float))
+        self.states: list[str] = raw["states"]
+        self.inputs: list[str] = raw["inputs"]
+        self.outputs: list[str] = raw["outputs"]
+        self.equilibrium: bool = raw["equilibrium"]
+        self.symbolic: dict[str, Any] | None = raw["symbolic"]
+        modes = raw["modes"]
+        self.stability: str = modes["stability"]
+        self.frequencies = np.array([m["omega"] if m["omega"] is not None else np.nan for m in modes["undamped"]])
+        self.shapes = np.array([m["shape"] for m in modes["undamped"]])
+        self.eigenvalues = np.array([complex(e["re"], e["im"]) for e in modes["eigenvalues"]])
+
+    def __repr__(self) -> str:
+        return f"Linearization({self.stability}, frequencies {self.frequencies} rad/s)"
 
 
 class CheckResult:
