@@ -122,11 +122,34 @@ fn read<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<'py, PyD
     Ok(out)
 }
 
-/// `derive(text, file)`: the derivation as the CLI's JSON (a string) and its
-/// text, LaTeX and Markdown reports.
+/// `derive(text, file, independent)`: the derivation as the CLI's JSON (a
+/// string) and its text, LaTeX and Markdown reports; with `independent` (a list
+/// of coordinate names, empty for lagrange's choice) the minimal equations of a
+/// constrained model too, as `derive --eliminate` / `--independent` give them.
 #[pyfunction]
-fn derive<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<'py, PyDict>> {
-    let (mut f, d) = derived(py, text, file)?;
+#[pyo3(signature = (text, file, independent=None))]
+fn derive<'py>(
+    py: Python<'py>,
+    text: &str,
+    file: &str,
+    independent: Option<Vec<String>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (mut f, mut d) = derived(py, text, file)?;
+    if let Some(names) = independent {
+        let mut chosen = Vec::new();
+        for name in &names {
+            let i = f
+                .model
+                .coordinates
+                .iter()
+                .position(|c| f.model.cx.symbol(c.symbol).name == *name)
+                .ok_or_else(|| PyValueError::new_err(format!("`{name}` is not a coordinate")))?;
+            chosen.push(i);
+        }
+        let chosen = (!chosen.is_empty()).then_some(chosen);
+        mech::constraints::eliminate_dependent(&mut f.model, &mut d, chosen.as_deref())
+            .map_err(|e| DerivationError::new_err(e.to_string()))?;
+    }
     let out = PyDict::new(py);
     for (key, format) in [
         ("json", report::Format::Json),

@@ -271,3 +271,16 @@ def test_fmu_writes_the_clis_fmu(tmp_path):
     ours = zipfile.ZipFile(tmp_path / "dp.fmu").read("modelDescription.xml")
     theirs = zipfile.ZipFile(tmp_path / "cli.fmu").read("modelDescription.xml")
     assert ours == theirs
+
+
+def test_derive_eliminate_gives_the_clis_minimal_equations():
+    import json
+
+    m = lagrange.Model.from_file(example("four_bar"))
+    ours = m.derive(eliminate=True).json
+    theirs = json.loads(cli("derive", example("four_bar"), "--eliminate", "--format", "json").stdout)
+    assert ours == theirs and "minimal" in ours
+    chosen = m.derive(independent=["th2"]).json
+    assert chosen == json.loads(cli("derive", example("four_bar"), "--independent", "th2", "--format", "json").stdout)
+    with pytest.raises(ValueError):
+        m.derive(independent=["nope"])

@@ -77,9 +77,14 @@ class Model:
     def __repr__(self) -> str:
         return f"Model({self.name!r}: states {self.states})"
 
-    def derive(self) -> "Derivation":
-        """The equations of motion, every step (raises :class:`DerivationError`)."""
-        return Derivation(_lagrange.derive(self.text, self.file))
+    def derive(self, eliminate: bool = False, independent: Sequence[str] | None = None) -> "Derivation":
+        """The equations of motion, every step (raises :class:`DerivationError`).
+
+        For a constrained model, ``eliminate=True`` adds the minimal equations in
+        independent coordinates (lagrange's choice, or ``independent``), as
+        ``lagrange derive --eliminate`` / ``--independent`` do."""
+        chosen = list(independent) if independent is not None else ([] if eliminate else None)
+        return Derivation(_lagrange.derive(self.text, self.file, chosen))
 
     def check(self) -> "CheckResult":
         """Derives the equations a second way (Newton–Euler) and compares."""
