@@ -469,16 +469,7 @@ fn linearization_document(model: &mut mech::Model, lin: &Linearization, modes: &
 pub fn equilibria(args: EquilibriaArgs) -> Result<ExitCode, Failure> {
     let mut file = load(&args.model)?;
     if let Some(o) = &args.out {
-        check_distinct(&[
-            Role {
-                what: "the model",
-                path: &file.file.clone(),
-            },
-            Role {
-                what: "-o",
-                path: o,
-            },
-        ])?;
+        crate::outputs::check_output(&file.file.clone(), o)?;
     }
     let d = derive(&mut file, args.budget)?;
     analysis::linearizable(&d).map_err(|e| analysis_failure(&file, e))?;

@@ -2,7 +2,6 @@
 //! [--eliminate] [--independent Q1,Q2,…]`.
 
 use crate::load::{derive, load, write_output, BudgetArgs, Failure};
-use crate::outputs::{check_distinct, Role};
 use std::process::ExitCode;
 
 /// Whether (and in which coordinates) to add the minimal equations.
@@ -23,16 +22,7 @@ pub fn run(
 ) -> Result<ExitCode, Failure> {
     let mut file = load(path)?;
     if let Some(out) = out {
-        check_distinct(&[
-            Role {
-                what: "the model",
-                path: &file.file,
-            },
-            Role {
-                what: "-o",
-                path: out,
-            },
-        ])?;
+        crate::outputs::check_output(&file.file, out)?;
     }
     let mut d = derive(&mut file, budget)?;
     if minimal.wanted {

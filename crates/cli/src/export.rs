@@ -134,16 +134,7 @@ pub fn fmu(args: FmuArgs) -> Result<ExitCode, Failure> {
     }
     let mut file = crate::load::load(&args.model)?;
     let model_path = file.file.clone();
-    crate::outputs::check_distinct(&[
-        crate::outputs::Role {
-            what: "the model",
-            path: &model_path,
-        },
-        crate::outputs::Role {
-            what: "-o",
-            path: &args.out,
-        },
-    ])?;
+    crate::outputs::check_output(&model_path, &args.out)?;
     let d = crate::load::derive(&mut file, args.budget)?;
     let sys = codegen::system(&mut file.model, &d)
         .map_err(|e| Failure::Input(format!("{}: {e}", file.file)))?;

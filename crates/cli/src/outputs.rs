@@ -27,6 +27,20 @@ fn resolved(path: &str) -> Option<PathBuf> {
     Some(parent.join(name))
 }
 
+/// [`check_distinct`] for a command with one output, `-o`: it must not be the model.
+pub fn check_output(model: &str, out: &str) -> Result<(), Failure> {
+    check_distinct(&[
+        Role {
+            what: "the model",
+            path: model,
+        },
+        Role {
+            what: "-o",
+            path: out,
+        },
+    ])
+}
+
 /// Fails when two of `paths` name the same file (an output would overwrite the
 /// model or another output), or when an output's directory does not exist. The
 /// first entry is the input; the rest are outputs.

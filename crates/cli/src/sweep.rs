@@ -3,7 +3,6 @@
 //! core, one CSV row each (failed runs too, with their error).
 
 use crate::load::{BudgetArgs, Failure};
-use crate::outputs::{check_distinct, Role};
 use crate::simulate::{options, Integration};
 use std::process::ExitCode;
 
@@ -50,16 +49,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
     // the model read and derived once here, for its errors with their places
     let (file, _) = crate::load::derived(&args.model, args.budget)?;
     if let Some(o) = &args.out {
-        check_distinct(&[
-            Role {
-                what: "the model",
-                path: &file.file,
-            },
-            Role {
-                what: "-o",
-                path: o,
-            },
-        ])?;
+        crate::outputs::check_output(&file.file, o)?;
     }
     let states = sweep::state_names(&file.model);
     let text = file.text.clone();
