@@ -556,6 +556,15 @@ fn fmu(py: Python<'_>, text: &str, file: &str, path: &str, cc: &str) -> PyResult
     Ok(bytes.len())
 }
 
+/// `example_chain(links)`: the model file `lagrange example chain --links N` writes.
+#[pyfunction]
+fn example_chain(links: usize) -> PyResult<String> {
+    if links == 0 {
+        return Err(PyValueError::new_err("links must be at least 1"));
+    }
+    Ok(model::generate::chain(links))
+}
+
 /// The native module.
 #[pymodule]
 fn _lagrange(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -572,5 +581,6 @@ fn _lagrange(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(linearize, m)?)?;
     m.add_function(wrap_pyfunction!(equilibria, m)?)?;
     m.add_function(wrap_pyfunction!(fmu, m)?)?;
+    m.add_function(wrap_pyfunction!(example_chain, m)?)?;
     Ok(())
 }

@@ -284,3 +284,11 @@ def test_derive_eliminate_gives_the_clis_minimal_equations():
     assert chosen == json.loads(cli("derive", example("four_bar"), "--independent", "th2", "--format", "json").stdout)
     with pytest.raises(ValueError):
         m.derive(independent=["nope"])
+
+
+def test_the_chain_example_is_the_clis():
+    m = lagrange.Model.chain(3)
+    assert m.text == cli("example", "chain", "--links", "3").stdout
+    assert len(m.states) == 2 * 4  # the cart and three links
+    with pytest.raises(ValueError):
+        lagrange.Model.chain(0)

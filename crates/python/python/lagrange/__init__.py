@@ -74,6 +74,11 @@ class Model:
         """Reads a model from its text; ``name`` is the file name errors give."""
         return cls(text, name)
 
+    @classmethod
+    def chain(cls, links: int) -> "Model":
+        """The N-link pendulum on a spring-mounted cart (``lagrange example chain --links N``)."""
+        return cls(_lagrange.example_chain(int(links)), f"chain{int(links)}.lag")
+
     def __repr__(self) -> str:
         return f"Model({self.name!r}: states {self.states})"
 
