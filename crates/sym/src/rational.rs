@@ -175,7 +175,7 @@ impl Rational {
     }
 
     /// The most bits (numerator and denominator together) a power may have.
-    pub const MAX_POWER_BITS: u64 = 1 << 14;
+    pub const MAX_POWER_BITS: u64 = 1 << 12;
 
     /// Bits of the numerator and the denominator together.
     fn bits(&self) -> u64 {
