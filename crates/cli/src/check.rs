@@ -128,10 +128,14 @@ pub fn run(path: &str, args: CheckArgs, budget: BudgetArgs) -> Result<ExitCode, 
             crate::given::report(&mut file, &r, &derived_dims, hand.as_ref(), passed, latex)
         );
     } else if args.format == Format::Json {
-        let v = crate::given::json(
-            &mut file,
+        let v = report::check::json(
+            &file,
             &r,
-            pd.as_ref(),
+            pd.as_ref().map(|p| report::check::Definite {
+                positive: p.positive,
+                checked: p.checked,
+                undefined: p.undefined,
+            }),
             &derived_dims,
             hand.as_ref(),
             passed,

@@ -162,25 +162,55 @@ fn derive<'py>(
     Ok(out)
 }
 
-/// `check(text, file)`: `{"passed", "symmetric", "equations": [{"coordinate",
-/// "agrees", "difference"}]}` — Lagrange against Newton–Euler.
+/// `check(text, file, given, samples)`: the JSON of `lagrange check --format
+/// json` — Lagrange against Newton–Euler, M's positive definiteness at
+/// `samples` states, dimensions, and with `given = (path, text)` a hand
+/// derivation step by step.
 #[pyfunction]
-fn check<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<'py, PyDict>> {
+#[pyo3(signature = (text, file, given=None, samples=32))]
+fn check(
+    py: Python<'_>,
+    text: &str,
+    file: &str,
+    given: Option<(String, String)>,
+    samples: usize,
+) -> PyResult<String> {
     let (mut f, d) = derived(py, text, file)?;
+    let hand = match given {
+        Some((path, hand_text)) => {
+            let hand = f
+                .read_hand(&path, &hand_text)
+                .map_err(|e| model_error(py, &e))?;
+            let results = mech::verify::verify(&mut f.model, &d, &hand.steps);
+            Some((hand, results))
+        }
+        None => None,
+    };
     let r = mech::check(&mut f.model, &d, &Default::default());
-    let out = PyDict::new(py);
-    out.set_item("passed", r.passed())?;
-    out.set_item("symmetric", r.symmetric)?;
-    let eqs = PyList::empty(py);
-    for e in &r.equations {
-        let x = PyDict::new(py);
-        x.set_item("coordinate", e.coordinate.clone())?;
-        x.set_item("agrees", e.agrees)?;
-        x.set_item("difference", f.model.cx.to_plain(e.difference))?;
-        eqs.append(x)?;
-    }
-    out.set_item("equations", eqs)?;
-    Ok(out)
+    let pd = if d.frictions.is_empty() {
+        Some(
+            sim::definiteness(&mut f.model, &d, samples)
+                .map_err(|e| LagrangeError::new_err(e.to_string()))?,
+        )
+    } else {
+        None
+    };
+    let derived_dims = mech::dimensions::derivation_dimensions(&f.model, &d);
+    let definite = pd.as_ref().is_none_or(|p| p.positive == p.checked);
+    let dims_hold = f.dimensions.problems.is_empty() && derived_dims.is_empty();
+    let hand_holds = hand.as_ref().is_none_or(|(h, results)| {
+        h.dimensions.problems.is_empty()
+            && results
+                .iter()
+                .all(|x| matches!(x.status, mech::verify::Status::Equal { .. }))
+    });
+    let passed = r.passed() && definite && dims_hold && hand_holds;
+    let pd = pd.map(|p| report::check::Definite {
+        positive: p.positive,
+        checked: p.checked,
+        undefined: p.undefined,
+    });
+    Ok(report::check::json(&f, &r, pd, &derived_dims, hand.as_ref(), passed).to_string())
 }
 
 /// Integration options from the keyword arguments.

@@ -292,3 +292,18 @@ def test_the_chain_example_is_the_clis():
     assert len(m.states) == 2 * 4  # the cart and three links
     with pytest.raises(ValueError):
         lagrange.Model.chain(0)
+
+
+def test_check_given_is_the_clis():
+    import json
+
+    m = lagrange.Model.from_file(example("cart_pendulum"))
+    hand = os.path.join(EXAMPLES, "lecture_as_printed", "case_a.hand")
+    ours = m.check(given=hand)
+    out = cli("check", example("cart_pendulum"), "--given", hand, "--format", "json")
+    theirs = json.loads(out.stdout)
+    assert ours.json == theirs
+    # the lecture as printed has slips: the check fails, as the CLI's exit status says
+    assert not ours.passed and out.returncode == 1
+    assert any(s["status"] == "differs" for s in ours.given["steps"])
+    assert m.check().json == json.loads(cli("check", example("cart_pendulum"), "--format", "json").stdout)

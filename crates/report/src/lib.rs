@@ -16,6 +16,7 @@ mod json;
 mod render;
 
 pub use document::{build as build_document, Document, Item, Label, Section};
+pub mod check;
 pub use json::{to_json, SCHEMA};
 pub use render::{latex as render_latex, markdown as render_markdown, number, text as render_text};
 

@@ -91,9 +91,17 @@ class Model:
         chosen = list(independent) if independent is not None else ([] if eliminate else None)
         return Derivation(_lagrange.derive(self.text, self.file, chosen))
 
-    def check(self) -> "CheckResult":
-        """Derives the equations a second way (Newton–Euler) and compares."""
-        return CheckResult(_lagrange.check(self.text, self.file))
+    def check(self, given: str | os.PathLike[str] | None = None, samples: int = 32) -> "CheckResult":
+        """Derives the equations a second way (Newton–Euler) and compares; samples
+        M's positive definiteness at ``samples`` states; checks dimensions; with
+        ``given`` (a hand derivation, docs/hand-format.md) checks it step by step.
+        The result's ``json`` is what ``lagrange check --format json`` writes."""
+        hand = None
+        if given is not None:
+            path = os.fspath(given)
+            with open(path, encoding="utf-8") as f:
+                hand = (path, f.read())
+        return CheckResult(json.loads(_lagrange.check(self.text, self.file, hand, int(samples))))
 
     def simulate(
         self,
@@ -316,13 +324,16 @@ class Linearization:
 
 
 class CheckResult:
-    """Lagrange against Newton–Euler: ``passed``, and per coordinate whether the
-    equations agree and their difference."""
+    """What ``check`` found: ``passed``; per coordinate whether the equations
+    agree and their difference; ``given``, the hand derivation's steps (when one
+    was checked); ``json``, all of it as the CLI writes it."""
 
     def __init__(self, raw: Mapping[str, Any]) -> None:
+        self.json: dict[str, Any] = dict(raw)
         self.passed: bool = raw["passed"]
-        self.symmetric: bool | None = raw["symmetric"]
+        self.symmetric: bool | None = raw["mass_matrix_symmetric"]
         self.equations: list[dict[str, Any]] = raw["equations"]
+        self.given: dict[str, Any] | None = raw["given"]
 
     def __bool__(self) -> bool:
         return self.passed
