@@ -112,15 +112,12 @@ pub fn run(path: &str, args: CheckArgs, budget: BudgetArgs) -> Result<ExitCode, 
         None
     };
     let derived_dims = mech::dimensions::derivation_dimensions(&file.model, &d);
-    let definite = pd.as_ref().is_none_or(|p| p.positive == p.checked);
-    let dims_hold = file.dimensions.problems.is_empty() && derived_dims.is_empty();
-    let hand_holds = hand.as_ref().is_none_or(|(h, results)| {
-        h.dimensions.problems.is_empty()
-            && results
-                .iter()
-                .all(|x| matches!(x.status, mech::verify::Status::Equal { .. }))
+    let definite = pd.as_ref().map(|p| report::check::Definite {
+        positive: p.positive,
+        checked: p.checked,
+        undefined: p.undefined,
     });
-    let passed = r.passed() && definite && dims_hold && hand_holds;
+    let passed = report::check::all_hold(&file, &r, definite, &derived_dims, hand.as_ref());
     if matches!(args.format, Format::Markdown | Format::Latex) {
         let latex = args.format == Format::Latex;
         print!(
@@ -128,18 +125,7 @@ pub fn run(path: &str, args: CheckArgs, budget: BudgetArgs) -> Result<ExitCode, 
             crate::given::report(&mut file, &r, &derived_dims, hand.as_ref(), passed, latex)
         );
     } else if args.format == Format::Json {
-        let v = report::check::json(
-            &file,
-            &r,
-            pd.as_ref().map(|p| report::check::Definite {
-                positive: p.positive,
-                checked: p.checked,
-                undefined: p.undefined,
-            }),
-            &derived_dims,
-            hand.as_ref(),
-            passed,
-        );
+        let v = report::check::json(&file, &r, definite, &derived_dims, hand.as_ref(), passed);
         let text = serde_json::to_string_pretty(&v).map_err(|e| Failure::Io(e.to_string()))?;
         println!("{text}");
     } else {

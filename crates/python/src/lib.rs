@@ -196,20 +196,12 @@ fn check(
         None
     };
     let derived_dims = mech::dimensions::derivation_dimensions(&f.model, &d);
-    let definite = pd.as_ref().is_none_or(|p| p.positive == p.checked);
-    let dims_hold = f.dimensions.problems.is_empty() && derived_dims.is_empty();
-    let hand_holds = hand.as_ref().is_none_or(|(h, results)| {
-        h.dimensions.problems.is_empty()
-            && results
-                .iter()
-                .all(|x| matches!(x.status, mech::verify::Status::Equal { .. }))
-    });
-    let passed = r.passed() && definite && dims_hold && hand_holds;
     let pd = pd.map(|p| report::check::Definite {
         positive: p.positive,
         checked: p.checked,
         undefined: p.undefined,
     });
+    let passed = report::check::all_hold(&f, &r, pd, &derived_dims, hand.as_ref());
     Ok(report::check::json(&f, &r, pd, &derived_dims, hand.as_ref(), passed).to_string())
 }
 

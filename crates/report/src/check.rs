@@ -5,6 +5,27 @@
 use mech::verify::{FindingKind, Status, StepKind, StepResult};
 use serde_json::{json, Value};
 
+/// Does everything hold: both derivations agree (M symmetric where it must
+/// be), M positive definite at every sampled state, the dimensions consistent,
+/// every step of the hand derivation equal? (`lagrange check` exits 0 then.)
+pub fn all_hold(
+    file: &model::ModelFile,
+    r: &mech::CheckReport,
+    pd: Option<Definite>,
+    derived_dims: &[mech::dimensions::DerivedDimensionProblem],
+    hand: Option<&(model::HandFile, Vec<StepResult>)>,
+) -> bool {
+    let definite = pd.is_none_or(|p| p.positive == p.checked);
+    let dims_hold = file.dimensions.problems.is_empty() && derived_dims.is_empty();
+    let hand_holds = hand.is_none_or(|(h, results)| {
+        h.dimensions.problems.is_empty()
+            && results
+                .iter()
+                .all(|x| matches!(x.status, Status::Equal { .. }))
+    });
+    r.passed() && definite && dims_hold && hand_holds
+}
+
 /// The sampled positive definiteness of M (see `sim::definiteness`).
 #[derive(Clone, Copy, Debug)]
 pub struct Definite {
