@@ -83,15 +83,7 @@ pub fn setup_failure(file: &model::ModelFile, e: sim::SetupError) -> Failure {
         ..
     } = &e
     {
-        if let Some(span) = file.span_of(*origin) {
-            let diagnostic = model::ModelError::new(
-                &file.file,
-                &file.text,
-                span,
-                e.to_string(),
-                "this constraint",
-                Some("constraints are solved for the coordinates and rates whose initial values are left out".into()),
-            );
+        if let Some(diagnostic) = file.constraint_error(*origin, e.to_string()) {
             return Failure::Model(model::LoadError::Model(Box::new(diagnostic)));
         }
     }

@@ -40,6 +40,20 @@ impl ModelFile {
         self.statement_spans.get(origin.0 as usize).cloned()
     }
 
+    /// A constraint that cannot be met when the simulation starts (`message`),
+    /// shown at its statement.
+    pub fn constraint_error(&self, origin: Origin, message: String) -> Option<ModelError> {
+        let span = self.span_of(origin)?;
+        Some(ModelError::new(
+            &self.file,
+            &self.text,
+            span,
+            message,
+            "this constraint",
+            Some("constraints are solved for the coordinates and rates whose initial values are left out".into()),
+        ))
+    }
+
     /// A derivation error as a diagnostic at the statement it concerns, when it
     /// names one.
     ///

@@ -319,8 +319,19 @@ fn simulate<'py>(
                 })?;
             settings.inputs.push((name, e));
         }
-        let mut sys = sim::System::compile(&mut f.model, &d, &settings)
-            .map_err(|e| Failed::Other(e.to_string()))?;
+        let mut sys = sim::System::compile(&mut f.model, &d, &settings).map_err(|e| {
+            let located = match &e {
+                sim::SetupError::Constraint {
+                    origin: Some(origin),
+                    ..
+                } => f.constraint_error(*origin, e.to_string()),
+                _ => None,
+            };
+            located.map_or_else(
+                || Failed::Other(e.to_string()),
+                |m| Failed::Model(Box::new(m)),
+            )
+        })?;
         let mut sink = sim::VecSink::default();
         let n = f.model.coordinates.len();
         let (summary, error) = match sim::simulate(&mut sys, &opts, &mut sink) {

@@ -307,3 +307,23 @@ def test_check_given_is_the_clis():
     assert not ours.passed and out.returncode == 1
     assert any(s["status"] == "differs" for s in ours.given["steps"])
     assert m.check().json == json.loads(cli("check", example("cart_pendulum"), "--format", "json").stdout)
+
+
+def test_a_constraint_that_cannot_start_raises_model_error_at_its_statement():
+    # the rod's constraint written twice is redundant: found when the run starts,
+    # shown at the statement, as the CLI does (exit 2)
+    with open(example("pendulum_cartesian")) as f:
+        text = f.read() + "constraint again: x^2 + y^2 = l^2\n"
+    m = lagrange.Model.from_str(text, "twice.lag")
+    with pytest.raises(lagrange.ModelError) as info:
+        m.simulate(1.0)
+    e = info.value
+    assert e.file == "twice.lag" and e.line == text.count("\n"), (e.line, str(e))
+    path = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"twice-{os.getpid()}.lag")
+    with open(path, "w") as f:
+        f.write(text)
+    try:
+        out = cli("simulate", path, "--t-end", "1")
+        assert out.returncode == 2 and e.report.replace("twice.lag", path) in out.stderr
+    finally:
+        os.remove(path)
