@@ -92,18 +92,6 @@ fn ranges(
         .collect()
 }
 
-/// A pseudo-random sequence in [0, 1) (deterministic).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// Recognizes 0, multiples of π/12 and fractions with small denominators.
 fn exact_value(model: &mut Model, x: f64, periodic: bool) -> Id {
     if x.abs() < 1e-10 {
@@ -221,7 +209,7 @@ pub fn equilibria(
             starts.push(s);
         }
     } else {
-        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut rng = sim::Rng(0x9e37_79b9_7f4a_7c15);
         for _ in 0..options.starts {
             starts.push(
                 ranges

@@ -31,11 +31,21 @@ impl Definiteness {
     }
 }
 
-/// A small deterministic generator (xorshift), so that checks are reproducible.
-struct Rng(u64);
+/// A small deterministic generator (xorshift), so that checks and searches
+/// are reproducible.
+///
+/// ```
+/// let mut a = sim::Rng(7);
+/// let mut b = sim::Rng(7);
+/// let x = a.next();
+/// assert!((0.0..1.0).contains(&x) && x == b.next());
+/// ```
+pub struct Rng(pub u64);
 
 impl Rng {
-    fn next(&mut self) -> f64 {
+    /// The next value, uniform in [0, 1).
+    #[allow(clippy::should_implement_trait)]
+    pub fn next(&mut self) -> f64 {
         self.0 ^= self.0 << 13;
         self.0 ^= self.0 >> 7;
         self.0 ^= self.0 << 17;

@@ -16,7 +16,7 @@ mod program;
 mod simulate;
 mod system;
 
-pub use definiteness::{definiteness, Definiteness};
+pub use definiteness::{definiteness, Definiteness, Rng};
 pub use error::{SetupError, SimError};
 pub use integrate::{Method, OdeRhs, Stats, Stepper};
 pub use linalg::{cholesky_solve, lu_solve, Singular};
