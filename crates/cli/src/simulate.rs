@@ -98,13 +98,38 @@ impl PlotRows {
     }
 }
 
-/// Streams rows to a CSV file (or standard output), flushing every row, keeps a
-/// thinned copy for the plots when plots are asked for, and drives the progress bar.
+/// Bytes of complete rows gathered before they are written.
+const CSV_CHUNK: usize = 64 * 1024;
+
+/// Longest time rows wait before they are written, so a file being followed
+/// (`tail -f`) still grows steadily.
+const CSV_LATENCY: std::time::Duration = std::time::Duration::from_millis(200);
+
+/// Streams rows to a CSV file (or standard output), keeps a thinned copy for the
+/// plots when plots are asked for, and drives the progress bar.
+///
+/// Numbers are written in the shortest form that reads back as the same f64
+/// (`0.1`, `1e-7`). Rows are gathered into chunks of whole lines, so the output
+/// never ends in a partial row, however the run ends, and costs one write per chunk.
 struct CsvSink {
     out: Box<dyn Write>,
+    chunk: Vec<u8>,
+    last_write: std::time::Instant,
+    digits: zmij::Buffer,
     plot: Option<PlotRows>,
     progress: Option<indicatif::ProgressBar>,
     t_end: f64,
+}
+
+impl CsvSink {
+    /// Writes the gathered rows.
+    fn write_chunk(&mut self) -> Result<(), String> {
+        self.out.write_all(&self.chunk).map_err(|e| e.to_string())?;
+        self.out.flush().map_err(|e| e.to_string())?;
+        self.chunk.clear();
+        self.last_write = std::time::Instant::now();
+        Ok(())
+    }
 }
 
 impl Sink for CsvSink {
@@ -112,19 +137,28 @@ impl Sink for CsvSink {
         if let Some(p) = &mut self.plot {
             p.data.header(columns)?;
         }
-        writeln!(self.out, "{}", columns.join(",")).map_err(|e| e.to_string())?;
-        self.out.flush().map_err(|e| e.to_string())
+        self.chunk.extend_from_slice(columns.join(",").as_bytes());
+        self.chunk.push(b'\n');
+        self.write_chunk()
     }
 
     fn row(&mut self, values: &[f64]) -> Result<(), String> {
         if let Some(p) = &mut self.plot {
             p.push(values);
         }
-        let text: Vec<String> = values.iter().map(|v| format!("{v:.17e}")).collect();
-        writeln!(self.out, "{}", text.join(",")).map_err(|e| e.to_string())?;
-        self.out.flush().map_err(|e| e.to_string())?;
-        if let Some(p) = &self.progress {
-            p.set_position((1000.0 * values[0] / self.t_end).clamp(0.0, 1000.0) as u64);
+        for (i, &v) in values.iter().enumerate() {
+            if i > 0 {
+                self.chunk.push(b',');
+            }
+            self.chunk
+                .extend_from_slice(self.digits.format(v).as_bytes());
+        }
+        self.chunk.push(b'\n');
+        if self.chunk.len() >= CSV_CHUNK || self.last_write.elapsed() >= CSV_LATENCY {
+            self.write_chunk()?;
+            if let Some(p) = &self.progress {
+                p.set_position((1000.0 * values[0] / self.t_end).clamp(0.0, 1000.0) as u64);
+            }
         }
         Ok(())
     }
@@ -244,11 +278,11 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         }
     }
     let out: Box<dyn Write> = match &args.out {
-        Some(path) => Box::new(std::io::BufWriter::new(
+        Some(path) => Box::new(
             std::fs::File::create(path)
                 .map_err(|e| Failure::Io(format!("cannot create `{path}`: {e}")))?,
-        )),
-        None => Box::new(std::io::BufWriter::new(std::io::stdout())),
+        ),
+        None => Box::new(std::io::stdout()),
     };
     let progress = std::io::IsTerminal::is_terminal(&std::io::stderr()).then(|| {
         let p = indicatif::ProgressBar::new(1000);
@@ -262,6 +296,9 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     });
     let mut sink = CsvSink {
         out,
+        chunk: Vec::with_capacity(CSV_CHUNK + 4096),
+        last_write: std::time::Instant::now(),
+        digits: zmij::Buffer::new(),
         plot: (!args.plot.is_empty()).then(PlotRows::new),
         progress,
         t_end: args.integration.t_end,
@@ -270,7 +307,8 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     if let Some(p) = &sink.progress {
         p.finish_and_clear();
     }
-    let _ = sink.out.flush();
+    sink.write_chunk()
+        .map_err(|e| Failure::Io(format!("cannot write the CSV: {e}")))?;
     let (summary, failure) = match result {
         Ok(s) => (s, None),
         Err(f) => (f.summary, Some(f.error)),

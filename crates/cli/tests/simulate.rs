@@ -326,3 +326,56 @@ fn native_falls_back_to_the_interpreter_without_a_compiler() {
     let (_, rows) = read_csv(&out);
     assert_eq!(rows.len(), 51);
 }
+
+/// The library's own run of `model` with the CLI's default integration options.
+fn library_rows(model: &str, t_end: f64) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(format!("{ROOT}/examples/{model}")).expect("example");
+    let mut f = model::read_model(model, &text).expect("example reads");
+    let d = mech::derive(&mut f.model).expect("example derives");
+    let mut system = sim::System::compile(&mut f.model, &d, &sim::Settings::default())
+        .expect("example compiles");
+    let options = sim::Options {
+        t_end,
+        ..sim::Options::default()
+    };
+    let mut rows = sim::VecSink::default();
+    sim::simulate(&mut system, &options, &mut rows).expect("example runs");
+    rows.rows
+}
+
+#[test]
+fn csv_numbers_read_back_as_the_very_values_computed() {
+    // the library's values are the independent side: the CSV must carry each
+    // f64 exactly, in its shortest round-trip form (Rust's `{:?}` is another
+    // implementation of shortest round-trip printing)
+    let s = Scratch::new();
+    for model in ["cart_pendulum.lag", "double_pendulum.lag", "heavy_top.lag"] {
+        let csv = s.at(&format!("{model}.csv"));
+        let out = lagrange(&[
+            "simulate",
+            &format!("examples/{model}"),
+            "--t-end",
+            "1",
+            "-o",
+            csv.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{model}: {}", stderr(&out));
+        let expected = library_rows(model, 1.0);
+        let text = std::fs::read_to_string(&csv).expect("CSV written");
+        let rows: Vec<&str> = text.lines().skip(1).collect();
+        assert_eq!(rows.len(), expected.len(), "{model}: row count");
+        for (line, want) in rows.iter().zip(&expected) {
+            let cells: Vec<&str> = line.split(',').collect();
+            assert_eq!(cells.len(), want.len(), "{model}: columns of `{line}`");
+            for (cell, &w) in cells.iter().zip(want) {
+                let got: f64 = cell.parse().expect("numeric cell");
+                assert_eq!(got.to_bits(), w.to_bits(), "{model}: `{cell}` is not {w:?}");
+                let shortest = format!("{w:?}");
+                assert!(
+                    cell.len() <= shortest.len(),
+                    "{model}: `{cell}` is longer than `{shortest}`"
+                );
+            }
+        }
+    }
+}
