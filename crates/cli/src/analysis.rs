@@ -253,8 +253,8 @@ pub fn linearize(args: LinearizeArgs) -> Result<ExitCode, Failure> {
         f => {
             let doc = linearization_document(&mut file.model, &lin, &modes);
             match f {
-                crate::FormatArg::Latex => report::render_latex(&file.model.cx, &doc),
-                crate::FormatArg::Markdown => report::render_markdown(&file.model.cx, &doc),
+                crate::FormatArg::Latex => report::render_latex(&mut file.model.cx, &doc),
+                crate::FormatArg::Markdown => report::render_markdown(&mut file.model.cx, &doc),
                 _ => report::render_text(&file.model.cx, &doc),
             }
         }

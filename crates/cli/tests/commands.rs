@@ -118,10 +118,22 @@ fn latex_is_a_complete_balanced_document() {
     }
 }
 
-/// Compiles the LaTeX of every example with `pdflatex` (`.ci/run` installs it;
-/// without it the test says so loudly, and fails under CI).
+/// The widest overfull line `pdflatex` reports in a log, in pt (0 when none).
+fn widest_overfull_box(log: &str) -> f64 {
+    log.lines()
+        .filter_map(|l| l.strip_prefix("Overfull \\hbox ("))
+        .filter_map(|l| l.split("pt too wide").next()?.parse::<f64>().ok())
+        .fold(0.0, f64::max)
+}
+
+/// Compiles the LaTeX of every example (and the minimal equations of every
+/// constrained one) with `pdflatex` (`.ci/run` installs it; without it the test
+/// says so loudly, and fails under CI): no error, no line wider than the page
+/// by more than 1 pt, no character the fonts lack, Greek coordinates as math.
 #[test]
 fn latex_compiles_with_pdflatex_when_available() {
+    let sample = "Overfull \\hbox (12.35843pt too wide) detected at line 84";
+    assert_eq!(widest_overfull_box(sample), 12.35843, "the log is read");
     if Command::new("pdflatex").arg("--version").output().is_err() {
         assert!(
             std::env::var_os("CI").is_none(),
@@ -132,30 +144,65 @@ fn latex_compiles_with_pdflatex_when_available() {
     }
     let scratch = tempfile::tempdir().unwrap();
     let dir = scratch.path();
+    let mut compiled = 0;
     for ex in examples() {
-        let out = lagrange(&["derive", &ex, "--format", "latex"]);
         let name = std::path::Path::new(&ex)
             .file_stem()
             .unwrap()
             .to_string_lossy()
             .to_string();
-        std::fs::write(dir.join(format!("{name}.tex")), &out.stdout).unwrap();
-        let run = Command::new("pdflatex")
-            .args([
-                "-interaction=nonstopmode",
-                "-halt-on-error",
-                &format!("{name}.tex"),
-            ])
-            .current_dir(dir)
-            .output()
-            .unwrap();
-        assert!(
-            run.status.success(),
-            "{ex} does not compile:\n{}",
-            String::from_utf8_lossy(&run.stdout)
-        );
-        assert!(dir.join(format!("{name}.pdf")).exists());
+        let full = lagrange(&["derive", &ex, "--format", "latex"]);
+        assert!(full.status.success(), "{ex}: {}", stderr(&full));
+        let minimal = lagrange(&["derive", &ex, "--eliminate", "--format", "latex"]);
+        let mut documents = vec![(name.clone(), full.stdout)];
+        if minimal.status.success() {
+            documents.push((format!("{name}_minimal"), minimal.stdout));
+        }
+        for (name, tex) in documents {
+            let text = String::from_utf8(tex.clone()).unwrap();
+            let coordinates = text
+                .lines()
+                .find(|l| l.starts_with("Generalized coordinates:"))
+                .unwrap_or_else(|| panic!("{name}: no coordinate list"));
+            assert!(!coordinates.contains('?'), "{name}: {coordinates}");
+            for greek in ["theta", "phi", "psi"] {
+                if text.contains(&format!("\\section*{{Lagrange terms for ${greek}")) {
+                    assert!(
+                        coordinates.contains(&format!("$\\{greek}")),
+                        "{name}: the coordinate list lost a Greek letter: {coordinates}"
+                    );
+                }
+            }
+            std::fs::write(dir.join(format!("{name}.tex")), &tex).unwrap();
+            let run = Command::new("pdflatex")
+                .args([
+                    "-interaction=nonstopmode",
+                    "-halt-on-error",
+                    &format!("{name}.tex"),
+                ])
+                .current_dir(dir)
+                .output()
+                .unwrap();
+            assert!(
+                run.status.success(),
+                "{name} does not compile:\n{}",
+                String::from_utf8_lossy(&run.stdout)
+            );
+            assert!(dir.join(format!("{name}.pdf")).exists());
+            let log = std::fs::read_to_string(dir.join(format!("{name}.log"))).unwrap();
+            let widest = widest_overfull_box(&log);
+            assert!(
+                widest <= 1.0,
+                "{name}: a line {widest} pt wider than the page"
+            );
+            assert!(!log.contains("Missing character"), "{name}: {log}");
+            compiled += 1;
+        }
     }
+    assert!(
+        compiled > examples().len(),
+        "the minimal equations were compiled too"
+    );
 }
 
 #[test]
@@ -174,7 +221,7 @@ fn markdown_and_text_formats() {
         "Kinetic energy",
         "Potential energy and Lagrangian",
         "Lagrange terms for X",
-        "Lagrange terms for theta",
+        "Lagrange terms for θ",
         "Generalized forces",
         "Equations of motion",
         "Mass-matrix form",

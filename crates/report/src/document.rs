@@ -76,10 +76,6 @@ pub struct Document {
     pub sections: Vec<Section>,
 }
 
-fn name(model: &Model, s: SymId) -> String {
-    model.cx.symbol(s).name.clone()
-}
-
 fn body_label(prefix_text: &str, prefix_latex: &str, body: &str) -> Label {
     Label::new(
         format!("{prefix_text}_{body}"),
@@ -102,7 +98,8 @@ fn sym_text(model: &Model, s: SymId) -> String {
 /// Builds the document of a derivation. Every expression is put in display form.
 pub fn build(model: &mut Model, d: &Derivation) -> Document {
     fn show(model: &mut Model, e: Id) -> Id {
-        model.cx.display_form(e)
+        let d = model.cx.display_form(e);
+        model.cx.collect_like(d)
     }
     let mut sections = Vec::new();
 
@@ -202,7 +199,7 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
         let dp = show(model, terms.momentum_rate);
         let dq = show(model, terms.coordinate_derivative);
         sections.push(Section {
-            title: format!("Lagrange terms for {}", name(model, c.symbol)),
+            title: format!("Lagrange terms for {}", sym_text(model, c.symbol)),
             items: vec![
                 Item::Scalar(
                     Label::new(format!("∂L/∂{qdt}"), format!("\\frac{{\\partial L}}{{\\partial {qdl}}}")),

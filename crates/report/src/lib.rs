@@ -14,6 +14,7 @@
 mod document;
 mod json;
 mod render;
+pub mod tex;
 
 pub use document::{build as build_document, Document, Item, Label, Section};
 pub mod check;
@@ -54,11 +55,11 @@ pub fn render(model: &mut mech::Model, d: &mech::Derivation, format: Format) -> 
         }
         Format::Latex => {
             let doc = document::build(model, d);
-            render::latex(&model.cx, &doc)
+            render::latex(&mut model.cx, &doc)
         }
         Format::Markdown => {
             let doc = document::build(model, d);
-            render::markdown(&model.cx, &doc)
+            render::markdown(&mut model.cx, &doc)
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Renders a [`Document`] as terminal text, LaTeX or Markdown.
 
 use crate::document::{Document, Item};
+use crate::tex;
 use sym::{latex_name, unicode_name, Context, SymId};
 
 fn acc_text(cx: &Context, s: SymId) -> String {
@@ -108,30 +109,79 @@ fn latex_escape_text(s: &str) -> String {
     out
 }
 
-/// Prose in LaTeX: Unicode math symbols of the notes mapped to commands.
+/// Prose in LaTeX: the Unicode mathematics of the notes (names such as `θ₁`,
+/// `ẋ`, and symbols such as `Σ`, `∂`, `≤`) set as math.
 fn latex_prose(s: &str) -> String {
+    let escaped = latex_escape_text(s);
+    let chars: Vec<char> = escaped.chars().collect();
     let mut out = String::new();
-    for c in latex_escape_text(s).chars() {
-        match c {
-            'Σ' => out.push_str("$\\Sigma$"),
-            '½' => out.push_str("$\\frac12$"),
-            '²' => out.push_str("$^2$"),
-            'ω' => out.push_str("$\\omega$"),
-            'φ' => out.push_str("$\\varphi$"),
-            'μ' => out.push_str("$\\mu$"),
-            'τ' => out.push_str("$\\tau$"),
-            '∂' => out.push_str("$\\partial$"),
-            '≤' => out.push_str("$\\le$"),
-            '−' => out.push('-'),
-            '·' => out.push_str("$\\cdot$"),
-            '|' => out.push_str("$|$"),
-            'ᵢ' => out.push_str("$_i$"),
-            '̇' => out.push_str("$^{\\cdot}$"),
-            '̈' => out.push_str("$^{\\cdot\\cdot}$"),
-            '–' => out.push_str("--"),
-            c if c.is_ascii() => out.push(c),
-            _ => out.push('?'),
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        i += 1;
+        // a letter with the dots and subscript digits that follow it
+        let (c, mut dots) = match c {
+            'Ṙ' => ('R', 1),
+            'ẋ' => ('x', 1),
+            'ẏ' => ('y', 1),
+            c => (c, 0),
+        };
+        let mut tilde = false;
+        let mut transposed = false;
+        let mut sub = String::new();
+        while let Some(&m) = chars.get(i) {
+            match m {
+                '\u{307}' => dots = 1,
+                '\u{308}' => dots = 2,
+                '\u{303}' => tilde = true,
+                'ᵀ' => transposed = true,
+                '₀'..='₉' => sub.push(char::from(b'0' + (m as u32 - '₀' as u32) as u8)),
+                'ᵢ' => sub.push('i'),
+                _ => break,
+            }
+            i += 1;
         }
+        let base = match c {
+            'Σ' => Some("\\Sigma".to_string()),
+            '∂' => Some("\\partial".into()),
+            '½' => Some("\\frac12".into()),
+            '²' => Some("^2".into()),
+            '≤' => Some("\\le".into()),
+            '·' => Some("\\cdot".into()),
+            '|' => Some("|".into()),
+            '×' => Some("\\times".into()),
+            '→' => Some("\\to".into()),
+            _ => sym::latex_of_greek(c).map(str::to_string),
+        };
+        let base = match base {
+            Some(b) => b,
+            None if dots > 0 || tilde || transposed || !sub.is_empty() => c.to_string(),
+            None => {
+                match c {
+                    '−' => out.push('-'),
+                    '–' => out.push_str("--"),
+                    '—' => out.push_str("---"),
+                    c if c.is_ascii() => out.push(c),
+                    _ => out.push('?'),
+                }
+                continue;
+            }
+        };
+        let mut math = if dots > 0 {
+            sym::latex_derivative(&base, dots)
+        } else {
+            base
+        };
+        if tilde {
+            math = format!("\\tilde{{{math}}}");
+        }
+        if !sub.is_empty() {
+            math.push_str(&format!("_{{{sub}}}"));
+        }
+        if transposed {
+            math.push_str("^{\\mathsf{T}}");
+        }
+        out.push_str(&format!("${math}$"));
     }
     out
 }
@@ -177,38 +227,152 @@ fn latex_number(x: f64) -> String {
     }
 }
 
-/// Terms per line when a long sum is broken across lines of an `align*`.
-const TERMS_PER_LINE: usize = 3;
+/// Width in em that a displayed line may take: the 6.5 in text width at 10 pt
+/// is 47 em; the rest is margin for the error of the width estimate.
+const LINE_EM: f64 = 42.0;
 
-/// LaTeX of `e`, a long sum broken after every few terms (`\\ &\quad`), so that
-/// long equations stay on the page.
-fn latex_broken(cx: &Context, e: sym::Id) -> String {
-    let sym::Node::Add(ts) = cx.node(e) else {
-        return cx.to_latex(e);
-    };
-    if ts.len() <= TERMS_PER_LINE + 1 {
-        return cx.to_latex(e);
+/// A left-hand side wider than this (in em) goes on lines of its own.
+const WIDEST_LABEL_EM: f64 = 16.0;
+
+/// Where a continuation line of a broken equation starts.
+const CONTINUE: &str = " \\\\\n&\\quad ";
+
+fn tex_width(s: &str) -> f64 {
+    tex::width(&tex::parse(s))
+}
+
+/// `term` joined to a sum after others: ` + term` or ` - rest`.
+fn signed(term: &str) -> String {
+    match term.strip_prefix('-') {
+        Some(rest) => format!(" - {rest}"),
+        None => format!(" + {term}"),
     }
-    let mut out = String::new();
-    for (i, &t) in ts.iter().enumerate() {
-        let s = cx.to_latex(t);
-        if i > 0 {
-            if i % TERMS_PER_LINE == 0 {
-                out.push_str(" \\\\\n&\\quad ");
-            } else {
-                out.push(' ');
+}
+
+/// The LaTeX of `e` in lines of at most `room` em: a sum is broken between its
+/// terms, a term too long for a line around its longest factor that is a sum
+/// (`\frac{l m}{2} \Bigl( a + b \\ + c \Bigr)`). Lines after the first are
+/// meant to follow a `\\ &\quad`.
+fn broken_lines(cx: &mut Context, e: sym::Id, room: f64) -> Vec<String> {
+    let whole = cx.to_latex(e);
+    if tex_width(&whole) <= room {
+        return vec![whole];
+    }
+    match cx.node(e).clone() {
+        sym::Node::Add(ts) => {
+            let mut lines: Vec<String> = Vec::new();
+            let mut line = String::new();
+            for (i, &t) in ts.iter().enumerate() {
+                let parts = broken_lines(cx, t, room - 1.0);
+                for (k, part) in parts.into_iter().enumerate() {
+                    let piece = if i > 0 && k == 0 { signed(&part) } else { part };
+                    let full = !line.is_empty() && tex_width(&format!("{line}{piece}")) > room;
+                    if k > 0 || full {
+                        // a continuation line starts with its term's sign: `+ c`
+                        lines.push(std::mem::take(&mut line));
+                        line = piece.trim_start().to_string();
+                    } else {
+                        line.push_str(&piece);
+                    }
+                }
             }
-            if !s.starts_with('-') {
-                out.push_str("+ ");
-            } else {
-                out.push_str("- ");
-                out.push_str(&s[1..]);
-                continue;
+            if !line.is_empty() {
+                lines.push(line);
             }
+            lines
         }
-        out.push_str(&s);
+        sym::Node::Mul(fs) => {
+            // the factor to break inside: the widest sum, or power of a sum
+            let widest = fs
+                .iter()
+                .copied()
+                .filter_map(|f| breakable_sum(cx, f).map(|(sum, q)| (f, sum, q)))
+                .max_by(|a, b| {
+                    let (wa, wb) = (tex_width(&cx.to_latex(a.1)), tex_width(&cx.to_latex(b.1)));
+                    wa.total_cmp(&wb)
+                });
+            let Some((factor, sum, power)) = widest else {
+                return vec![whole];
+            };
+            let rest: Vec<sym::Id> = fs.iter().copied().filter(|&f| f != factor).collect();
+            let rest = cx.mul(&rest);
+            let prefix = match cx.node(rest) {
+                sym::Node::Num(q) if q.is_one() => vec![String::new()],
+                sym::Node::Num(q) if q.neg().is_one() => vec!["-".into()],
+                _ => broken_lines(cx, rest, room),
+            };
+            fenced_lines(cx, prefix, sum, &power, room).unwrap_or_else(|| vec![whole])
+        }
+        sym::Node::Pow(..) => match breakable_sum(cx, e) {
+            Some((sum, power)) => fenced_lines(cx, vec![String::new()], sum, &power, room)
+                .unwrap_or_else(|| vec![whole]),
+            None => vec![whole],
+        },
+        _ => vec![whole],
     }
-    out
+}
+
+/// `f` as a sum to a power (`a + b`, `(a + b)^(1/2)`, `1/(a + b)`): the sum and the power.
+fn breakable_sum(cx: &Context, f: sym::Id) -> Option<(sym::Id, sym::Rational)> {
+    let (base, q) = match cx.node(f) {
+        sym::Node::Pow(b, q) => (*b, q.clone()),
+        _ => (f, sym::Rational::ONE),
+    };
+    matches!(cx.node(base), sym::Node::Add(_)).then_some((base, q))
+}
+
+/// `prefix \Bigl( sum \Bigr)^power` with the sum broken over lines (the
+/// prefix already broken into `prefix`), or `None` when the sum does not break.
+fn fenced_lines(
+    cx: &mut Context,
+    mut prefix: Vec<String>,
+    sum: sym::Id,
+    power: &sym::Rational,
+    room: f64,
+) -> Option<Vec<String>> {
+    let last = prefix.pop().unwrap_or_default();
+    let last_em = tex_width(&last);
+    // a wide prefix (`\frac{1}{6}`, or a line of a long one) gets its line to itself
+    let own_line = last_em > room / 3.0;
+    let room_inside = if own_line {
+        room - 2.0
+    } else {
+        room - last_em - 2.0
+    };
+    let mut inner = broken_lines(cx, sum, room_inside);
+    if inner.len() < 2 && prefix.is_empty() && !own_line {
+        return None;
+    }
+    if own_line {
+        inner.insert(0, format!("{last} \\Bigl("));
+    } else {
+        inner[0] = format!("{last} \\Bigl({}", inner[0]);
+    }
+    if let Some(end) = inner.last_mut() {
+        end.push_str("\\Bigr)");
+        if !power.is_one() {
+            end.push_str(&format!("^{{{power}}}"));
+        }
+    }
+    prefix.extend(inner);
+    Some(prefix)
+}
+
+/// `label &= e`, broken over lines as needed, with `label_em` the width of the
+/// widest label of its group.
+fn latex_equation(cx: &mut Context, label: &str, e: sym::Id, label_em: f64) -> String {
+    let room = LINE_EM - label_em - 1.5;
+    let lines = broken_lines(cx, e, room);
+    format!("{label} &= {} \\\\\n", lines.join(CONTINUE))
+}
+
+/// The label of one entry of a vector or matrix: `(label)_{x}`.
+fn entry_label(label: &str, index: &str) -> String {
+    if label.contains('_') || label.contains('^') {
+        format!("\\bigl({label}\\bigr)_{{{index}}}")
+    } else {
+        format!("{label}_{{{index}}}")
+    }
 }
 
 /// The rows of a matrix as LaTeX: entries joined by `&`, rows by `\\`.
@@ -224,7 +388,52 @@ fn latex_rows(cx: &Context, rows: &[Vec<sym::Id>]) -> String {
         .join(" \\\\ ")
 }
 
-fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
+/// A matrix item on one line when it fits, else entry by entry.
+fn latex_matrix(
+    cx: &mut Context,
+    label: &str,
+    rows: &[Vec<sym::Id>],
+    env: &str,
+    label_em: f64,
+    indices: &dyn Fn(usize, usize) -> String,
+) -> String {
+    let whole = format!("\\begin{{{env}}} {} \\end{{{env}}}", latex_rows(cx, rows));
+    if tex_width(label) + 1.5 + tex_width(&whole) <= LINE_EM {
+        return format!("{label} &= {whole} \\\\\n");
+    }
+    let mut out = String::new();
+    for (i, row) in rows.iter().enumerate() {
+        for (j, &e) in row.iter().enumerate() {
+            let l = entry_label(label, &indices(i, j));
+            out.push_str(&latex_equation(cx, &l, e, label_em.max(tex_width(&l))));
+        }
+    }
+    out
+}
+
+fn component_index(planar_or_spatial: usize) -> impl Fn(usize, usize) -> String {
+    move |i, _| {
+        if planar_or_spatial <= 3 {
+            ["x", "y", "z"][i.min(2)].to_string()
+        } else {
+            (i + 1).to_string()
+        }
+    }
+}
+
+fn item_label_width(item: &Item, cx: &Context) -> f64 {
+    match item {
+        Item::Scalar(l, _)
+        | Item::Vector(l, _)
+        | Item::Matrix(l, _)
+        | Item::Table(l, _)
+        | Item::Numbers(l, _) => tex_width(&l.latex),
+        Item::Relation(a, _) => tex_width(&cx.to_latex(*a)).min(WIDEST_LABEL_EM),
+        Item::Note(_) | Item::MatrixForm { .. } => 0.0,
+    }
+}
+
+fn latex_lines(cx: &mut Context, items: &[Item], out: &mut String, markdown: bool) {
     let mut in_align = false;
     let open = |out: &mut String, in_align: &mut bool| {
         if !*in_align {
@@ -246,7 +455,23 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
             *in_align = false;
         }
     };
-    for item in items {
+    // the widest label of each run of displayed items: the column they share
+    let mut label_em = vec![0.0; items.len()];
+    let mut k = 0;
+    while k < items.len() {
+        let end = (k..items.len())
+            .find(|&j| matches!(items[j], Item::Note(_) | Item::MatrixForm { .. }))
+            .unwrap_or(items.len());
+        let widest = items[k..end]
+            .iter()
+            .map(|i| item_label_width(i, cx))
+            .fold(0.0, f64::max);
+        for w in &mut label_em[k..end] {
+            *w = widest;
+        }
+        k = end + 1;
+    }
+    for (item, &label_em) in items.iter().zip(&label_em) {
         match item {
             Item::Note(n) => {
                 close(out, &mut in_align);
@@ -258,33 +483,28 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
             }
             Item::Scalar(l, e) => {
                 open(out, &mut in_align);
-                out.push_str(&format!("{} &= {} \\\\\n", l.latex, latex_broken(cx, *e)));
+                out.push_str(&latex_equation(cx, &l.latex, *e, label_em));
             }
             Item::Vector(l, v) => {
                 open(out, &mut in_align);
-                let parts: Vec<String> = v.iter().map(|&e| cx.to_latex(e)).collect();
-                out.push_str(&format!(
-                    "{} &= \\begin{{pmatrix}} {} \\end{{pmatrix}} \\\\\n",
-                    l.latex,
-                    parts.join(" \\\\ ")
+                let column: Vec<Vec<sym::Id>> = v.iter().map(|&e| vec![e]).collect();
+                let index = component_index(v.len());
+                out.push_str(&latex_matrix(
+                    cx, &l.latex, &column, "pmatrix", label_em, &index,
                 ));
             }
             Item::Matrix(l, m) => {
                 open(out, &mut in_align);
                 let rows: Vec<Vec<sym::Id>> = m.iter().map(|r| r.to_vec()).collect();
-                out.push_str(&format!(
-                    "{} &= \\begin{{pmatrix}} {} \\end{{pmatrix}} \\\\\n",
-                    l.latex,
-                    latex_rows(cx, &rows)
+                let index = |i: usize, j: usize| format!("{}{}", i + 1, j + 1);
+                out.push_str(&latex_matrix(
+                    cx, &l.latex, &rows, "pmatrix", label_em, &index,
                 ));
             }
             Item::Table(l, m) => {
                 open(out, &mut in_align);
-                out.push_str(&format!(
-                    "{} &= \\begin{{bmatrix}} {} \\end{{bmatrix}} \\\\\n",
-                    l.latex,
-                    latex_rows(cx, m)
-                ));
+                let index = |i: usize, j: usize| format!("{}{}", i + 1, j + 1);
+                out.push_str(&latex_matrix(cx, &l.latex, m, "bmatrix", label_em, &index));
             }
             Item::Numbers(l, m) => {
                 open(out, &mut in_align);
@@ -305,11 +525,15 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
             }
             Item::Relation(a, b) => {
                 open(out, &mut in_align);
-                out.push_str(&format!(
-                    "{} &= {} \\\\\n",
-                    latex_broken(cx, *a),
-                    latex_broken(cx, *b)
-                ));
+                let lhs = cx.to_latex(*a);
+                if tex_width(&lhs) <= WIDEST_LABEL_EM {
+                    out.push_str(&latex_equation(cx, &lhs, *b, label_em));
+                } else {
+                    // a long left-hand side gets lines of its own, then `= rhs`
+                    let lhs_lines = broken_lines(cx, *a, LINE_EM - label_em - 1.5);
+                    out.push_str(&format!("& {} \\\\\n", lhs_lines.join(CONTINUE)));
+                    out.push_str(&latex_equation(cx, "", *b, label_em));
+                }
             }
             Item::MatrixForm {
                 mass,
@@ -326,11 +550,42 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
                     qdd.join(" \\\\ "),
                     f.join(" \\\\ ")
                 );
-                if markdown {
-                    out.push_str(&format!("$$\n{body}$$\n\n"));
-                } else {
-                    out.push_str(&format!("\\begin{{equation*}}\n{body}\\end{{equation*}}\n"));
+                if tex_width(&body) <= LINE_EM {
+                    if markdown {
+                        out.push_str(&format!("$$\n{body}$$\n\n"));
+                    } else {
+                        out.push_str(&format!("\\begin{{equation*}}\n{body}\\end{{equation*}}\n"));
+                    }
+                    continue;
                 }
+                // too wide for one line: M, q̈ and f entry by entry
+                let note = "M q̈ = f, entry by entry:";
+                out.push_str(&if markdown {
+                    format!("{note}\n\n")
+                } else {
+                    format!("{}\n\n", latex_prose(note))
+                });
+                open(out, &mut in_align);
+                let labels: Vec<String> = (0..mass.len())
+                    .flat_map(|i| (0..mass.len()).map(move |j| format!("M_{{{}{}}}", i + 1, j + 1)))
+                    .chain((0..forcing.len()).map(|i| format!("f_{{{}}}", i + 1)))
+                    .collect();
+                let label_em = labels.iter().map(|l| tex_width(l)).fold(0.0, f64::max);
+                out.push_str(&format!(
+                    "\\ddot{{q}} &= \\begin{{pmatrix}} {} \\end{{pmatrix}} \\\\\n",
+                    qdd.join(" \\\\ ")
+                ));
+                for (i, row) in mass.iter().enumerate() {
+                    for (j, &e) in row.iter().enumerate() {
+                        let l = format!("M_{{{}{}}}", i + 1, j + 1);
+                        out.push_str(&latex_equation(cx, &l, e, label_em));
+                    }
+                }
+                for (i, &e) in forcing.iter().enumerate() {
+                    let l = format!("f_{{{}}}", i + 1);
+                    out.push_str(&latex_equation(cx, &l, e, label_em));
+                }
+                close(out, &mut in_align);
             }
         }
     }
@@ -339,7 +594,7 @@ fn latex_lines(cx: &Context, items: &[Item], out: &mut String, markdown: bool) {
 
 /// A complete LaTeX document (article class, amsmath only) that compiles with a
 /// stock `pdflatex`.
-pub fn latex(cx: &Context, doc: &Document) -> String {
+pub fn latex(cx: &mut Context, doc: &Document) -> String {
     let mut out = String::new();
     out.push_str("\\documentclass[10pt]{article}\n");
     out.push_str("\\usepackage{amsmath}\n");
@@ -352,7 +607,7 @@ pub fn latex(cx: &Context, doc: &Document) -> String {
     ));
     out.push_str("\\begin{document}\n\\maketitle\n");
     for s in &doc.sections {
-        out.push_str(&format!("\\section*{{{}}}\n", latex_escape_text(&s.title)));
+        out.push_str(&format!("\\section*{{{}}}\n", latex_prose(&s.title)));
         latex_lines(cx, &s.items, &mut out, false);
     }
     out.push_str("\\end{document}\n");
@@ -360,7 +615,7 @@ pub fn latex(cx: &Context, doc: &Document) -> String {
 }
 
 /// Markdown with `$$…$$` display math (GitHub, Pandoc, Jupyter).
-pub fn markdown(cx: &Context, doc: &Document) -> String {
+pub fn markdown(cx: &mut Context, doc: &Document) -> String {
     let mut out = format!("# {} of `{}`\n\n", doc.subject, doc.title);
     for s in &doc.sections {
         out.push_str(&format!("## {}\n\n", s.title));

@@ -324,7 +324,7 @@ impl Context {
 
     /// A sum or product with the given (canonical) children, found without
     /// allocating when it already exists.
-    fn intern_seq(&mut self, tag: u8, ids: &[Id]) -> Id {
+    pub(crate) fn intern_seq(&mut self, tag: u8, ids: &[Id]) -> Id {
         let mut h = FxHasher::default();
         crate::node::hash_seq(tag, ids, &mut h);
         let hash = h.finish();

@@ -34,6 +34,7 @@
 //! );
 //! ```
 
+mod collect;
 mod context;
 mod cse;
 mod diff;
@@ -59,7 +60,9 @@ pub use dimension::{Dimension, DimensionError, Exponent, UnitError, UNIT_NAMES};
 pub use eval::{apply as apply_function, sign};
 pub use expand::{MAX_EXPANDED_POWER, MAX_EXPANDED_TERMS};
 pub use linear::{LinearForm, NotLinear};
-pub use names::{edit_distance, latex_name, suggest, unicode_name};
+pub use names::{
+    edit_distance, latex_derivative, latex_name, latex_of_greek, suggest, unicode_name,
+};
 pub use node::{Func, Id, Node};
 pub use parse::{
     is_function_name, number_end, parse_expression, unexpected_character, Ast, AstKind, ParseError,

@@ -50,6 +50,18 @@ fn greek(name: &str) -> Option<(&'static str, &'static str)> {
         .map(|&(_, u, l)| (u, l))
 }
 
+/// The LaTeX command of a Greek letter as [`unicode_name`] writes it: `θ` → `\\theta`.
+///
+/// ```
+/// assert_eq!(sym::latex_of_greek('θ'), Some("\\theta"));
+/// assert_eq!(sym::latex_of_greek('x'), None);
+/// ```
+pub fn latex_of_greek(c: char) -> Option<&'static str> {
+    let mut buf = [0u8; 4];
+    let c = &*c.encode_utf8(&mut buf);
+    GREEK.iter().find(|(_, u, _)| *u == c).map(|&(_, _, l)| l)
+}
+
 /// `theta12` → (`theta`, `12`); `x` → (`x`, ``).
 fn split_trailing_digits(name: &str) -> (&str, &str) {
     let cut = name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
@@ -105,13 +117,7 @@ pub fn unicode_name(name: &str) -> String {
 /// ```
 pub fn latex_name(name: &str) -> String {
     if let Some((base, order)) = split_derivative_name(name) {
-        let b = latex_name(base);
-        return match order {
-            1 => format!("\\dot{{{b}}}"),
-            2 => format!("\\ddot{{{b}}}"),
-            3 => format!("\\dddot{{{b}}}"),
-            n => format!("{b}^{{({n})}}"),
-        };
+        return latex_derivative(&latex_name(base), order.into());
     }
     let (head, sub) = match name.split_once('_') {
         Some((h, s)) if !h.is_empty() => (h, Some(s)),
@@ -135,6 +141,39 @@ pub fn latex_name(name: &str) -> String {
         stem_tex
     } else {
         format!("{stem_tex}_{{{}}}", subs.join(","))
+    }
+}
+
+/// The `order`-th time derivative of a symbol written `base` in LaTeX: the dots
+/// go over the symbol, not over its subscript (`\\dot{\\theta}_{1}`).
+///
+/// ```
+/// assert_eq!(sym::latex_derivative("\\theta_{1}", 1), "\\dot{\\theta}_{1}");
+/// assert_eq!(sym::latex_derivative("x", 2), "\\ddot{x}");
+/// ```
+pub fn latex_derivative(base: &str, order: usize) -> String {
+    // a trailing `_{…}` outside any group is the subscript
+    let mut depth = 0i32;
+    let mut cut = None;
+    for (i, c) in base.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => depth -= 1,
+            '_' if depth == 0 && base[i + 1..].starts_with('{') && base.ends_with('}') => {
+                cut = Some(i)
+            }
+            _ => {}
+        }
+    }
+    let (stem, sub) = match cut {
+        Some(i) if i > 0 => base.split_at(i),
+        _ => (base, ""),
+    };
+    match order {
+        1 => format!("\\dot{{{stem}}}{sub}"),
+        2 => format!("\\ddot{{{stem}}}{sub}"),
+        3 => format!("\\dddot{{{stem}}}{sub}"),
+        n => format!("{stem}^{{({n})}}{sub}"),
     }
 }
 
@@ -192,7 +231,7 @@ mod tests {
     fn latex_names() {
         assert_eq!(latex_name("theta"), "\\theta");
         assert_eq!(latex_name("theta_dot"), "\\dot{\\theta}");
-        assert_eq!(latex_name("theta2_ddot"), "\\ddot{\\theta_{2}}");
+        assert_eq!(latex_name("theta2_ddot"), "\\ddot{\\theta}_{2}");
         assert_eq!(latex_name("mu"), "\\mu");
         assert_eq!(latex_name("C_d"), "C_{d}");
         assert_eq!(latex_name("F0"), "F_{0}");

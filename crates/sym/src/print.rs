@@ -3,7 +3,7 @@
 //! with its signs pulled out; a term as `coefficient · numerator / denominator`.
 
 use crate::context::Context;
-use crate::names::{latex_name, unicode_name};
+use crate::names::{latex_derivative, latex_name, unicode_name};
 use crate::node::{Func, Id, Node};
 use crate::rational::Rational;
 use crate::symbol::SymbolKind;
@@ -377,12 +377,7 @@ impl Printer<'_> {
                     if self.cx.symbol(*of).latex.is_some() =>
                 {
                     let base = self.cx.symbol(*of).latex.as_deref().unwrap_or_default();
-                    let accent = match order {
-                        1 => "\\dot",
-                        2 => "\\ddot",
-                        _ => "\\dddot",
-                    };
-                    out.push_str(&format!("{accent}{{{base}}}"));
+                    out.push_str(&latex_derivative(base, (*order).into()));
                 }
                 _ => out.push_str(&latex_name(&sym.name)),
             },

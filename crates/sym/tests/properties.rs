@@ -200,6 +200,25 @@ proptest! {
     }
 
     #[test]
+    fn gathering_like_terms_preserves_value(g in gen_with_abs(), p in point()) {
+        // x varies (a coordinate), y and z are constants: terms sharing their
+        // x-dependent factors are gathered
+        let mut cx = Context::new();
+        cx.coordinate("x");
+        let e = build(&mut cx, &g);
+        prop_assume!(away_from_kinks(&cx, e, p));
+        let d = cx.display_form(e);
+        let c = cx.collect_like(d);
+        let (a, b) = (eval_at(&cx, d, p), eval_at(&cx, c, p));
+        prop_assert!(close(a, b, 1e-9, 1e-9), "{} = {} but gathered {} = {}",
+            cx.to_plain(d), a, cx.to_plain(c), b);
+        // what is printed reads back as the same value
+        let back = cx.parse(&cx.to_plain(c)).unwrap();
+        let r = eval_at(&cx, back, p);
+        prop_assert!(close(a, r, 1e-9, 1e-9), "{} read back as {}", cx.to_plain(c), r);
+    }
+
+    #[test]
     fn display_form_preserves_value(g in gen_with_abs(), p in point()) {
         let mut cx = Context::new();
         let e = build(&mut cx, &g);
