@@ -6,10 +6,12 @@
 //! simulation failed (the rows computed so far are kept).
 
 mod analysis;
+mod animate;
 mod check;
 mod derive;
 mod export;
 mod given;
+mod html_report;
 mod load;
 mod outputs;
 mod plot;
@@ -120,6 +122,11 @@ enum Command {
     /// Simulate every combination of parameter and initial values, in parallel;
     /// one CSV row per run.
     Sweep(sweep::SweepArgs),
+    /// Write one self-contained web page: the derivation (MathML), the plots (SVG)
+    /// and the mechanism moving, with play, speed and a time slider.
+    Report(html_report::Args),
+    /// Write the mechanism's motion as an animated GIF.
+    Animate(animate::Args),
 }
 
 fn main() -> ExitCode {
@@ -180,6 +187,8 @@ fn main() -> ExitCode {
         },
         Command::Simulate(args) => simulate::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::Report(args) => html_report::run(args),
+        Command::Animate(args) => animate::run(args),
         Command::Linearize(args) => analysis::linearize(args),
         Command::Equilibria(args) => analysis::equilibria(args),
         Command::Codegen(args) => export::codegen(args),

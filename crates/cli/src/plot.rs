@@ -8,7 +8,7 @@ use sim::{System, VecSink};
 
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
-fn register_font() {
+pub fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // the embedded font cannot fail to parse; if it did, text would be missing

@@ -16,15 +16,8 @@ pub struct Args {
     pub model: String,
     #[command(flatten)]
     pub integration: Integration,
-    /// Override a parameter's value, e.g. `--set k=60` (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
-    pub set: Vec<String>,
-    /// Initial value of a coordinate or rate, e.g. `--init theta=0.6` (repeatable).
-    #[arg(long, value_name = "NAME=VALUE", allow_hyphen_values = true)]
-    pub init: Vec<String>,
-    /// Define an input as a function of t, e.g. `--input 'f1=2*sin(3*t)'` (repeatable).
-    #[arg(long, value_name = "NAME=EXPR", allow_hyphen_values = true)]
-    pub input: Vec<String>,
+    #[command(flatten)]
+    pub values: Values,
     /// CSV file (default: standard output).
     #[arg(long, short)]
     pub out: Option<String>,
@@ -39,7 +32,21 @@ pub struct Args {
     pub budget: BudgetArgs,
 }
 
-/// The integration flags `simulate` and `sweep` share.
+/// The values a run may override: parameters, initial state, inputs.
+#[derive(clap::Args, Clone, Debug)]
+pub struct Values {
+    /// Override a parameter's value, e.g. `--set k=60` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
+    /// Initial value of a coordinate or rate, e.g. `--init theta=0.6` (repeatable).
+    #[arg(long, value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub init: Vec<String>,
+    /// Define an input as a function of t, e.g. `--input 'f1=2*sin(3*t)'` (repeatable).
+    #[arg(long, value_name = "NAME=EXPR", allow_hyphen_values = true)]
+    pub input: Vec<String>,
+}
+
+/// The integration flags `simulate`, `sweep`, `report` and `animate` share.
 #[derive(clap::Args, Clone, Debug)]
 pub struct Integration {
     /// End time.
@@ -68,14 +75,16 @@ const PLOT_ROWS: usize = 20_000;
 /// The rows kept for plotting: every `stride`-th row, the stride doubling (and
 /// every other kept row dropped) whenever the buffer fills, so that memory stays
 /// bounded however long the run.
-struct PlotRows {
-    data: VecSink,
+pub struct PlotRows {
+    /// The rows kept.
+    pub data: VecSink,
     stride: usize,
     seen: usize,
 }
 
 impl PlotRows {
-    fn new() -> PlotRows {
+    /// An empty buffer.
+    pub fn new() -> PlotRows {
         PlotRows {
             data: VecSink::default(),
             stride: 1,
@@ -83,7 +92,8 @@ impl PlotRows {
         }
     }
 
-    fn push(&mut self, values: &[f64]) {
+    /// Offers a row: kept or thinned out.
+    pub fn push(&mut self, values: &[f64]) {
         if self.seen.is_multiple_of(self.stride) {
             if self.data.rows.len() >= PLOT_ROWS {
                 let kept: Vec<Vec<f64>> = self.data.rows.drain(..).step_by(2).collect();
@@ -248,25 +258,31 @@ fn check_outputs(args: &Args, model_path: &str) -> Result<Vec<PlotFormat>, Failu
     Ok(formats)
 }
 
+/// The simulator's settings from `--set`, `--init` and `--input`.
+pub fn settings(file: &mut model::ModelFile, values: &Values) -> Result<Settings, Failure> {
+    let mut settings = Settings::default();
+    for s in &values.set {
+        let (k, v) = pair(s, "--set")?;
+        settings.parameters.push((k, number(&v, "--set")?));
+    }
+    for s in &values.init {
+        let (k, v) = pair(s, "--init")?;
+        settings.initial.push((k, number(&v, "--init")?));
+    }
+    for s in &values.input {
+        let (k, v) = pair(s, "--input")?;
+        let e = file.input_definition(&k, &v).map_err(Failure::Input)?;
+        settings.inputs.push((k, e));
+    }
+    Ok(settings)
+}
+
 /// Runs `simulate`.
 pub fn run(args: Args) -> Result<ExitCode, Failure> {
     let options = options(&args.integration)?;
     let mut file = load(&args.model)?;
     let formats = check_outputs(&args, &file.file.clone())?;
-    let mut settings = Settings::default();
-    for s in &args.set {
-        let (k, v) = pair(s, "--set")?;
-        settings.parameters.push((k, number(&v, "--set")?));
-    }
-    for s in &args.init {
-        let (k, v) = pair(s, "--init")?;
-        settings.initial.push((k, number(&v, "--init")?));
-    }
-    for s in &args.input {
-        let (k, v) = pair(s, "--input")?;
-        let e = file.input_definition(&k, &v).map_err(Failure::Input)?;
-        settings.inputs.push((k, e));
-    }
+    let settings = settings(&mut file, &args.values)?;
     let d = derive(&mut file, args.budget)?;
     let mut system = sim::System::compile(&mut file.model, &d, &settings)
         .map_err(|e| setup_failure(&file, e))?;

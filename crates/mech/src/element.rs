@@ -101,6 +101,12 @@ pub trait Element: std::fmt::Debug {
     /// potential is [`Element::potential_energy`]); an element whose potential has
     /// no force form (a user-written potential) returns none.
     fn loads(&self, scene: &mut Scene) -> Vec<Load>;
+
+    /// The two points it acts between, when it is drawn as a segment (a spring
+    /// or a damper between points), for pictures of the mechanism.
+    fn endpoints(&self) -> Option<(Anchor, Anchor)> {
+        None
+    }
 }
 
 /// A point of a body (or of the ground) where an element is attached.

@@ -12,11 +12,14 @@
 //! ```
 
 mod document;
+mod drawing;
+pub mod html;
 mod json;
 mod render;
 pub mod tex;
 
 pub use document::{build as build_document, Document, Item, Label, Section};
+pub use drawing::{Drawing, Marker, MarkerKind, Shape};
 pub mod check;
 pub use json::{to_json, SCHEMA};
 pub use render::{latex as render_latex, markdown as render_markdown, number, text as render_text};
@@ -34,14 +37,25 @@ pub enum Format {
     Json,
 }
 
-/// The derivation in the chosen format (reactions are shown with q̈ eliminated
-/// too, for systems small enough to solve symbolically).
-pub fn render(model: &mut mech::Model, d: &mech::Derivation, format: Format) -> String {
+/// The derivation's document, reactions shown with q̈ eliminated too (for
+/// systems small enough to solve symbolically).
+pub fn document(model: &mut mech::Model, d: &mech::Derivation) -> Document {
+    let d = with_eliminated_reactions(model, d);
+    document::build(model, &d)
+}
+
+fn with_eliminated_reactions(model: &mut mech::Model, d: &mech::Derivation) -> mech::Derivation {
     let mut d = d.clone();
     if d.reactions.iter().any(|r| r.eliminated.is_none()) {
         mech::eliminate_accelerations(model, &mut d);
     }
-    let d = &d;
+    d
+}
+
+/// The derivation in the chosen format (reactions are shown with q̈ eliminated
+/// too, for systems small enough to solve symbolically).
+pub fn render(model: &mut mech::Model, d: &mech::Derivation, format: Format) -> String {
+    let d = &with_eliminated_reactions(model, d);
     match format {
         Format::Json => {
             let v = to_json(model, d);

@@ -8,7 +8,7 @@ fn acc_text(cx: &Context, s: SymId) -> String {
     unicode_name(&cx.symbol(s).name)
 }
 
-fn acc_latex(cx: &Context, s: SymId) -> String {
+pub(crate) fn acc_latex(cx: &Context, s: SymId) -> String {
     let sym = cx.symbol(s);
     sym.latex.clone().unwrap_or_else(|| latex_name(&sym.name))
 }

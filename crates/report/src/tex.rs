@@ -519,7 +519,11 @@ fn write_mathml(t: &Tex, out: &mut String) {
             out.push_str(&format!("<mo{stretch}>{}</mo>", escape(s)));
         }
         Tex::Fun(s) => {
-            out.push_str(&format!("<mi>{}</mi><mo>&#x2061;</mo>", escape(s)));
+            // a thin space on either side, as TeX sets \sin
+            out.push_str(&format!(
+                "<mspace width=\"0.17em\"/><mi>{}</mi><mo>&#x2061;</mo><mspace width=\"0.1em\"/>",
+                escape(s)
+            ));
         }
         Tex::Frac(n, d) => {
             out.push_str("<mfrac>");
@@ -558,11 +562,17 @@ fn write_mathml(t: &Tex, out: &mut String) {
         Tex::Fenced(open, b, close) => {
             out.push_str("<mrow>");
             if !open.is_empty() {
-                out.push_str(&format!("<mo>{}</mo>", escape(open)));
+                out.push_str(&format!(
+                    "<mo lspace=\"0\" rspace=\"0\">{}</mo>",
+                    escape(open)
+                ));
             }
             write_mathml(b, out);
             if !close.is_empty() {
-                out.push_str(&format!("<mo>{}</mo>", escape(close)));
+                out.push_str(&format!(
+                    "<mo lspace=\"0\" rspace=\"0\">{}</mo>",
+                    escape(close)
+                ));
             }
             out.push_str("</mrow>");
         }

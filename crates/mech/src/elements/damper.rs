@@ -39,6 +39,13 @@ impl Element for Damper {
         self.origin
     }
 
+    fn endpoints(&self) -> Option<(Anchor, Anchor)> {
+        match &self.target {
+            DamperTarget::Between(a, b) => Some((*a, *b)),
+            _ => None,
+        }
+    }
+
     fn loads(&self, s: &mut Scene) -> Vec<Load> {
         let effort = |s: &mut Scene, measure: Option<Id>, rate: Id| {
             let c = s.cx.mul2(self.coefficient, rate);

@@ -40,6 +40,13 @@ impl Element for Spring {
         self.origin
     }
 
+    fn endpoints(&self) -> Option<(Anchor, Anchor)> {
+        match &self.target {
+            SpringTarget::Between(a, b) => Some((*a, *b)),
+            _ => None,
+        }
+    }
+
     fn potential_energy(&self, s: &mut Scene) -> Option<Id> {
         let stretch2 = match &self.target {
             SpringTarget::Measure(e) => {

@@ -1,0 +1,195 @@
+//! `lagrange report MODEL [simulate options] -o report.html`: one self-contained
+//! web page with the derivation, the plots and the mechanism moving. The run
+//! behind it ([`motion`]) is shared with `animate`.
+
+use crate::load::{derive, load, setup_failure, BudgetArgs, Failure};
+use crate::outputs::{check_distinct, Role};
+use crate::simulate::{options, settings, Integration, PlotRows, Values};
+use sim::Sink;
+use std::process::ExitCode;
+
+/// Command-line options of `report`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The model file.
+    pub model: String,
+    #[command(flatten)]
+    pub integration: Integration,
+    #[command(flatten)]
+    pub values: Values,
+    /// The HTML file to write.
+    #[arg(long, short)]
+    pub out: String,
+    #[command(flatten)]
+    pub budget: BudgetArgs,
+}
+
+/// A simulated run, ready to be shown.
+pub struct Motion {
+    /// The model, derived.
+    pub file: model::ModelFile,
+    /// Its derivation.
+    pub derivation: mech::Derivation,
+    /// What to draw.
+    pub drawing: report::Drawing,
+    /// The samples, the drawing's places at each, and what the plots need.
+    pub simulation: report::html::Simulation,
+}
+
+impl Sink for PlotRows {
+    fn header(&mut self, columns: &[String]) -> Result<(), String> {
+        self.data.header(columns)
+    }
+
+    fn row(&mut self, values: &[f64]) -> Result<(), String> {
+        self.push(values);
+        Ok(())
+    }
+}
+
+/// The unit of each column of a run, where the model's dimensions say it.
+fn units(model: &mech::Model, columns: &[String]) -> Vec<Option<String>> {
+    let joule = sym::Dimension::energy().to_string();
+    columns
+        .iter()
+        .map(|c| {
+            if c == "t" {
+                return Some("s".into());
+            }
+            if ["T", "V", "E", "W_nc"].contains(&c.as_str()) {
+                return Some("J".into());
+            }
+            if c.starts_with("R_") || c.starts_with("N_") {
+                return Some("N".into());
+            }
+            // a rate's unit is its coordinate's per second (rad/s, not Hz)
+            let (name, rate) = match c.strip_suffix("_dot") {
+                Some(q) => (q, true),
+                None => (c.as_str(), false),
+            };
+            let d = model.symbol_dimension(model.cx.lookup(name)?)?;
+            let text = d.to_string();
+            let text = if text == joule { "J".into() } else { text };
+            Some(match (rate, text.as_str()) {
+                (false, _) => text,
+                (true, "1") => "1/s".into(),
+                (true, _) => format!("{text}/s"),
+            })
+        })
+        .collect()
+}
+
+/// Whether the model's bodies are moved by time itself (a prescribed support
+/// motion or an input): then the work of what moves them is not in W_nc, and
+/// E − E(0) − W_nc checks nothing.
+fn moved_by_time(model: &mech::Model) -> bool {
+    let time = model.cx.time();
+    let inputs: Vec<sym::SymId> = model.inputs.iter().map(|i| i.symbol).collect();
+    model.bodies.iter().any(|b| {
+        b.position.iter().any(|&e| {
+            model.cx.depends_on(e, time) || inputs.iter().any(|&i| model.cx.depends_on(e, i))
+        })
+    })
+}
+
+/// Loads, derives and simulates `model` as `simulate` would, and places the
+/// drawing at every sample kept (at most about 20 000, evenly thinned).
+/// `outputs` checks the output paths against the model's (before any work).
+pub fn motion(
+    model: &str,
+    integration: &Integration,
+    values: &Values,
+    budget: BudgetArgs,
+    outputs: &dyn Fn(&str) -> Result<(), Failure>,
+) -> Result<Motion, Failure> {
+    let options = options(integration)?;
+    let mut file = load(model)?;
+    outputs(&file.file)?;
+    let settings = settings(&mut file, values)?;
+    let d = derive(&mut file, budget)?;
+    let mut system = sim::System::compile(&mut file.model, &d, &settings)
+        .map_err(|e| setup_failure(&file, e))?;
+    let mut rows = PlotRows::new();
+    let result = sim::simulate(&mut system, &options, &mut rows);
+    let (summary, failure) = match result {
+        Ok(s) => (s, None),
+        Err(f) => (f.summary, Some(f.error.to_string())),
+    };
+    let drawing = report::Drawing::new(&mut file.model, &settings.parameters, &settings.inputs);
+    let n = file.model.coordinates.len();
+    let data = rows.data;
+    let frames = data
+        .rows
+        .iter()
+        .map(|r| drawing.positions(&file.model.cx, r[0], &r[1..1 + n]))
+        .collect();
+    let events = summary
+        .events
+        .iter()
+        .map(|e| (e.t, format!("{:?} at {}", e.kind, e.joint)))
+        .collect();
+    let simulation = report::html::Simulation {
+        units: units(&file.model, &data.columns),
+        columns: data.columns,
+        rows: data.rows,
+        events,
+        frames,
+        failure,
+        time_dependent: moved_by_time(&file.model),
+    };
+    Ok(Motion {
+        file,
+        derivation: d,
+        drawing,
+        simulation,
+    })
+}
+
+/// Runs `report`.
+pub fn run(args: Args) -> Result<ExitCode, Failure> {
+    let outputs = |model: &str| {
+        check_distinct(&[
+            Role {
+                what: "the model",
+                path: model,
+            },
+            Role {
+                what: "-o",
+                path: &args.out,
+            },
+        ])
+    };
+    let mut m = motion(
+        &args.model,
+        &args.integration,
+        &args.values,
+        args.budget,
+        &outputs,
+    )?;
+    let doc = report::document(&mut m.file.model, &m.derivation);
+    let coordinates: Vec<String> = m
+        .file
+        .model
+        .coordinates
+        .iter()
+        .map(|c| m.file.model.cx.symbol(c.symbol).name.clone())
+        .collect();
+    let page = report::html::html(
+        &m.file.model.cx,
+        &doc,
+        &m.drawing,
+        &m.simulation,
+        &coordinates,
+    );
+    std::fs::write(&args.out, page)
+        .map_err(|e| Failure::Io(format!("cannot write `{}`: {e}", args.out)))?;
+    if let Some(f) = &m.simulation.failure {
+        eprintln!("note: the simulation stopped early ({f}); the report shows the run up to there");
+    }
+    eprintln!(
+        "wrote `{}`: the derivation, {} samples and the animation",
+        args.out,
+        m.simulation.rows.len()
+    );
+    Ok(ExitCode::SUCCESS)
+}
