@@ -8,6 +8,7 @@
 mod analysis;
 mod animate;
 mod check;
+mod columns;
 mod derive;
 mod export;
 mod given;

@@ -1,6 +1,8 @@
-//! Plots of a trajectory (plotters): coordinates and velocities against time,
-//! the energy balance, and phase portraits. PNG or SVG by the file's extension;
-//! text is drawn with an embedded font, so no system font is needed.
+//! Plots of a trajectory (plotters): coordinates and rates against time, the
+//! energy balance's residual on an axis of its own, the energies, and phase
+//! portraits; axes labelled with units, legends beside the data, events marked.
+//! PNG or SVG by the file's extension; text is drawn with an embedded font, so no
+//! system font is needed.
 
 use crate::outputs::PlotFormat;
 use plotters::prelude::*;
@@ -8,6 +10,7 @@ use sim::{System, VecSink};
 
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
+/// Makes the embedded font the one plotters draws "sans-serif" text with.
 pub fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
@@ -54,56 +57,183 @@ fn bounds(s: &[Series]) -> (f64, f64, f64, f64) {
     (x0, x1, y0, y1)
 }
 
+/// What a run's plots show beside the samples.
+#[derive(Clone, Debug, Default)]
+pub struct Annotations {
+    /// Unit of each column (in the samples' column order), where known.
+    pub units: Vec<Option<String>>,
+    /// Times of the friction events (stick, slip), marked on the time plots.
+    pub events: Vec<f64>,
+    /// Whether E − E(0) − W_nc is a check (not when supports move with time).
+    pub balance_applies: bool,
+}
+
+/// Okabe–Ito colours: distinguishable with every common colour-vision deficiency.
+const COLOURS: [RGBColor; 7] = [
+    RGBColor(0x00, 0x72, 0xB2),
+    RGBColor(0xD5, 0x5E, 0x00),
+    RGBColor(0x00, 0x9E, 0x73),
+    RGBColor(0xCC, 0x79, 0xA7),
+    RGBColor(0xE6, 0x9F, 0x00),
+    RGBColor(0x56, 0xB4, 0xE9),
+    RGBColor(0x00, 0x00, 0x00),
+];
+
+/// Width in pixels of the legend beside each panel (never over the data).
+const LEGEND_W: u32 = 150;
+
+/// A tick label: four significant digits, exponent form for very large or small
+/// values, and `0` for anything within rounding of zero (never `-0`).
+pub fn tick_label(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span.abs() || v == 0.0 {
+        return "0".into();
+    }
+    let s = if v.abs() >= 1e5 || v.abs() < 1e-3 {
+        format!("{v:.2e}")
+    } else {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// One panel: `s` against x, the legend beside it, events as dashed lines.
 fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
-    xlabel: &str,
+    labels: (&str, &str),
     s: &[Series],
+    events: &[f64],
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
+    let (xlabel, ylabel) = labels;
+    let width = area.dim_in_pixel().0;
+    let (plot_area, legend_area) = area.split_horizontally(width.saturating_sub(LEGEND_W));
     let (x0, x1, y0, y1) = bounds(s);
-    let mut chart = ChartBuilder::on(area)
+    let mut chart = ChartBuilder::on(&plot_area)
         .caption(title, ("sans-serif", 18))
         .margin(8)
-        .x_label_area_size(30)
-        .y_label_area_size(60)
+        .x_label_area_size(40)
+        .y_label_area_size(72)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
+    let (xspan, yspan) = (x1 - x0, y1 - y0);
+    let x_format = move |v: &f64| tick_label(*v, xspan);
+    let y_format = move |v: &f64| tick_label(*v, yspan);
     chart
         .configure_mesh()
         .x_desc(xlabel)
+        .y_desc(ylabel)
+        .x_label_formatter(&x_format)
+        .y_label_formatter(&y_format)
         .label_style(("sans-serif", 12))
         .draw()
         .map_err(|e| e.to_string())?;
-    for (i, (name, pts)) in s.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
+    let grey = RGBColor(0x88, 0x88, 0x88);
+    for &t in events.iter().filter(|&&t| t >= x0 && t <= x1) {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(t, y0), (t, y1)],
+                4,
+                3,
+                grey.stroke_width(1),
+            ))
+            .map_err(|e| e.to_string())?;
+    }
+    for (i, (_, pts)) in s.iter().enumerate() {
+        let color = COLOURS[i % COLOURS.len()];
         chart
             .draw_series(LineSeries::new(
                 pts.iter().copied().filter(|p| p.1.is_finite()),
                 color.stroke_width(2),
             ))
-            .map_err(|e| e.to_string())?
-            .label(name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
-            });
+            .map_err(|e| e.to_string())?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 12))
-        .draw()
-        .map_err(|e| e.to_string())?;
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    for (i, (name, _)) in s.iter().enumerate() {
+        let color = COLOURS[i % COLOURS.len()];
+        let y = 40 + 20 * i as i32;
+        legend_area
+            .draw(&PathElement::new(
+                vec![(4, y), (24, y)],
+                color.stroke_width(3),
+            ))
+            .map_err(e)?;
+        legend_area
+            .draw(&Text::new(name.clone(), (30, y - 7), ("sans-serif", 13)))
+            .map_err(e)?;
+    }
+    if !events.is_empty() {
+        let y = 40 + 20 * s.len() as i32;
+        legend_area
+            .draw(&PathElement::new(
+                vec![(4, y), (24, y)],
+                grey.stroke_width(1),
+            ))
+            .map_err(e)?;
+        legend_area
+            .draw(&Text::new("event", (30, y - 7), ("sans-serif", 13)))
+            .map_err(e)?;
+    }
     Ok(())
+}
+
+/// A panel that only says why it is empty.
+fn note<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    text: &str,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    area.draw(&Text::new(title.to_string(), (80, 12), ("sans-serif", 18)))
+        .map_err(e)?;
+    area.draw(&Text::new(text.to_string(), (80, 60), ("sans-serif", 14)))
+        .map_err(e)?;
+    Ok(())
+}
+
+/// The unit the named columns share, as ` (unit)` for an axis label.
+fn axis_unit(data: &VecSink, notes: &Annotations, names: &[String]) -> String {
+    let units: Vec<Option<&String>> = names
+        .iter()
+        .map(|n| {
+            let i = data.columns.iter().position(|c| c == n)?;
+            notes.units.get(i)?.as_ref()
+        })
+        .collect();
+    match units.first() {
+        Some(Some(u)) if units.iter().all(|x| x == &Some(*u)) => format!(" ({u})"),
+        _ => String::new(),
+    }
+}
+
+/// `name (unit)` for a legend, where the unit is known.
+fn with_unit(data: &VecSink, notes: &Annotations, name: &str) -> String {
+    let unit = data
+        .columns
+        .iter()
+        .position(|c| c == name)
+        .and_then(|i| notes.units.get(i)?.clone());
+    match unit {
+        Some(u) => format!("{name} ({u})"),
+        None => name.to_string(),
+    }
 }
 
 fn draw_on<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     data: &VecSink,
     sys: &System,
+    notes: &Annotations,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -114,49 +244,108 @@ where
     let areas = root.split_evenly((rows, 2));
     let q: Vec<String> = sys.coordinates.clone();
     let qd: Vec<String> = q.iter().map(|c| format!("{c}_dot")).collect();
-    panel(&areas[0], "coordinates", "t", &series(data, "t", &q))?;
-    panel(&areas[1], "velocities", "t", &series(data, "t", &qd))?;
-    // energy balance: E − E(0) and W_nc coincide when it holds
-    let t = data.column("t").unwrap_or_default();
-    let e = data.column("E").unwrap_or_default();
-    let w = data.column("W_nc").unwrap_or_default();
-    let e0 = e.first().copied().unwrap_or(0.0);
-    let balance = vec![
+    let labelled = |names: &[String]| -> Vec<Series> {
+        series(data, "t", names)
+            .into_iter()
+            .map(|(name, pts)| (with_unit(data, notes, &name), pts))
+            .collect()
+    };
+    let t_label = "t (s)";
+    panel(
+        &areas[0],
+        "coordinates",
         (
-            "E - E(0)".to_string(),
-            t.iter().zip(&e).map(|(&t, &e)| (t, e - e0)).collect(),
+            t_label,
+            &format!("coordinate{}", axis_unit(data, notes, &q)),
         ),
-        (
-            "W_nc".to_string(),
-            t.iter().copied().zip(w.iter().copied()).collect(),
-        ),
-    ];
-    panel(&areas[2], "energy balance", "t", &balance)?;
+        &labelled(&q),
+        &notes.events,
+    )?;
+    panel(
+        &areas[1],
+        "rates",
+        (t_label, &format!("rate{}", axis_unit(data, notes, &qd))),
+        &labelled(&qd),
+        &notes.events,
+    )?;
+    // the balance on an axis of its own: its scale is far below the energies'
+    let title = "energy balance residual E − E(0) − W_nc";
+    if notes.balance_applies {
+        let t = data.column("t").unwrap_or_default();
+        let e = data.column("E").unwrap_or_default();
+        let w = data.column("W_nc").unwrap_or_default();
+        let e0 = e.first().copied().unwrap_or(0.0);
+        let residual = vec![(
+            "E − E(0) − W_nc".to_string(),
+            t.iter()
+                .zip(e.iter().zip(&w))
+                .map(|(&t, (&e, &w))| (t, e - e0 - w))
+                .collect(),
+        )];
+        panel(
+            &areas[2],
+            title,
+            (t_label, "residual (J)"),
+            &residual,
+            &notes.events,
+        )?;
+    } else {
+        note(
+            &areas[2],
+            title,
+            "not applicable: supports or inputs move the bodies with time, and their work is not in W_nc",
+        )?;
+    }
+    let energies: Vec<String> = ["T", "V", "E", "W_nc"].map(String::from).to_vec();
     panel(
         &areas[3],
         "energies",
-        "t",
-        &series(data, "t", &["T".into(), "V".into(), "E".into()]),
+        (
+            t_label,
+            &format!("energy{}", axis_unit(data, notes, &energies)),
+        ),
+        &series(data, "t", &energies),
+        &notes.events,
     )?;
     for (i, c) in q.iter().enumerate() {
         let s = series(data, c, &[format!("{c}_dot")]);
-        panel(&areas[4 + i], &format!("phase portrait of {c}"), c, &s)?;
+        let x = with_unit(data, notes, c);
+        let y = with_unit(data, notes, &format!("{c}_dot"));
+        panel(
+            &areas[4 + i],
+            &format!("phase portrait of {c}"),
+            (&x, &y),
+            &s,
+            &[],
+        )?;
     }
     root.present().map_err(|e| e.to_string())?;
     Ok(())
 }
 
 /// Draws the plots of a trajectory to `path` in `format`.
-pub fn draw(path: &str, format: PlotFormat, data: &VecSink, sys: &System) -> Result<(), String> {
+pub fn draw(
+    path: &str,
+    format: PlotFormat,
+    data: &VecSink,
+    sys: &System,
+    notes: &Annotations,
+) -> Result<(), String> {
     register_font();
     let rows = 2 + sys.coordinates.len().div_ceil(2);
-    let size = (1200, 300 * rows as u32);
+    let size = (1400, 320 * rows as u32);
     match format {
-        PlotFormat::Svg => draw_on(SVGBackend::new(path, size).into_drawing_area(), data, sys),
+        PlotFormat::Svg => draw_on(
+            SVGBackend::new(path, size).into_drawing_area(),
+            data,
+            sys,
+            notes,
+        ),
         PlotFormat::Png => draw_on(
             BitMapBackend::new(path, size).into_drawing_area(),
             data,
             sys,
+            notes,
         ),
     }
 }
@@ -215,8 +404,24 @@ where
     panel(
         &area,
         "mode shapes (largest component 1)",
-        &format!("coordinate: {xlabel}"),
+        (&format!("coordinate: {xlabel}"), "amplitude"),
         s,
+        &[],
     )?;
     area.present().map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick_label;
+
+    #[test]
+    fn ticks_never_read_minus_zero() {
+        for v in [-0.0, -1e-17, 1e-17, 0.0] {
+            assert_eq!(tick_label(v, 2.0), "0");
+        }
+        assert_eq!(tick_label(-0.5, 2.0), "-0.5");
+        assert_eq!(tick_label(1.25, 2.0), "1.25");
+        assert_eq!(tick_label(-2.5e-8, 3e-8), "-2.50e-8");
+    }
 }

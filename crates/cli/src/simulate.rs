@@ -330,8 +330,13 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         Err(f) => (f.summary, Some(f.error)),
     };
     if let Some(rows) = &sink.plot {
+        let notes = plot::Annotations {
+            units: crate::columns::units(&file.model, &rows.data.columns),
+            events: summary.events.iter().map(|e| e.t).collect(),
+            balance_applies: !crate::columns::moved_by_time(&file.model),
+        };
         for (path, format) in args.plot.iter().zip(formats) {
-            plot::draw(path, format, &rows.data, &system)
+            plot::draw(path, format, &rows.data, &system, &notes)
                 .map_err(|e| Failure::Io(format!("cannot draw `{path}`: {e}")))?;
         }
     }

@@ -184,16 +184,37 @@ fn plots_of_every_seed_case_are_drawn() {
             .descendants()
             .filter(|n| n.has_tag_name("polyline") || n.has_tag_name("path"))
             .count();
-        let texts: String = doc
+        let text_items: Vec<&str> = doc
             .descendants()
             .filter(|n| n.has_tag_name("text"))
             .filter_map(|n| n.text())
+            .map(str::trim)
             .collect();
+        let texts = text_items.join("\n");
         assert!(lines > 10, "{case}: {lines} line elements");
         assert!(
-            texts.contains("energy balance") && texts.contains("phase portrait of theta"),
+            texts.contains("energy balance residual") && texts.contains("phase portrait of theta"),
             "{case}"
         );
+        if case == "cart_pendulum_coulomb" {
+            assert!(text_items.contains(&"event"), "{case}: events not marked");
+        }
+        // axes and legends say their units; the residual has an axis of its own
+        for label in [
+            "t (s)",
+            "residual (J)",
+            "X (m)",
+            "theta (rad)",
+            "theta_dot (rad/s)",
+            "energy (J)",
+        ] {
+            assert!(
+                text_items.contains(&label),
+                "{case}: no `{label}` in {text_items:?}"
+            );
+        }
+        let minus_zero = |t: &&str| t.starts_with('-') && t.parse::<f64>() == Ok(0.0);
+        assert!(!text_items.iter().any(minus_zero), "{case}: a -0 tick");
     }
 }
 
