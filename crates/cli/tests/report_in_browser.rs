@@ -302,6 +302,17 @@ fn every_example_report_renders_offline_and_animates_the_simulated_motion() {
         }
         let plots = browser.eval("document.querySelectorAll('svg.plot polyline').length");
         assert!(plots.as_u64().unwrap() >= 4, "{model}: plotted lines");
+        // the pointer over a plot shows the values there
+        let readout = browser.eval(
+            "(() => { const svg = document.querySelector('svg.plot'); const r = svg.getBoundingClientRect(); \
+             svg.dispatchEvent(new MouseEvent('mousemove', {clientX: r.left + r.width * 0.4, clientY: r.top + 20})); \
+             return svg.parentNode.querySelector('.readout').textContent; })()",
+        );
+        let readout = readout.as_str().unwrap_or_default().to_string();
+        assert!(
+            readout.starts_with("t = ") && readout.matches(" = ").count() >= 2,
+            "{model}: readout `{readout}`"
+        );
         // the animation at two slider times draws the bodies where they were
         let rows = simulated(model, t_end);
         let mut before: Option<(Vec<f64>, Vec<Centre>)> = None;

@@ -189,7 +189,8 @@
   }
   plots.forEach(function (svg) {
     const readout = svg.parentNode.querySelector(".readout");
-    const names = svg.dataset.columns.split(",");
+    // a legend name may carry its unit: `X (m)` is the column `X`
+    const names = svg.dataset.columns.split(",").map(function (n) { return n.replace(/ \(.*\)$/, ""); });
     svg.addEventListener("mousemove", function (ev) {
       const box = svg.getBoundingClientRect();
       const x = (ev.clientX - box.left) / box.width * svg.viewBox.baseVal.width;

@@ -347,6 +347,25 @@ fn plots(sim: &Simulation, coordinates: &[String]) -> String {
         } else {
             format!("{quantity} ({unit})")
         };
+        // units the columns do not share go to the legend: `X (m)`, `theta (rad)`
+        let series: Vec<(String, Vec<f64>)> = if unit.is_empty() {
+            series
+                .into_iter()
+                .map(|(name, values)| {
+                    let u = sim
+                        .columns
+                        .iter()
+                        .position(|c| *c == name)
+                        .and_then(|i| sim.units.get(i).cloned().flatten());
+                    match u {
+                        Some(u) => (format!("{name} ({u})"), values),
+                        None => (name, values),
+                    }
+                })
+                .collect()
+        } else {
+            series
+        };
         out.push_str(&plot(title, &label, &series, sim));
     };
     group("Coordinates", "coordinate", coordinates.to_vec());
