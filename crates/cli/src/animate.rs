@@ -274,5 +274,5 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
             .map_err(|e| Failure::Io(format!("cannot draw `{}`: {e}", args.out)))?;
     }
     eprintln!("wrote `{}`: {wanted} frames, {delay} ms apart", args.out);
-    Ok(ExitCode::SUCCESS)
+    Ok(crate::html_report::stopped_early(sim))
 }

@@ -100,6 +100,19 @@ pub fn motion(
     })
 }
 
+/// Exit 3 (as `simulate`) when the run failed: the output shows it up to there.
+pub fn stopped_early(simulation: &report::html::Simulation) -> ExitCode {
+    match &simulation.failure {
+        None => ExitCode::SUCCESS,
+        Some(f) => {
+            eprintln!(
+                "error: the simulation stopped early: {f}; what was computed before is shown"
+            );
+            ExitCode::from(3)
+        }
+    }
+}
+
 /// Runs `report`.
 pub fn run(args: Args) -> Result<ExitCode, Failure> {
     let outputs = |model: &str| {
@@ -138,13 +151,10 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     );
     std::fs::write(&args.out, page)
         .map_err(|e| Failure::Io(format!("cannot write `{}`: {e}", args.out)))?;
-    if let Some(f) = &m.simulation.failure {
-        eprintln!("note: the simulation stopped early ({f}); the report shows the run up to there");
-    }
     eprintln!(
         "wrote `{}`: the derivation, {} samples and the animation",
         args.out,
         m.simulation.rows.len()
     );
-    Ok(ExitCode::SUCCESS)
+    Ok(stopped_early(&m.simulation))
 }

@@ -114,3 +114,36 @@ fn the_page_is_self_contained_and_shows_every_step() {
     assert!(html.contains("Friction modes"));
     assert!(html.contains("Energy balance residual"));
 }
+
+#[test]
+fn a_failed_run_is_shown_up_to_the_failure_and_exits_3() {
+    // M = 9 m x⁴ vanishes at x = 0, where the spring drives the particle
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("singular.lag");
+    std::fs::write(
+        &model,
+        "coordinate x = 1 rate 0\nparameter m = 1\nparticle p mass m at (x^3, 0)\nspring stiffness 1 on x\n",
+    )
+    .unwrap();
+    let page = dir.path().join("r.html");
+    let gif_path = dir.path().join("r.gif");
+    for (command, out) in [("report", &page), ("animate", &gif_path)] {
+        let o = lagrange(&[
+            command,
+            model.to_str().unwrap(),
+            "--t-end",
+            "3",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(3), "{command}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("stopped early"),
+            "{command}: {}",
+            stderr(&o)
+        );
+        assert!(out.exists(), "{command} wrote nothing");
+    }
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("class=\"failure\">The simulation stopped early"));
+}
