@@ -3,10 +3,8 @@
 //! report's animation: bodies as lines between their places, particles as discs,
 //! springs as coils, dampers, joints and the ground.
 
-use crate::html_report::motion;
-use crate::load::{BudgetArgs, Failure};
-use crate::outputs::{check_distinct, Role};
-use crate::simulate::{Integration, Values};
+use crate::html_report::{motion, Run};
+use crate::load::Failure;
 use plotters::prelude::*;
 use report::Shape;
 use std::process::ExitCode;
@@ -14,12 +12,8 @@ use std::process::ExitCode;
 /// Command-line options of `animate`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model file.
-    pub model: String,
     #[command(flatten)]
-    pub integration: Integration,
-    #[command(flatten)]
-    pub values: Values,
+    pub run: Run,
     /// The GIF file to write.
     #[arg(long, short)]
     pub out: String,
@@ -29,8 +23,6 @@ pub struct Args {
     /// Width of the picture in pixels (its height is two thirds of it).
     #[arg(long, default_value_t = 480)]
     pub width: u32,
-    #[command(flatten)]
-    pub budget: BudgetArgs,
 }
 
 /// Most frames a GIF gets (a longer run is played faster).
@@ -226,25 +218,7 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
             "--fps must be within 1…100 and --width within 64…4096".into(),
         ));
     }
-    let outputs = |model: &str| {
-        check_distinct(&[
-            Role {
-                what: "the model",
-                path: model,
-            },
-            Role {
-                what: "-o",
-                path: &args.out,
-            },
-        ])
-    };
-    let m = motion(
-        &args.model,
-        &args.integration,
-        &args.values,
-        args.budget,
-        &outputs,
-    )?;
+    let m = motion(&args.run, &args.out)?;
     let sim = &m.simulation;
     if sim.rows.is_empty() {
         return Err(Failure::Input("the simulation produced no samples".into()));

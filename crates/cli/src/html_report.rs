@@ -3,25 +3,32 @@
 //! behind it ([`motion`]) is shared with `animate`.
 
 use crate::load::{derive, load, setup_failure, BudgetArgs, Failure};
-use crate::outputs::{check_distinct, Role};
+use crate::outputs::check_output;
 use crate::simulate::{options, settings, Integration, PlotRows, Values};
 use sim::Sink;
 use std::process::ExitCode;
 
-/// Command-line options of `report`.
+/// What `report` and `animate` run: the model with `simulate`'s options.
 #[derive(clap::Args)]
-pub struct Args {
+pub struct Run {
     /// The model file.
     pub model: String,
     #[command(flatten)]
     pub integration: Integration,
     #[command(flatten)]
     pub values: Values,
+    #[command(flatten)]
+    pub budget: BudgetArgs,
+}
+
+/// Command-line options of `report`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub run: Run,
     /// The HTML file to write.
     #[arg(long, short)]
     pub out: String,
-    #[command(flatten)]
-    pub budget: BudgetArgs,
 }
 
 /// A simulated run, ready to be shown.
@@ -47,21 +54,15 @@ impl Sink for PlotRows {
     }
 }
 
-/// Loads, derives and simulates `model` as `simulate` would, and places the
+/// Loads, derives and simulates the model as `simulate` would, and places the
 /// drawing at every sample kept (at most about 20 000, evenly thinned).
-/// `outputs` checks the output paths against the model's (before any work).
-pub fn motion(
-    model: &str,
-    integration: &Integration,
-    values: &Values,
-    budget: BudgetArgs,
-    outputs: &dyn Fn(&str) -> Result<(), Failure>,
-) -> Result<Motion, Failure> {
-    let options = options(integration)?;
-    let mut file = load(model)?;
-    outputs(&file.file)?;
-    let settings = settings(&mut file, values)?;
-    let d = derive(&mut file, budget)?;
+/// `out` is checked against the model's path before any work.
+pub fn motion(run: &Run, out: &str) -> Result<Motion, Failure> {
+    let options = options(&run.integration)?;
+    let mut file = load(&run.model)?;
+    check_output(&file.file, out)?;
+    let settings = settings(&mut file, &run.values)?;
+    let d = derive(&mut file, run.budget)?;
     let mut system = sim::System::compile(&mut file.model, &d, &settings)
         .map_err(|e| setup_failure(&file, e))?;
     let mut rows = PlotRows::new();
@@ -115,25 +116,7 @@ pub fn stopped_early(simulation: &report::html::Simulation) -> ExitCode {
 
 /// Runs `report`.
 pub fn run(args: Args) -> Result<ExitCode, Failure> {
-    let outputs = |model: &str| {
-        check_distinct(&[
-            Role {
-                what: "the model",
-                path: model,
-            },
-            Role {
-                what: "-o",
-                path: &args.out,
-            },
-        ])
-    };
-    let mut m = motion(
-        &args.model,
-        &args.integration,
-        &args.values,
-        args.budget,
-        &outputs,
-    )?;
+    let mut m = motion(&args.run, &args.out)?;
     let doc = report::document(&mut m.file.model, &m.derivation);
     let coordinates: Vec<String> = m
         .file

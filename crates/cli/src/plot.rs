@@ -82,23 +82,9 @@ const COLOURS: [RGBColor; 7] = [
 /// Width in pixels of the legend beside each panel (never over the data).
 const LEGEND_W: u32 = 150;
 
-/// A tick label: four significant digits, exponent form for very large or small
-/// values, and `0` for anything within rounding of zero (never `-0`).
-pub fn tick_label(v: f64, span: f64) -> String {
-    if v.abs() <= 1e-9 * span.abs() || v == 0.0 {
-        return "0".into();
-    }
-    let s = if v.abs() >= 1e5 || v.abs() < 1e-3 {
-        format!("{v:.2e}")
-    } else {
-        let s = format!("{v:.4}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    };
-    if s == "-0" {
-        "0".into()
-    } else {
-        s
-    }
+/// A tick label on an axis spanning `span` (plotters places about ten ticks).
+fn tick_label(v: f64, span: f64) -> String {
+    report::tick_label(v, span / 10.0)
 }
 
 /// One panel: `s` against x, the legend beside it, events as dashed lines.

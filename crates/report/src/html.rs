@@ -154,28 +154,9 @@ fn ticks(lo: f64, hi: f64) -> Vec<f64> {
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
-/// A tick label: a few significant digits, never `-0`.
+/// A tick label with a true minus sign.
 fn tick_label(x: f64, step: f64) -> String {
-    if x.abs() < step * 1e-9 {
-        return "0".into();
-    }
-    let s = if x.abs() >= 1e5 || x.abs() < 1e-3 {
-        format!("{x:.2e}")
-    } else {
-        let decimals = (-step.log10().floor()).max(0.0) as usize + 1;
-        let s = format!("{x:.decimals$}");
-        let s = if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        };
-        s
-    };
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.replace('-', "−")
-    }
+    crate::render::tick_label(x, step).replace('-', "−")
 }
 
 /// Plot geometry in SVG pixels.

@@ -22,7 +22,9 @@ pub use document::{build as build_document, Document, Item, Label, Section};
 pub use drawing::{Drawing, Marker, MarkerKind, Shape};
 pub mod check;
 pub use json::{to_json, SCHEMA};
-pub use render::{latex as render_latex, markdown as render_markdown, number, text as render_text};
+pub use render::{
+    latex as render_latex, markdown as render_markdown, number, text as render_text, tick_label,
+};
 
 /// Output formats of [`render`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -206,6 +206,11 @@ pub fn number(x: f64) -> String {
         return format!("{x:.5e}");
     }
     let decimals = (5 - x.abs().log10().floor() as i64).max(0) as usize;
+    fixed(x, decimals)
+}
+
+/// `x` with `decimals` decimals, trailing zeros dropped, never `-0`.
+fn fixed(x: f64, decimals: usize) -> String {
     let s = format!("{x:.decimals$}");
     let s = if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -217,6 +222,31 @@ pub fn number(x: f64) -> String {
     } else {
         s
     }
+}
+
+/// An axis tick at `x` among ticks `step` apart: as few digits as the step
+/// needs, exponent form for very large or small values, and `0` for anything
+/// within rounding of zero (never `-0`).
+///
+/// ```
+/// assert_eq!(report::tick_label(-1e-17, 0.2), "0");
+/// assert_eq!(report::tick_label(-0.4, 0.2), "-0.4");
+/// assert_eq!(report::tick_label(2.5, 0.5), "2.5");
+/// assert_eq!(report::tick_label(-2.5e-8, 5e-9), "-2.50e-8");
+/// ```
+pub fn tick_label(x: f64, step: f64) -> String {
+    if x == 0.0 || x.abs() < step.abs() * 1e-9 {
+        return "0".into();
+    }
+    if x.abs() >= 1e5 || x.abs() < 1e-3 {
+        return format!("{x:.2e}");
+    }
+    let decimals = if step > 0.0 && step.is_finite() {
+        (-step.log10().floor()).max(0.0) as usize + 1
+    } else {
+        4
+    };
+    fixed(x, decimals)
 }
 
 fn latex_number(x: f64) -> String {
