@@ -472,6 +472,49 @@ impl Model {
         values
     }
 
+    /// The parameters named in `values` (by name, as a user writes them) with
+    /// their symbols, for [`Model::parameter_values`]; unknown names are skipped.
+    ///
+    /// ```
+    /// let mut m = mech::Model::new("m");
+    /// m.parameter("k", None);
+    /// let k = m.cx.lookup("k").unwrap();
+    /// assert_eq!(m.parameter_overrides(&[("k".into(), 60.0), ("c".into(), 1.0)]), vec![(k, 60.0)]);
+    /// ```
+    pub fn parameter_overrides(&self, values: &[(String, f64)]) -> Vec<(SymId, f64)> {
+        self.parameters
+            .iter()
+            .filter_map(|p| {
+                let name = &self.cx.symbol(p.symbol).name;
+                let v = values.iter().find(|(n, _)| n == name)?.1;
+                Some((p.symbol, v))
+            })
+            .collect()
+    }
+
+    /// What every defined input stands for (its definition, or the one given by
+    /// name in `overrides`), with the rate of each input as the rate of its
+    /// definition: the substitution that makes an expression a function of t and q.
+    pub fn input_substitutions(&mut self, overrides: &[(String, Id)]) -> Vec<(SymId, Id)> {
+        let mut map: Vec<(SymId, Id)> = Vec::new();
+        for i in self.inputs.clone() {
+            let name = self.cx.symbol(i.symbol).name.clone();
+            let def = overrides
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|&(_, e)| e)
+                .or(i.definition);
+            if let Some(def) = def {
+                map.push((i.symbol, def));
+                if let Some(ds) = self.cx.derivative_symbol_of(i.symbol) {
+                    let dd = self.cx.time_derivative(def);
+                    map.push((ds, dd));
+                }
+            }
+        }
+        map
+    }
+
     /// The values of the parameters, coordinates and rates at the initial state
     /// as written (a coordinate without an initial value at its guess, else 0).
     pub fn initial_values(&mut self) -> std::collections::HashMap<SymId, f64> {

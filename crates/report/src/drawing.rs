@@ -82,28 +82,9 @@ impl Drawing {
         parameters: &[(String, f64)],
         inputs: &[(String, Id)],
     ) -> Drawing {
-        let overrides: Vec<(SymId, f64)> = model
-            .parameters
-            .iter()
-            .filter_map(|p| {
-                let name = &model.cx.symbol(p.symbol).name;
-                let v = parameters.iter().find(|(n, _)| n == name)?.1;
-                Some((p.symbol, v))
-            })
-            .collect();
+        let overrides = model.parameter_overrides(parameters);
         let values = model.parameter_values(&overrides);
-        let mut input_map: Vec<(SymId, Id)> = Vec::new();
-        for i in model.inputs.clone() {
-            let name = model.cx.symbol(i.symbol).name.clone();
-            let def = inputs
-                .iter()
-                .find(|(n, _)| *n == name)
-                .map(|&(_, e)| e)
-                .or(i.definition);
-            if let Some(def) = def {
-                input_map.push((i.symbol, def));
-            }
-        }
+        let input_map = model.input_substitutions(inputs);
         let place = |model: &mut Model, v: [Id; 3]| -> [Id; 3] {
             v.map(|e| {
                 let e = model.expand_definitions(e);

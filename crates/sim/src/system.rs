@@ -217,15 +217,7 @@ impl System {
         // numeric values for evaluation, and the same values as exact numbers to
         // substitute before compiling: terms that differ only in parameters (Σ m_k)
         // then merge into one, which shrinks the programs of chains a lot
-        let overrides: Vec<(SymId, f64)> = model
-            .parameters
-            .iter()
-            .filter_map(|p| {
-                let name = &model.cx.symbol(p.symbol).name;
-                let v = settings.parameters.iter().find(|(n, _)| n == name)?.1;
-                Some((p.symbol, v))
-            })
-            .collect();
+        let overrides = model.parameter_overrides(&settings.parameters);
         let values = model.parameter_values(&overrides);
         let mut exact: Vec<(SymId, Id)> = Vec::new();
         for p in model.parameters.clone() {
@@ -254,24 +246,7 @@ impl System {
             &input_names,
             "an input",
         )?;
-        let mut input_map: Vec<(SymId, Id)> = Vec::new();
-        for i in model.inputs.clone() {
-            let name = model.cx.symbol(i.symbol).name.clone();
-            let def = settings
-                .inputs
-                .iter()
-                .find(|(n, _)| *n == name)
-                .map(|&(_, e)| e)
-                .or(i.definition);
-            if let Some(def) = def {
-                input_map.push((i.symbol, def));
-                // the rate of an input, if used, is the rate of its definition
-                if let Some(ds) = model.cx.derivative_symbol_of(i.symbol) {
-                    let dd = model.cx.time_derivative(def);
-                    input_map.push((ds, dd));
-                }
-            }
-        }
+        let input_map = model.input_substitutions(&settings.inputs);
         let prepare = |model: &mut Model, e: Id| -> Id {
             let e = model.expand_definitions(e);
             let e = model.cx.substitute(e, &input_map);
