@@ -46,7 +46,19 @@
       if (s.kind === "wheel") { x0 -= s.radius; x1 += s.radius; y0 -= s.radius; y1 += s.radius; }
     }
     if (!isFinite(x0)) { x0 = -1; x1 = 1; y0 = -1; y1 = 1; }
-    const span = Math.max(x1 - x0, y1 - y0, 1e-9);
+    let span = Math.max(x1 - x0, y1 - y0, 1e-9);
+    reach = 0.25 * span;
+    if (!drawing.planar) {
+      // room for the axes at the origin
+      for (let k = 0; k < 4; k++) {
+        const tip = [0, 0, 0];
+        if (k < 3) tip[k] = reach;
+        const q = project(tip);
+        x0 = Math.min(x0, q[0]); x1 = Math.max(x1, q[0]);
+        y0 = Math.min(y0, q[1]); y1 = Math.max(y1, q[1]);
+      }
+      span = Math.max(x1 - x0, y1 - y0, 1e-9);
+    }
     scale = Math.min((W - 2 * PAD) / Math.max(x1 - x0, span * 0.2), (H - 2 * PAD) / Math.max(y1 - y0, span * 0.2));
     cx0 = (x0 + x1) / 2; cy0 = (y0 + y1) / 2;
   }
@@ -59,6 +71,28 @@
     if (cls) e.setAttribute("class", cls);
     stage.appendChild(e);
     return e;
+  }
+  // in space, the ground's axes at the origin show how the view is turned
+  const triad = drawing.planar ? [] : ["x", "y", "z"].map(function (name) {
+    const line = el("line", "axis3d");
+    line.setAttribute("stroke", "#999");
+    const label = el("text", "axis3d");
+    label.setAttribute("fill", "#777");
+    label.setAttribute("font-size", "12");
+    label.textContent = name;
+    return [line, label];
+  });
+  let reach = 1;
+  function drawTriad() {
+    const o = screen([0, 0, 0]);
+    triad.forEach(function (pair, k) {
+      const tip = [0, 0, 0];
+      tip[k] = reach;
+      const s = screen(tip);
+      pair[0].setAttribute("x1", o[0]); pair[0].setAttribute("y1", o[1]);
+      pair[0].setAttribute("x2", s[0]); pair[0].setAttribute("y2", s[1]);
+      pair[1].setAttribute("x", s[0] + 3); pair[1].setAttribute("y", s[1] - 3);
+    });
   }
   // shapes first, markers on top
   const shapeEls = drawing.shapes.map(function (s) {
@@ -158,6 +192,7 @@
         }
       }
     });
+    if (triad.length) drawTriad();
     const t = rows[f][0];
     clock.textContent = "t = " + t.toFixed(3) + " s";
     slider.value = String(f);
