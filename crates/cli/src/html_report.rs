@@ -5,7 +5,6 @@
 use crate::load::{derive, load, setup_failure, BudgetArgs, Failure};
 use crate::outputs::check_output;
 use crate::simulate::{options, settings, Integration, PlotRows, Values};
-use sim::Sink;
 use std::process::ExitCode;
 
 /// What `report` and `animate` run: the model with `simulate`'s options.
@@ -41,17 +40,6 @@ pub struct Motion {
     pub drawing: report::Drawing,
     /// The samples, the drawing's places at each, and what the plots need.
     pub simulation: report::html::Simulation,
-}
-
-impl Sink for PlotRows {
-    fn header(&mut self, columns: &[String]) -> Result<(), String> {
-        self.data.header(columns)
-    }
-
-    fn row(&mut self, values: &[f64]) -> Result<(), String> {
-        self.push(values);
-        Ok(())
-    }
 }
 
 /// Loads, derives and simulates the model as `simulate` would, and places the

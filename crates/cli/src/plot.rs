@@ -187,32 +187,20 @@ where
     Ok(())
 }
 
-/// The unit the named columns share, as ` (unit)` for an axis label.
-fn axis_unit(data: &VecSink, notes: &Annotations, names: &[String]) -> String {
-    let units: Vec<Option<&String>> = names
-        .iter()
-        .map(|n| {
-            let i = data.columns.iter().position(|c| c == n)?;
-            notes.units.get(i)?.as_ref()
-        })
-        .collect();
-    match units.first() {
-        Some(Some(u)) if units.iter().all(|x| x == &Some(*u)) => format!(" ({u})"),
-        _ => String::new(),
+/// The units of `data`'s columns.
+fn units<'a>(data: &'a VecSink, notes: &'a Annotations) -> report::ColumnUnits<'a> {
+    report::ColumnUnits {
+        columns: &data.columns,
+        units: &notes.units,
     }
 }
 
-/// `name (unit)` for a legend, where the unit is known.
-fn with_unit(data: &VecSink, notes: &Annotations, name: &str) -> String {
-    let unit = data
-        .columns
-        .iter()
-        .position(|c| c == name)
-        .and_then(|i| notes.units.get(i)?.clone());
-    match unit {
-        Some(u) => format!("{name} ({u})"),
-        None => name.to_string(),
-    }
+/// The unit the named columns share, as ` (unit)` for an axis label.
+fn axis_unit(data: &VecSink, notes: &Annotations, names: &[String]) -> String {
+    units(data, notes)
+        .shared(names)
+        .map(|u| format!(" ({u})"))
+        .unwrap_or_default()
 }
 
 fn draw_on<DB: DrawingBackend>(
@@ -233,7 +221,7 @@ where
     let labelled = |names: &[String]| -> Vec<Series> {
         series(data, "t", names)
             .into_iter()
-            .map(|(name, pts)| (with_unit(data, notes, &name), pts))
+            .map(|(name, pts)| (units(data, notes).labelled(&name), pts))
             .collect()
     };
     let t_label = "t (s)";
@@ -295,8 +283,8 @@ where
     )?;
     for (i, c) in q.iter().enumerate() {
         let s = series(data, c, &[format!("{c}_dot")]);
-        let x = with_unit(data, notes, c);
-        let y = with_unit(data, notes, &format!("{c}_dot"));
+        let x = units(data, notes).labelled(c);
+        let y = units(data, notes).labelled(&format!("{c}_dot"));
         panel(
             &areas[4 + i],
             &format!("phase portrait of {c}"),

@@ -108,6 +108,18 @@ impl PlotRows {
     }
 }
 
+/// The thinned rows alone, for runs that write no CSV (`report`, `animate`).
+impl Sink for PlotRows {
+    fn header(&mut self, columns: &[String]) -> Result<(), String> {
+        self.data.header(columns)
+    }
+
+    fn row(&mut self, values: &[f64]) -> Result<(), String> {
+        self.push(values);
+        Ok(())
+    }
+}
+
 /// Bytes of complete rows gathered before they are written.
 const CSV_CHUNK: usize = 64 * 1024;
 

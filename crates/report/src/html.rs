@@ -5,6 +5,7 @@
 use crate::document::{Document, Item, Label};
 use crate::drawing::Drawing;
 use crate::tex;
+use crate::units::ColumnUnits;
 use serde_json::json;
 use sym::Context;
 
@@ -55,16 +56,10 @@ fn equation(label: &Label, rhs: &str) -> String {
 }
 
 fn matrix(cx: &Context, rows: &[Vec<sym::Id>], env: &str) -> String {
-    let body: Vec<String> = rows
-        .iter()
-        .map(|r| {
-            r.iter()
-                .map(|&e| cx.to_latex(e))
-                .collect::<Vec<_>>()
-                .join(" & ")
-        })
-        .collect();
-    format!("\\begin{{{env}}} {} \\end{{{env}}}", body.join(" \\\\ "))
+    format!(
+        "\\begin{{{env}}} {} \\end{{{env}}}",
+        crate::render::latex_rows(cx, rows)
+    )
 }
 
 /// The derivation's sections as HTML with MathML equations.
@@ -170,8 +165,7 @@ const BOTTOM: f64 = 40.0;
 /// Most points drawn per line (more would only slow the page).
 const MAX_POINTS: usize = 2000;
 
-/// One plot of some columns (indices into the simulation's columns, or the
-/// energy residual) against t, as inline SVG with what the page's script needs
+/// One plot of named series against t, as inline SVG with what the page's script needs
 /// for the cursor and the values under the pointer.
 fn plot(title: &str, y_label: &str, series: &[(String, Vec<f64>)], sim: &Simulation) -> String {
     let t: Vec<f64> = sim.rows.iter().map(|r| r[0]).collect();
@@ -191,7 +185,7 @@ fn plot(title: &str, y_label: &str, series: &[(String, Vec<f64>)], sim: &Simulat
         (lo, hi) = (-1.0, 1.0);
     }
     if hi - lo <= 1e-12 * (1.0 + lo.abs().max(hi.abs())) {
-        let pad = 0.5 * (1.0 + lo.abs()) * 1e-3_f64.max(1.0);
+        let pad = 0.5 * (1.0 + lo.abs());
         lo -= pad;
         hi += pad;
     } else {
@@ -295,23 +289,6 @@ fn column(sim: &Simulation, name: &str) -> Option<Vec<f64>> {
     Some(sim.rows.iter().map(|r| r[i]).collect())
 }
 
-/// The unit the columns share, for an axis label (`value` when they differ).
-fn shared_unit(sim: &Simulation, names: &[String]) -> String {
-    let units: Vec<Option<&String>> = names
-        .iter()
-        .map(|n| {
-            sim.columns
-                .iter()
-                .position(|c| c == n)
-                .and_then(|i| sim.units.get(i).and_then(Option::as_ref))
-        })
-        .collect();
-    match units.first() {
-        Some(Some(u)) if units.iter().all(|x| x == &Some(*u)) => (*u).clone(),
-        _ => String::new(),
-    }
-}
-
 fn plots(sim: &Simulation, coordinates: &[String]) -> String {
     let mut out = String::new();
     let mut group = |title: &str, quantity: &str, names: Vec<String>| {
@@ -322,30 +299,20 @@ fn plots(sim: &Simulation, coordinates: &[String]) -> String {
         if series.is_empty() {
             return;
         }
-        let unit = shared_unit(sim, &names);
-        let label = if unit.is_empty() {
-            quantity.to_string()
-        } else {
-            format!("{quantity} ({unit})")
+        let units = ColumnUnits {
+            columns: &sim.columns,
+            units: &sim.units,
         };
         // units the columns do not share go to the legend: `X (m)`, `theta (rad)`
-        let series: Vec<(String, Vec<f64>)> = if unit.is_empty() {
-            series
-                .into_iter()
-                .map(|(name, values)| {
-                    let u = sim
-                        .columns
-                        .iter()
-                        .position(|c| *c == name)
-                        .and_then(|i| sim.units.get(i).cloned().flatten());
-                    match u {
-                        Some(u) => (format!("{name} ({u})"), values),
-                        None => (name, values),
-                    }
-                })
-                .collect()
-        } else {
-            series
+        let (label, series) = match units.shared(&names) {
+            Some(unit) => (format!("{quantity} ({unit})"), series),
+            None => (
+                quantity.to_string(),
+                series
+                    .into_iter()
+                    .map(|(name, values)| (units.labelled(&name), values))
+                    .collect(),
+            ),
         };
         out.push_str(&plot(title, &label, &series, sim));
     };

@@ -17,9 +17,11 @@ pub mod html;
 mod json;
 mod render;
 pub mod tex;
+mod units;
 
 pub use document::{build as build_document, Document, Item, Label, Section};
 pub use drawing::{Drawing, Marker, MarkerKind, Shape};
+pub use units::ColumnUnits;
 pub mod check;
 pub use json::{to_json, SCHEMA};
 pub use render::{

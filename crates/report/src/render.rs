@@ -316,12 +316,12 @@ fn broken_lines(cx: &mut Context, e: sym::Id, room: f64) -> Vec<String> {
             let widest = fs
                 .iter()
                 .copied()
-                .filter_map(|f| breakable_sum(cx, f).map(|(sum, q)| (f, sum, q)))
-                .max_by(|a, b| {
-                    let (wa, wb) = (tex_width(&cx.to_latex(a.1)), tex_width(&cx.to_latex(b.1)));
-                    wa.total_cmp(&wb)
-                });
-            let Some((factor, sum, power)) = widest else {
+                .filter_map(|f| {
+                    let (sum, q) = breakable_sum(cx, f)?;
+                    Some((tex_width(&cx.to_latex(sum)), f, sum, q))
+                })
+                .max_by(|a, b| a.0.total_cmp(&b.0));
+            let Some((_, factor, sum, power)) = widest else {
                 return vec![whole];
             };
             let rest: Vec<sym::Id> = fs.iter().copied().filter(|&f| f != factor).collect();
@@ -406,7 +406,7 @@ fn entry_label(label: &str, index: &str) -> String {
 }
 
 /// The rows of a matrix as LaTeX: entries joined by `&`, rows by `\\`.
-fn latex_rows(cx: &Context, rows: &[Vec<sym::Id>]) -> String {
+pub(crate) fn latex_rows(cx: &Context, rows: &[Vec<sym::Id>]) -> String {
     rows.iter()
         .map(|row| {
             row.iter()

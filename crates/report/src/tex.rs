@@ -650,19 +650,3 @@ mod tests {
         }
     }
 }
-
-#[cfg(test)]
-mod calibrate {
-    /// Prints `estimate<TAB>latex` for every line of LATEX_CALIBRATE's file (run by hand).
-    #[test]
-    #[ignore]
-    fn print_estimates() {
-        let Ok(path) = std::env::var("LATEX_CALIBRATE") else {
-            return;
-        };
-        let text = std::fs::read_to_string(path).unwrap();
-        for l in text.lines() {
-            println!("{:.2}\t{l}", super::width(&super::parse(l)));
-        }
-    }
-}
