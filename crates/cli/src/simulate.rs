@@ -28,6 +28,10 @@ pub struct Args {
     /// instead of interpreting them; falls back to the interpreter with a note.
     #[arg(long)]
     pub native: bool,
+    /// How q̈ is computed: `dense` (M and f, then a factorization), `recursive`
+    /// (O(N) sweeps over the tree of joints), or `auto` (the cheaper one).
+    #[arg(long, default_value = "auto", value_parser = ["auto", "dense", "recursive"])]
+    pub rhs: String,
     #[command(flatten)]
     pub budget: BudgetArgs,
 }
@@ -294,12 +298,21 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     let options = options(&args.integration)?;
     let mut file = load(&args.model)?;
     let formats = check_outputs(&args, &file.file.clone())?;
-    let settings = settings(&mut file, &args.values)?;
+    let mut settings = settings(&mut file, &args.values)?;
+    settings.rhs = match args.rhs.as_str() {
+        "dense" => sim::RhsChoice::Dense,
+        "recursive" => sim::RhsChoice::Recursive,
+        _ => sim::RhsChoice::Auto,
+    };
     let d = derive(&mut file, args.budget)?;
     let mut system = sim::System::compile(&mut file.model, &d, &settings)
         .map_err(|e| setup_failure(&file, e))?;
     if args.native {
-        eprintln!("compiling M and f to machine code…");
+        if system.rhs_kind() == "recursive" {
+            eprintln!("compiling the recursive right-hand side's local laws to machine code…");
+        } else {
+            eprintln!("compiling M and f to machine code…");
+        }
         match system.use_native() {
             Ok((cc, took)) => eprintln!("compiled with `{cc}` in {:.2} s", took.as_secs_f64()),
             Err(e) => eprintln!("note: {e}; using the interpreter"),

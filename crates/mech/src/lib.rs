@@ -48,6 +48,7 @@ mod mass_matrix;
 mod model;
 mod newton_euler;
 mod reactions;
+mod tree;
 mod validate;
 pub mod verify;
 
@@ -66,6 +67,9 @@ pub use model::{
     Model, NormalForce, Origin, Parameter, Point,
 };
 pub use newton_euler::newton_euler_equations;
+pub use tree::{
+    tree_form, LocalTurn, LocalVector, NodeForce, NodeMoment, NotATree, TreeForm, TreeNode,
+};
 pub use validate::{
     friction_without_motion, joint_problem, massless_body, unused_coordinate, JointProblem,
 };

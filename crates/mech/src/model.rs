@@ -126,6 +126,9 @@ pub struct Body {
     pub position: Vec3,
     /// Orientation; `None` for a particle.
     pub rotation: Option<Rotation>,
+    /// For a particle placed by a joint with a rotation, the joint's frame: it
+    /// turns no inertia, but the joints placed from the particle are placed in it.
+    pub frame: Option<Rotation>,
     /// Its declaration.
     pub origin: Option<Origin>,
 }
@@ -134,6 +137,12 @@ impl Body {
     /// A particle has no orientation and no rotational inertia.
     pub fn is_particle(&self) -> bool {
         self.rotation.is_none()
+    }
+
+    /// The frame the body's points and children are placed in: its orientation,
+    /// or a particle's placing frame.
+    pub fn placing_frame(&self) -> Option<&Rotation> {
+        self.rotation.as_ref().or(self.frame.as_ref())
     }
 
     /// The angle about z of a body that turns in the plane.
@@ -378,6 +387,7 @@ impl Model {
             inertia,
             position: p,
             rotation: None,
+            frame: None,
             origin: None,
         });
         self.bodies.len() - 1
@@ -401,6 +411,7 @@ impl Model {
             inertia,
             position: p,
             rotation: Some(rotation),
+            frame: None,
             origin: None,
         });
         self.bodies.len() - 1

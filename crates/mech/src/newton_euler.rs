@@ -20,7 +20,7 @@ use sym::{Context, Id};
 /// The loads of every element as Newton–Euler applies them, with the
 /// perturbation of the options (if any) made: every load with its value, and the
 /// user potentials (which have no loads).
-fn applied(
+pub(crate) fn applied(
     model: &mut Model,
     kin: &[BodyKinematics],
     options: &CheckOptions,

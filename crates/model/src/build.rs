@@ -268,6 +268,7 @@ impl Builder<'_> {
             inertia,
             position,
             rotation: None,
+            frame: None,
             origin,
         });
         Ok(())
@@ -332,6 +333,7 @@ impl Builder<'_> {
             inertia,
             position,
             rotation: Some(rotation),
+            frame: None,
             origin,
         });
         Ok(())

@@ -134,6 +134,8 @@ impl Builder<'_> {
             self.model.bodies[b].position = pose.position;
             if !self.model.bodies[b].is_particle() || pose.rotation.is_none() {
                 self.model.bodies[b].rotation = pose.rotation;
+            } else {
+                self.model.bodies[b].frame = pose.rotation;
             }
         }
         Ok(frames)

@@ -41,6 +41,12 @@ pub enum SetupError {
         /// What is wrong.
         problem: String,
     },
+    /// The recursive right-hand side was asked for a model that is not a tree.
+    #[error("the recursive right-hand side needs a tree of joints: {reason}; use `--rhs dense`")]
+    NotATree {
+        /// Why the model is not one.
+        reason: String,
+    },
     /// An expression could not be compiled.
     #[error("cannot compile {what}: {message}")]
     Compile {

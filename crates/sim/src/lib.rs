@@ -13,6 +13,7 @@ mod integrate;
 mod linalg;
 mod native;
 mod program;
+mod recursive;
 mod simulate;
 mod system;
 
@@ -22,5 +23,6 @@ pub use integrate::{Method, OdeRhs, Stats, Stepper};
 pub use linalg::{cholesky_solve, lu_solve, Singular};
 pub use native::NativeProgram;
 pub use program::{Binding, CompileError, Function, Instruction, Operand, Program};
+pub use recursive::{NotPositiveDefinite, Recursive};
 pub use simulate::{simulate, Event, EventKind, Failure, Options, Sink, Summary, VecSink};
-pub use system::{FrictionJoint, Mode, Settings, System};
+pub use system::{FrictionJoint, Mode, RhsChoice, Settings, System};

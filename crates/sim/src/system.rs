@@ -65,7 +65,29 @@ pub struct Settings {
     /// Leave the initial state as given even where it violates the constraints
     /// (for evaluating M and f at sampled states, not for simulating).
     pub unconstrained_start: bool,
+    /// Which right-hand side computes q̈.
+    pub rhs: RhsChoice,
 }
+
+/// How q̈ is computed from the state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RhsChoice {
+    /// The cheaper of the two by the programs' measured sizes (the dense one
+    /// wherever the model has no tree form).
+    #[default]
+    Auto,
+    /// Dense M and f, then a factorization of M.
+    Dense,
+    /// The O(N) articulated-body sweeps over the kinematic tree (an error where
+    /// the model has none).
+    Recursive,
+}
+
+/// The per-node cost of the recursive sweeps, in register-program operations
+/// (counted from the sweeps' floating-point operations, planar and spatial, and
+/// checked against timings of the chain at N = 1…100).
+const SWEEP_COST_PLANAR: usize = 130;
+const SWEEP_COST_SPATIAL: usize = 700;
 
 /// Friction mode of one joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -149,6 +171,10 @@ pub struct System {
     solved_in_program: bool,
     /// Machine code for `main`, when [`System::use_native`] succeeded.
     native: Option<crate::native::NativeProgram>,
+    /// The O(N) right-hand side, where the model is a tree.
+    recursive: Option<crate::recursive::Recursive>,
+    /// q̈ comes from `recursive`.
+    recursive_active: bool,
     main_regs: Vec<f64>,
     normals_regs: Vec<f64>,
     power_regs: Vec<f64>,
@@ -405,6 +431,42 @@ impl System {
                 coupled,
             ))
         };
+        // the recursive right-hand side, where the model is a tree
+        let recursive = if k == 0 && mc == 0 && settings.rhs != RhsChoice::Dense {
+            match mech::tree_form(model) {
+                Ok(tree) => {
+                    let exprs = crate::recursive::outputs(&mut model.cx, &tree);
+                    let program = compile(model, "the recursive right-hand side", exprs, vec![])?;
+                    let r = crate::recursive::Recursive::new(&tree, program, n);
+                    Ok(r)
+                }
+                Err(e) => Err(e.0),
+            }
+        } else if settings.rhs == RhsChoice::Recursive {
+            Err(if k > 0 {
+                "the model has joint friction".to_string()
+            } else {
+                "the model has constraints".to_string()
+            })
+        } else {
+            Err(String::new())
+        };
+        let (recursive, recursive_active) = match (recursive, settings.rhs) {
+            (Err(reason), RhsChoice::Recursive) => return Err(SetupError::NotATree { reason }),
+            (Err(_), _) => (None, false),
+            (Ok(r), RhsChoice::Recursive) => (Some(r), true),
+            (Ok(r), _) => {
+                let per_node = if model.is_planar() {
+                    SWEEP_COST_PLANAR
+                } else {
+                    SWEEP_COST_SPATIAL
+                };
+                let recursive_cost = r.program().operation_count() + per_node * r.node_count();
+                let dense_cost = main.operation_count() + n * n * n / 3 + n * n;
+                let cheaper = recursive_cost < dense_cost;
+                (Some(r), cheaper)
+            }
+        };
         let placements: Vec<Id> = model.bodies.iter().flat_map(|b| b.position).collect();
         let positions = compile(model, "the body positions", placements, vec![])?;
         let switch_nodes = discontinuities(&model.cx, &mf_exprs);
@@ -532,6 +594,8 @@ impl System {
             solved,
             solved_in_program: false,
             native: None,
+            recursive,
+            recursive_active,
             mf: vec![0.0; (n * n + n).max(3 * n) + 1],
             aug: vec![0.0; m * m],
             rhs: vec![0.0; m],
@@ -558,6 +622,11 @@ impl System {
     /// the system C compiler. Returns the compiler command and how long it took;
     /// on failure the interpreter stays in use and the error says why.
     pub fn use_native(&mut self) -> Result<(String, std::time::Duration), String> {
+        if self.recursive_active {
+            if let Some(r) = &mut self.recursive {
+                return r.use_native();
+            }
+        }
         let (program, solved) = match &self.solved {
             Some(p) => (p, true),
             None => (&self.main, false),
@@ -569,9 +638,19 @@ impl System {
         Ok(built)
     }
 
-    /// Is the M-and-f program running as machine code?
+    /// Is the M-and-f program (or the recursive one) running as machine code?
     pub fn is_native(&self) -> bool {
         self.native.is_some()
+            || (self.recursive_active && self.recursive.as_ref().is_some_and(|r| r.is_native()))
+    }
+
+    /// Which right-hand side computes q̈: `"dense"` or `"recursive"`.
+    pub fn rhs_kind(&self) -> &'static str {
+        if self.recursive_active {
+            "recursive"
+        } else {
+            "dense"
+        }
     }
 
     /// Number of arithmetic operations of the M-and-f program.
@@ -669,6 +748,20 @@ impl System {
     fn solve_accelerations(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
         let n = self.n;
         let k = self.frictions.len();
+        if self.recursive_active {
+            if let Some(r) = &mut self.recursive {
+                self.inputs[0] = t;
+                self.inputs[1..1 + 2 * n].copy_from_slice(&y[..2 * n]);
+                return r.accelerations(&self.inputs, &mut self.qdd).map_err(|e| {
+                    let state = self.describe_state(y);
+                    if e.negative {
+                        SimError::NotPositiveDefinite { t, state }
+                    } else {
+                        SimError::SingularMassMatrix { t, state }
+                    }
+                });
+            }
+        }
         for (j, f) in self.frictions.iter().enumerate() {
             self.inputs[1 + 3 * n + j] = match f.mode {
                 Mode::Slide(s) => s as f64 * f.sigma,
@@ -1039,7 +1132,12 @@ impl System {
         self.accelerations(t, y)?;
         dy[..n].copy_from_slice(&y[n..2 * n]);
         dy[n..2 * n].copy_from_slice(&self.qdd);
-        dy[2 * n] = if self.power_in_main && self.native.is_some() {
+        dy[2 * n] = if self.recursive_active {
+            // the state is in `inputs` already; no friction, so no q̈ in the power
+            let mut p = [0.0];
+            self.power.eval(&self.inputs, &mut self.power_regs, &mut p);
+            p[0]
+        } else if self.power_in_main && self.native.is_some() {
             self.mf[if self.solved_in_program {
                 3 * n
             } else {

@@ -73,6 +73,14 @@ impl Rotation {
         }
     }
 
+    /// A rotation given by its matrix (not known to be about z).
+    pub fn from_matrix(matrix: Mat3) -> Rotation {
+        Rotation {
+            matrix,
+            planar: None,
+        }
+    }
+
     /// A rotation by `angle` about `axis` (counter-clockwise seen from its tip).
     pub fn about(cx: &mut Context, axis: Axis, angle: Id) -> Rotation {
         let (c, s) = (cx.cos(angle), cx.sin(angle));

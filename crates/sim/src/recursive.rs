@@ -1,0 +1,755 @@
+//! The O(N) right-hand side of a tree-structured model: the articulated-body
+//! algorithm on the local laws of [`mech::TreeForm`].
+//!
+//! Each body's velocity V = (v_G, ω) (ground frame, at the mass centre) follows from
+//! its parent's by V = X V_p + S q̇_own, and its acceleration by
+//! A = X A_p + S q̈_own + c. One compiled program gives every node's local law
+//! (values, rates, Jacobians and bias accelerations, functions of the node's own
+//! coordinates) and the loads; three numeric sweeps then give q̈: outward for
+//! positions, velocities, X, S and c; inward for the articulated inertias; outward
+//! again for the accelerations. X need not be a rigid-body transform (an absolute
+//! angle makes its angular block zero): the sweeps only use that the relation is
+//! linear, which is what virtual power needs. Planar models run with three
+//! velocity components per body, spatial ones with six.
+
+// the sweeps index small matrices and their columns together, as the algebra does
+#![allow(clippy::needless_range_loop)]
+
+use crate::error::SetupError;
+use crate::program::{Binding, CompileError, Program};
+use mech::{Model, TreeForm};
+
+/// Where one node's local law sits in the program's outputs.
+#[derive(Clone, Debug)]
+struct NodeLayout {
+    parent: Option<usize>,
+    /// Own coordinates (indices into q).
+    own: Vec<usize>,
+    relative: bool,
+    /// First output of the node's block.
+    base: usize,
+}
+
+/// Output offsets inside a node's block (k own coordinates).
+struct Block {
+    k: usize,
+}
+
+impl Block {
+    const MASS: usize = 0;
+    const INERTIA: usize = 1;
+    fn vector(&self, which: usize) -> usize {
+        // three local vectors (a, b, ω), each value/rate, bias, Jacobian (3k);
+        // the turn's matrix comes after them
+        10 + which * (9 + 3 * self.k)
+    }
+    fn matrix(&self) -> usize {
+        10 + 3 * (9 + 3 * self.k)
+    }
+    fn len(&self) -> usize {
+        self.matrix() + 9
+    }
+}
+
+/// A load on a body, as program outputs.
+#[derive(Clone, Copy, Debug)]
+struct ForceSlots {
+    node: usize,
+    arm: Option<usize>,
+    force: usize,
+}
+
+/// Numbers of one node at the current state.
+#[derive(Clone, Copy, Debug, Default)]
+struct Kinematics {
+    r: [f64; 3],
+    rot: [[f64; 3]; 3],
+    v: [f64; 3],
+    w: [f64; 3],
+}
+
+/// The compiled recursive right-hand side.
+pub struct Recursive {
+    program: Program,
+    native: Option<crate::native::NativeProgram>,
+    regs: Vec<f64>,
+    out: Vec<f64>,
+    nodes: Vec<NodeLayout>,
+    forces: Vec<ForceSlots>,
+    moments: Vec<(usize, usize)>,
+    generalized: Vec<(usize, usize)>,
+    planar: bool,
+    kin: Vec<Kinematics>,
+    tau: Vec<f64>,
+    /// Per-node scratch of the sweeps, for whichever dimension runs.
+    sweep3: Sweep<3>,
+    sweep6: Sweep<6>,
+}
+
+/// The singular articulated inertia of a node: the mass matrix is not positive
+/// definite there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NotPositiveDefinite {
+    /// A pivot was negative (not merely zero).
+    pub negative: bool,
+}
+
+/// The expressions of the program behind [`Recursive`], in output order.
+pub fn outputs(cx: &mut sym::Context, tree: &TreeForm) -> Vec<sym::Id> {
+    let mut out = Vec::new();
+    for node in &tree.nodes {
+        out.push(node.mass);
+        out.extend(node.inertia.iter().flatten());
+        for (value, rate, bias, jac) in [
+            (
+                node.to_joint.value,
+                node.to_joint.rate,
+                node.to_joint.bias,
+                &node.to_joint.jacobian,
+            ),
+            (
+                node.to_centre.value,
+                node.to_centre.rate,
+                node.to_centre.bias,
+                &node.to_centre.jacobian,
+            ),
+        ] {
+            out.extend(value);
+            out.extend(rate);
+            out.extend(bias);
+            out.extend(jac.iter().flatten());
+        }
+        // the turn: (rate, bias, zero padding so that it has the vectors' shape)
+        let z = cx.zero();
+        out.extend(node.turn.rate);
+        out.extend(node.turn.bias);
+        out.extend([z, z, z]);
+        out.extend(node.turn.jacobian.iter().flatten());
+        out.extend(node.turn.matrix.iter().flatten());
+    }
+    for f in &tree.forces {
+        if let Some(arm) = f.arm {
+            out.extend(arm);
+        }
+        out.extend(f.force);
+    }
+    for m in &tree.moments {
+        out.extend(m.moment);
+    }
+    out.extend(tree.generalized.iter().map(|&(_, g)| g));
+    out
+}
+
+impl Recursive {
+    /// The recursive right-hand side of `model` straight from the model, with no
+    /// Lagrange derivation (the dense equations of a 100-link chain take minutes
+    /// to derive; this takes milliseconds): the tree form, compiled with the
+    /// model's parameter values and those of `parameters` in their place.
+    ///
+    /// ```
+    /// let text = model::generate::chain(3);
+    /// let mut f = model::read_model("chain3.lag", &text).unwrap();
+    /// let mut rhs = sim::Recursive::from_model(&mut f.model, &[]).unwrap();
+    /// // at rest, hanging straight down, nothing moves
+    /// let (mut inputs, mut qdd) = (vec![0.0; 9], vec![1.0; 4]);
+    /// rhs.accelerations(&inputs, &mut qdd).unwrap();
+    /// assert!(qdd.iter().all(|a| a.abs() < 1e-12));
+    /// // the cart pushed sideways by the spring: it accelerates back
+    /// inputs[1] = 0.1;
+    /// rhs.accelerations(&inputs, &mut qdd).unwrap();
+    /// assert!(qdd[0] < 0.0);
+    /// ```
+    pub fn from_model(
+        model: &mut Model,
+        parameters: &[(String, f64)],
+    ) -> Result<Recursive, SetupError> {
+        let tree = mech::tree_form(model).map_err(|e| SetupError::NotATree { reason: e.0 })?;
+        let exprs = outputs(&mut model.cx, &tree);
+        let overrides = model.parameter_overrides(parameters);
+        let values = model.parameter_values(&overrides);
+        let inputs = model.input_substitutions(&[]);
+        let exprs: Vec<sym::Id> = exprs
+            .into_iter()
+            .map(|e| {
+                let e = model.expand_definitions(e);
+                model.cx.substitute(e, &inputs)
+            })
+            .collect();
+        let n = model.coordinates.len();
+        let mut slots = std::collections::HashMap::new();
+        slots.insert(model.cx.time(), 0);
+        for (i, c) in model.coordinates.iter().enumerate() {
+            slots.insert(c.symbol, 1 + i);
+            slots.insert(c.velocity, 1 + n + i);
+        }
+        let cx = &model.cx;
+        let bind = |s| {
+            if let Some(&slot) = slots.get(&s) {
+                return Some(Binding::Input(slot));
+            }
+            if let Some(&v) = values.get(&s) {
+                return Some(Binding::Value(v));
+            }
+            match cx.symbol(s).kind {
+                sym::SymbolKind::Constant(c) => Some(Binding::Value(c)),
+                _ => None,
+            }
+        };
+        let program = Program::compile(cx, &exprs, &bind).map_err(|e| match e {
+            CompileError::Unbound(name) => SetupError::MissingValue { name },
+            other => SetupError::Compile {
+                what: "the recursive right-hand side".into(),
+                message: other.to_string(),
+            },
+        })?;
+        Ok(Recursive::new(&tree, program, n))
+    }
+
+    /// The evaluator of `tree`, whose [`outputs`] `program` computes from the
+    /// inputs `[t, q…, q̇…]` of `n` coordinates.
+    pub fn new(tree: &TreeForm, program: Program, n: usize) -> Recursive {
+        let mut base = 0;
+        let nodes: Vec<NodeLayout> = tree
+            .nodes
+            .iter()
+            .map(|node| {
+                let layout = NodeLayout {
+                    parent: node.parent,
+                    own: node.own.clone(),
+                    relative: node.turn.relative,
+                    base,
+                };
+                base += Block { k: node.own.len() }.len();
+                layout
+            })
+            .collect();
+        let forces = tree
+            .forces
+            .iter()
+            .map(|f| {
+                let arm = f.arm.map(|_| {
+                    base += 3;
+                    base - 3
+                });
+                base += 3;
+                ForceSlots {
+                    node: f.node,
+                    arm,
+                    force: base - 3,
+                }
+            })
+            .collect();
+        let moments = tree
+            .moments
+            .iter()
+            .map(|m| {
+                base += 3;
+                (m.node, base - 3)
+            })
+            .collect();
+        let generalized = tree
+            .generalized
+            .iter()
+            .map(|&(k, _)| {
+                base += 1;
+                (k, base - 1)
+            })
+            .collect();
+        debug_assert_eq!(base, program.output_count());
+        let count = nodes.len();
+        let own: Vec<usize> = nodes.iter().map(|l| l.own.len()).collect();
+        Recursive {
+            native: None,
+            regs: program.registers(),
+            out: vec![0.0; program.output_count()],
+            program,
+            nodes,
+            forces,
+            moments,
+            generalized,
+            planar: tree.planar,
+            kin: vec![Kinematics::default(); count],
+            tau: vec![0.0; n],
+            sweep3: Sweep::new(if tree.planar { &own } else { &[] }),
+            sweep6: Sweep::new(if tree.planar { &[] } else { &own }),
+        }
+    }
+
+    /// The compiled program of the local laws and loads.
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
+    /// Number of bodies in the sweeps.
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Runs the local laws as machine code from the system C compiler.
+    pub fn use_native(&mut self) -> Result<(String, std::time::Duration), String> {
+        let native = crate::native::NativeProgram::build(&self.program)?;
+        let built = (native.compiler.clone(), native.compile_time);
+        self.native = Some(native);
+        Ok(built)
+    }
+
+    /// Are the local laws running as machine code?
+    pub fn is_native(&self) -> bool {
+        self.native.is_some()
+    }
+
+    /// q̈ at `inputs` = `[t, q…, q̇…]`. Allocates nothing.
+    pub fn accelerations(
+        &mut self,
+        inputs: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<(), NotPositiveDefinite> {
+        match &self.native {
+            Some(native) => native.eval_all(inputs, &mut self.out),
+            None => self.program.eval(inputs, &mut self.regs, &mut self.out),
+        }
+        for v in self.tau.iter_mut() {
+            *v = 0.0;
+        }
+        for &(k, slot) in &self.generalized {
+            self.tau[k] += self.out[slot];
+        }
+        let shared = Shared {
+            out: &self.out,
+            nodes: &self.nodes,
+            forces: &self.forces,
+            moments: &self.moments,
+            tau: &self.tau,
+        };
+        if self.planar {
+            shared.sweep(&mut self.kin, &mut self.sweep3, qdd)
+        } else {
+            shared.sweep(&mut self.kin, &mut self.sweep6, qdd)
+        }
+    }
+}
+
+/// What the sweeps read.
+struct Shared<'a> {
+    out: &'a [f64],
+    nodes: &'a [NodeLayout],
+    forces: &'a [ForceSlots],
+    moments: &'a [(usize, usize)],
+    tau: &'a [f64],
+}
+
+/// Scratch of the sweeps with D velocity components per body (3: planar, 6: spatial).
+struct Sweep<const D: usize> {
+    x: Vec<[[f64; D]; D]>,
+    c: Vec<[f64; D]>,
+    ia: Vec<[[f64; D]; D]>,
+    pa: Vec<[f64; D]>,
+    acc: Vec<[f64; D]>,
+    /// S (D×k, column by column), U = I^A S, per node from `cols[i]`.
+    s: Vec<[f64; D]>,
+    u: Vec<[f64; D]>,
+    cols: Vec<usize>,
+    /// D⁻¹ = (Sᵀ U)⁻¹ (k×k) per node from `squares[i]`; u = τ − Sᵀ p^A from `cols[i]`.
+    dinv: Vec<f64>,
+    squares: Vec<usize>,
+    rhs: Vec<f64>,
+    work: Vec<f64>,
+}
+
+impl<const D: usize> Sweep<D> {
+    fn new(own: &[usize]) -> Sweep<D> {
+        let mut cols = Vec::with_capacity(own.len());
+        let mut squares = Vec::with_capacity(own.len());
+        let (mut nc, mut nsq, mut kmax) = (0, 0, 0);
+        for &k in own {
+            cols.push(nc);
+            squares.push(nsq);
+            nc += k;
+            nsq += k * k;
+            kmax = kmax.max(k);
+        }
+        let count = own.len();
+        Sweep {
+            x: vec![[[0.0; D]; D]; count],
+            c: vec![[0.0; D]; count],
+            ia: vec![[[0.0; D]; D]; count],
+            pa: vec![[0.0; D]; count],
+            acc: vec![[0.0; D]; count],
+            s: vec![[0.0; D]; nc],
+            u: vec![[0.0; D]; nc],
+            cols,
+            dinv: vec![0.0; nsq],
+            squares,
+            rhs: vec![0.0; nc],
+            work: vec![0.0; 2 * kmax * kmax + kmax],
+        }
+    }
+}
+
+/// (linear, angular) parts of a 3-D pair as D components.
+fn project<const D: usize>(lin: [f64; 3], ang: [f64; 3]) -> [f64; D] {
+    let mut x = [0.0; D];
+    if D == 3 {
+        x[0] = lin[0];
+        x[1] = lin[1];
+        x[2] = ang[2];
+    } else {
+        x[..3].copy_from_slice(&lin);
+        x[3..6].copy_from_slice(&ang);
+    }
+    x
+}
+
+fn dot<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
+    let mut s = 0.0;
+    for j in 0..D {
+        s += a[j] * b[j];
+    }
+    s
+}
+
+fn mat_vec_d<const D: usize>(m: &[[f64; D]; D], v: &[f64; D]) -> [f64; D] {
+    let mut r = [0.0; D];
+    for i in 0..D {
+        r[i] = dot(&m[i], v);
+    }
+    r
+}
+
+/// Xᵀ v.
+fn mat_t_vec_d<const D: usize>(m: &[[f64; D]; D], v: &[f64; D]) -> [f64; D] {
+    let mut r = [0.0; D];
+    for i in 0..D {
+        for j in 0..D {
+            r[j] += m[i][j] * v[i];
+        }
+    }
+    r
+}
+
+impl Shared<'_> {
+    fn sweep<const D: usize>(
+        &self,
+        kin: &mut [Kinematics],
+        sw: &mut Sweep<D>,
+        qdd: &mut [f64],
+    ) -> Result<(), NotPositiveDefinite> {
+        let o = self.out;
+        // outward: kinematics, X, S, c, and each body's own inertia and bias force
+        for (i, layout) in self.nodes.iter().enumerate() {
+            let k = layout.own.len();
+            let block = Block { k };
+            let o = &o[layout.base..layout.base + block.len()];
+            let parent = layout.parent.map(|p| kin[p]).unwrap_or(Kinematics {
+                rot: IDENTITY,
+                ..Kinematics::default()
+            });
+            let [va, vb, vw] = [0, 1, 2].map(|w| block.vector(w));
+            let (a, a_rate, a_bias) = (vec3(o, va), vec3(o, va + 3), vec3(o, va + 6));
+            let (b, b_rate, b_bias) = (vec3(o, vb), vec3(o, vb + 3), vec3(o, vb + 6));
+            let (w_local, w_bias) = (vec3(o, vw), vec3(o, vw + 3));
+            let m = mat3(o, block.matrix());
+            let pr = &parent.rot;
+            let (rot, w, c_w) = if layout.relative {
+                let wl = mat_vec(pr, w_local);
+                (
+                    mat_mul(pr, &m),
+                    add(parent.w, wl),
+                    add(cross(parent.w, wl), mat_vec(pr, w_bias)),
+                )
+            } else {
+                (m, w_local, w_bias)
+            };
+            let e1 = mat_vec(pr, a);
+            let e2 = mat_vec(&rot, b);
+            let a_dot = mat_vec(pr, a_rate);
+            let b_dot = mat_vec(&rot, b_rate);
+            let v = add(
+                add(parent.v, cross(parent.w, e1)),
+                add(a_dot, add(cross(w, e2), b_dot)),
+            );
+            kin[i] = Kinematics {
+                r: add(parent.r, add(e1, e2)),
+                rot,
+                v,
+                w,
+            };
+            let c_v = add(
+                add(
+                    cross(parent.w, cross(parent.w, e1)),
+                    add(scale(2.0, cross(parent.w, a_dot)), mat_vec(pr, a_bias)),
+                ),
+                add(
+                    add(cross(c_w, e2), cross(w, cross(w, e2))),
+                    add(scale(2.0, cross(w, b_dot)), mat_vec(&rot, b_bias)),
+                ),
+            );
+            sw.c[i] = project(c_v, c_w);
+            // X: a = a_p + α_p × E, α = κ α_p
+            let kappa = if layout.relative { 1.0 } else { 0.0 };
+            let e = add(e1, scale(kappa, e2));
+            let x = &mut sw.x[i];
+            *x = [[0.0; D]; D];
+            for (j, row) in x.iter_mut().enumerate() {
+                row[j] = 1.0;
+            }
+            if D == 3 {
+                x[0][2] = -e[1];
+                x[1][2] = e[0];
+                x[2][2] = kappa;
+            } else {
+                let skew = [[0.0, e[2], -e[1]], [-e[2], 0.0, e[0]], [e[1], -e[0], 0.0]];
+                for r in 0..3 {
+                    for c in 0..3 {
+                        x[r][3 + c] = skew[r][c];
+                    }
+                    x[3 + r][3 + r] = kappa;
+                }
+            }
+            // S, column by column
+            for col in 0..k {
+                let ja = vec3(o, va + 9 + 3 * col);
+                let jb = vec3(o, vb + 9 + 3 * col);
+                let jw = vec3(o, vw + 9 + 3 * col);
+                let j = if layout.relative { mat_vec(pr, jw) } else { jw };
+                let lin = add(add(mat_vec(pr, ja), mat_vec(&rot, jb)), cross(j, e2));
+                sw.s[sw.cols[i] + col] = project(lin, j);
+            }
+            // the body's inertia at its mass centre, ground axes
+            let mass = o[Block::MASS];
+            let inertia = mat3(o, Block::INERTIA);
+            let ig = mat_mul(&mat_mul(&rot, &inertia), &transpose(&rot));
+            let ia = &mut sw.ia[i];
+            *ia = [[0.0; D]; D];
+            if D == 3 {
+                ia[0][0] = mass;
+                ia[1][1] = mass;
+                ia[2][2] = ig[2][2];
+                sw.pa[i] = [0.0; D];
+            } else {
+                for r in 0..3 {
+                    ia[r][r] = mass;
+                    for c in 0..3 {
+                        ia[3 + r][3 + c] = ig[r][c];
+                    }
+                }
+                sw.pa[i] = project([0.0; 3], cross(w, mat_vec(&ig, w)));
+            }
+        }
+        // the applied loads, against the bias forces
+        for f in self.forces {
+            let force = vec3(o, f.force);
+            let moment = match f.arm {
+                Some(at) => cross(mat_vec(&kin[f.node].rot, vec3(o, at)), force),
+                None => [0.0; 3],
+            };
+            let load: [f64; D] = project(force, moment);
+            for j in 0..D {
+                sw.pa[f.node][j] -= load[j];
+            }
+        }
+        for &(node, at) in self.moments {
+            let load: [f64; D] = project([0.0; 3], vec3(o, at));
+            for j in 0..D {
+                sw.pa[node][j] -= load[j];
+            }
+        }
+        // inward: articulated inertias
+        for i in (0..self.nodes.len()).rev() {
+            let layout = &self.nodes[i];
+            let k = layout.own.len();
+            let (c0, q0) = (sw.cols[i], sw.squares[i]);
+            for col in 0..k {
+                sw.u[c0 + col] = mat_vec_d(&sw.ia[i], &sw.s[c0 + col]);
+                sw.rhs[c0 + col] = self.tau[layout.own[col]] - dot(&sw.s[c0 + col], &sw.pa[i]);
+            }
+            // D = Sᵀ U, inverted
+            let (dm, rest) = sw.work.split_at_mut(k * k);
+            for r in 0..k {
+                for c in 0..k {
+                    dm[r * k + c] = dot(&sw.s[c0 + r], &sw.u[c0 + c]);
+                }
+            }
+            invert_spd(dm, k, &mut rest[..k * k + k], &mut sw.dinv[q0..q0 + k * k])?;
+            let Some(p) = layout.parent else {
+                continue;
+            };
+            // I^a = I^A − U D⁻¹ Uᵀ, p^a = p^A + I^a c + U D⁻¹ u
+            let mut ia = sw.ia[i];
+            let mut pa = sw.pa[i];
+            for r in 0..k {
+                for cc in 0..k {
+                    let d = sw.dinv[q0 + r * k + cc];
+                    let (ur, uc) = (sw.u[c0 + r], sw.u[c0 + cc]);
+                    for a in 0..D {
+                        for b in 0..D {
+                            ia[a][b] -= ur[a] * d * uc[b];
+                        }
+                    }
+                    let du = d * sw.rhs[c0 + cc];
+                    for a in 0..D {
+                        pa[a] += ur[a] * du;
+                    }
+                }
+            }
+            let iac = mat_vec_d(&ia, &sw.c[i]);
+            for a in 0..D {
+                pa[a] += iac[a];
+            }
+            // to the parent: Xᵀ I^a X and Xᵀ p^a
+            let x = &sw.x[i];
+            let mut iax = [[0.0; D]; D];
+            for a in 0..D {
+                for b in 0..D {
+                    let mut s = 0.0;
+                    for m in 0..D {
+                        s += ia[a][m] * x[m][b];
+                    }
+                    iax[a][b] = s;
+                }
+            }
+            let target = &mut sw.ia[p];
+            for a in 0..D {
+                for b in 0..D {
+                    let mut s = 0.0;
+                    for m in 0..D {
+                        s += x[m][a] * iax[m][b];
+                    }
+                    target[a][b] += s;
+                }
+            }
+            let xp = mat_t_vec_d(x, &pa);
+            for a in 0..D {
+                sw.pa[p][a] += xp[a];
+            }
+        }
+        // outward: accelerations
+        for (i, layout) in self.nodes.iter().enumerate() {
+            let k = layout.own.len();
+            let (c0, q0) = (sw.cols[i], sw.squares[i]);
+            let mut acc = match layout.parent {
+                Some(p) => mat_vec_d(&sw.x[i], &sw.acc[p]),
+                None => [0.0; D],
+            };
+            for a in 0..D {
+                acc[a] += sw.c[i][a];
+            }
+            let rhs = &mut sw.work[..k];
+            for r in 0..k {
+                rhs[r] = sw.rhs[c0 + r] - dot(&sw.u[c0 + r], &acc);
+            }
+            for r in 0..k {
+                let mut q = 0.0;
+                for cc in 0..k {
+                    q += sw.dinv[q0 + r * k + cc] * rhs[cc];
+                }
+                qdd[layout.own[r]] = q;
+                for a in 0..D {
+                    acc[a] += sw.s[c0 + r][a] * q;
+                }
+            }
+            sw.acc[i] = acc;
+        }
+        Ok(())
+    }
+}
+
+/// `inv` = `m`⁻¹ for a symmetric positive definite k×k `m`, by Cholesky
+/// (`work`: k² + k). Fails on a pivot that is not clearly positive.
+fn invert_spd(
+    m: &[f64],
+    k: usize,
+    work: &mut [f64],
+    inv: &mut [f64],
+) -> Result<(), NotPositiveDefinite> {
+    let scale = (0..k).fold(0.0f64, |s, i| s.max(m[i * k + i].abs()));
+    let (l, y) = work.split_at_mut(k * k);
+    for i in 0..k {
+        for j in 0..=i {
+            let mut s = m[i * k + j];
+            for p in 0..j {
+                s -= l[i * k + p] * l[j * k + p];
+            }
+            if i == j {
+                if s.is_nan() || s <= 1e-14 * scale {
+                    return Err(NotPositiveDefinite {
+                        negative: s < -1e-14 * scale,
+                    });
+                }
+                l[i * k + i] = s.sqrt();
+            } else {
+                l[i * k + j] = s / l[j * k + j];
+            }
+        }
+    }
+    for col in 0..k {
+        // L y = e_col, then Lᵀ x = y
+        for i in 0..k {
+            let mut s = if i == col { 1.0 } else { 0.0 };
+            for p in 0..i {
+                s -= l[i * k + p] * y[p];
+            }
+            y[i] = s / l[i * k + i];
+        }
+        for i in (0..k).rev() {
+            let mut s = y[i];
+            for p in i + 1..k {
+                s -= l[p * k + i] * inv[p * k + col];
+            }
+            inv[i * k + col] = s / l[i * k + i];
+        }
+    }
+    Ok(())
+}
+
+fn transpose(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    [
+        [m[0][0], m[1][0], m[2][0]],
+        [m[0][1], m[1][1], m[2][1]],
+        [m[0][2], m[1][2], m[2][2]],
+    ]
+}
+
+const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+fn vec3(o: &[f64], at: usize) -> [f64; 3] {
+    [o[at], o[at + 1], o[at + 2]]
+}
+
+fn mat3(o: &[f64], at: usize) -> [[f64; 3]; 3] {
+    [vec3(o, at), vec3(o, at + 3), vec3(o, at + 6)]
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn scale(s: f64, a: [f64; 3]) -> [f64; 3] {
+    [s * a[0], s * a[1], s * a[2]]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn mat_vec(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [
+        m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2],
+        m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
+        m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2],
+    ]
+}
+
+fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let mut c = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            c[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+        }
+    }
+    c
+}
