@@ -14,10 +14,23 @@ ends, so a run killed from outside still leaves the finished stages behind):
     rhs_loop_mf        one right-hand side (M, f, numpy.linalg.solve), median of rounds
     sim_mf             solve_ivp RK45 over t in [0, 10], rtol 1e-8, atol 1e-10
 
+Optional stages, run after these where the peer is installed (else
+{"status": "skipped", "reason": "numba not installed (...)"}):
+
+    numba_compile      cse of M, f -> scalar Python source -> @njit, with an
+                       @njit right-hand side around numpy.linalg.solve
+                       (the whole JIT compile, first call included)
+    rhs_loop_numba     one numba right-hand side, median of rounds
+    sim_numba          the same solve_ivp with the numba right-hand side
+    pydy_compile       PyDy generate_ode_function(generator='cython')
+    rhs_loop_pydy      one PyDy right-hand side, median of rounds
+    sim_pydy           the same solve_ivp with the PyDy right-hand side
+
 --limit is a budget for the whole run.  A stage still running when it runs
 out becomes {"status": "timeout"} and the stages after it are not run;
 an exception becomes {"status": "error", "message": ...}.  The exit code is
-0 when every stage that was not --skip'ped is ok, 1 otherwise.
+0 when every non-optional stage that was not --skip'ped is ok, 1 otherwise
+(the optional stages' outcome is in the JSON and does not change it).
 """
 import os
 
@@ -42,15 +55,28 @@ import sympy as sm       # noqa: E402
 from scipy.integrate import solve_ivp   # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import compiled          # noqa: E402
 import models            # noqa: E402
 
-STAGES = ['setup', 'derive', 'mass_forcing_full', 'cse_mf', 'lambdify_mf',
-          'rhs_loop_mf', 'sim_mf']
+CORE_STAGES = ['setup', 'derive', 'mass_forcing_full', 'cse_mf', 'lambdify_mf',
+               'rhs_loop_mf', 'sim_mf']
+# run only where the peer is installed; they never change the exit code
+OPTIONAL_STAGES = ['numba_compile', 'rhs_loop_numba', 'sim_numba',
+                   'pydy_compile', 'rhs_loop_pydy', 'sim_pydy']
+STAGES = CORE_STAGES + OPTIONAL_STAGES
 # What each stage needs from an earlier one (cse_mf is only measured, nothing
 # downstream uses its result).
 NEEDS = {'derive': 'setup', 'mass_forcing_full': 'derive',
          'cse_mf': 'mass_forcing_full', 'lambdify_mf': 'mass_forcing_full',
-         'rhs_loop_mf': 'lambdify_mf', 'sim_mf': 'lambdify_mf'}
+         'rhs_loop_mf': 'lambdify_mf', 'sim_mf': 'lambdify_mf',
+         'numba_compile': 'mass_forcing_full', 'rhs_loop_numba': 'numba_compile',
+         'sim_numba': 'numba_compile',
+         'pydy_compile': 'mass_forcing_full', 'rhs_loop_pydy': 'pydy_compile',
+         'sim_pydy': 'pydy_compile'}
+# agreement of the compiled peers with the lambdified one (scaled by
+# max(1, max |reference|))
+TOL_RHS = 1e-9
+TOL_Y_END = 1e-6
 
 T_RHS = 0.3              # the time at which rhs_at_y0 is reported
 T_END = 10.0
@@ -86,12 +112,15 @@ class Run:
     def ok(self, name):
         return self.rec['stages'].get(name, {}).get('status') == 'ok'
 
-    def stage(self, name, fn):
+    def stage(self, name, fn, unavailable=None):
         """Run fn(); it may return a dict of extra keys for the stage's record.
 
-        'wall_s' is the wall time of fn() as a whole."""
+        'wall_s' is the wall time of fn() as a whole.  `unavailable` is a
+        reason not to run it at all (an optional peer that is not installed)."""
         reason = None
-        if name in self.skip:
+        if unavailable:
+            reason = unavailable
+        elif name in self.skip:
             reason = 'skipped on the command line'
         elif self.out_of_time:
             reason = 'the time limit ran out in an earlier stage'
@@ -121,6 +150,16 @@ class Run:
             self.out_of_time = True
             st = {'status': 'timeout', 'wall_s': time.perf_counter() - t0}
         except Exception as exc:    # noqa: BLE001 -- recorded, not hidden
+            if time.perf_counter() >= self.deadline:
+                # the alarm went off inside code with a bare `except:` that
+                # turned it into an ordinary exception (PyDy's compile does)
+                self.out_of_time = True
+                st = {'status': 'timeout', 'wall_s': time.perf_counter() - t0,
+                      'message': f'{type(exc).__name__}: {exc}'[:1000]}
+                self.rec['stages'][name] = st
+                self.write()
+                print(f'[{self.rec["mode"]} N={self.rec["N"]}] {name}: timeout', flush=True)
+                return
             st = {'status': 'error', 'wall_s': time.perf_counter() - t0,
                   'message': f'{type(exc).__name__}: {exc}'[:1000],
                   'traceback': traceback.format_exc()[-3000:]}
@@ -150,6 +189,17 @@ def make_rhs(fn, n, pvals):
         qdd = np.linalg.solve(Mv, fv.reshape(n))
         return np.concatenate((y[n:], qdd))
     return rhs
+
+
+def agreement(values, reference, tol):
+    """How far `values` are from `reference`: the largest absolute difference,
+    the scale max(1, max |reference|) and whether diff <= tol * scale."""
+    a = np.asarray(values, dtype=float)
+    b = np.asarray(reference, dtype=float)
+    diff = float(np.max(np.abs(a - b)))
+    scale = float(max(1.0, np.max(np.abs(b))))
+    return {'max_abs_diff': diff, 'scale': scale, 'tol': tol,
+            'ok': bool(diff <= tol * scale)}
 
 
 def median_us_per_call(call, rounds=7, round_s=0.15):
@@ -243,8 +293,7 @@ def main():
         return {'us_per_rhs': us, 'calls_per_round': calls, 'rounds_us': rounds}
     run.stage('rhs_loop_mf', rhs_loop_mf)
 
-    def sim_mf():
-        rhs = make_rhs(S['fn'], n, pvals)
+    def simulate(rhs):
         t0 = time.perf_counter()
         sol = solve_ivp(rhs, (0.0, T_END), y0, method='RK45', rtol=1e-8, atol=1e-10)
         wall = time.perf_counter() - t0
@@ -252,11 +301,55 @@ def main():
             raise RuntimeError(f'solve_ivp failed: {sol.message}')
         return {'sim_wall_s': wall, 'nfev': int(sol.nfev), 'steps': int(sol.t.size - 1),
                 'y_end': [float(v) for v in sol.y[:, -1]]}
-    run.stage('sim_mf', sim_mf)
+
+    run.stage('sim_mf', lambda: simulate(make_rhs(S['fn'], n, pvals)))
+
+    # -- the optional compiled peers --------------------------------------
+    run.rec['checks'] = {}
+    for peer, available, build in (
+            ('numba', compiled.numba_available, compiled.build_numba_rhs),
+            ('pydy', compiled.pydy_available, compiled.build_pydy_rhs)):
+        why, import_s = None, None
+        if f'{peer}_compile' not in skip and not run.out_of_time \
+                and run.ok('mass_forcing_full'):
+            # the import is outside the timed stage, reported as import_s
+            t0 = time.perf_counter()
+            why = available()
+            import_s = time.perf_counter() - t0
+
+        def compile_stage(peer=peer, build=build, import_s=import_s):
+            S[peer], timings = build(S['system'], pvals)
+            return {'import_s': import_s, **timings}
+        run.stage(f'{peer}_compile', compile_stage, unavailable=why)
+
+        if run.ok(f'{peer}_compile'):
+            # untimed: the same numbers as rhs_at_y0, from the compiled code
+            try:
+                vals = [float(v) for v in S[peer](T_RHS, y0)]
+                run.rec[f'rhs_at_y0_{peer}'] = vals
+                if 'rhs_at_y0' in run.rec:
+                    run.rec['checks'][f'rhs_at_y0_{peer}'] = agreement(
+                        vals, run.rec['rhs_at_y0'], TOL_RHS)
+            except Exception as exc:         # noqa: BLE001
+                run.rec[f'rhs_at_y0_{peer}_error'] = f'{type(exc).__name__}: {exc}'
+            run.write()
+
+        def rhs_loop_stage(peer=peer):
+            rhs = S[peer]
+            us, calls, rounds = median_us_per_call(lambda: rhs(T_RHS, y0))
+            return {'us_per_rhs': us, 'calls_per_round': calls, 'rounds_us': rounds}
+        run.stage(f'rhs_loop_{peer}', rhs_loop_stage, unavailable=why)
+        run.stage(f'sim_{peer}', lambda peer=peer: simulate(S[peer]), unavailable=why)
+        if run.ok(f'sim_{peer}') and run.ok('sim_mf'):
+            sim, ref = run.rec['stages'][f'sim_{peer}'], run.rec['stages']['sim_mf']
+            check = agreement(sim['y_end'], ref['y_end'], TOL_Y_END)
+            check['same_nfev'] = sim['nfev'] == ref['nfev']
+            run.rec['checks'][f'y_end_{peer}'] = check
+            run.write()
 
     run.rec['finished'] = time.strftime('%Y-%m-%dT%H:%M:%S')
     run.write()
-    requested = [s for s in STAGES if s not in skip]
+    requested = [s for s in CORE_STAGES if s not in skip]
     return 0 if all(run.ok(s) for s in requested) else 1
 
 
