@@ -187,6 +187,27 @@ proptest! {
     }
 
     #[test]
+    fn linear_coefficients_recover_the_parts_of_a_linear_combination(
+        c0 in gen(), c1 in gen(), r in gen(), p in point(),
+    ) {
+        // e = c0·u + c1·v + r, expanded and simplified the way equations of motion
+        // are: the coefficients on u and v and the rest must be c0, c1 and r again
+        let mut cx = Context::new();
+        let (u, v) = (cx.parameter("u"), cx.parameter("v"));
+        let (a, b, rest) = (build(&mut cx, &c0), build(&mut cx, &c1), build(&mut cx, &r));
+        let (au, bv) = (cx.mul2(a, u), cx.mul2(b, v));
+        let e = cx.add(&[au, bv, rest]);
+        let e = cx.simplify(e);
+        let vars = [cx.as_symbol(u).unwrap(), cx.as_symbol(v).unwrap()];
+        let lf = cx.linear_coefficients(e, &vars).unwrap();
+        for (got, want) in [(lf.coefficients[0], a), (lf.coefficients[1], b), (lf.rest, rest)] {
+            let (x, y) = (eval_at(&cx, got, p), eval_at(&cx, want, p));
+            prop_assert!(close(x, y, 1e-9, 1e-9), "{} gave {} = {}, expected {} = {}",
+                cx.to_plain(e), cx.to_plain(got), x, cx.to_plain(want), y);
+        }
+    }
+
+    #[test]
     fn simplify_preserves_value(g in gen_with_abs(), p in point()) {
         let mut cx = Context::new();
         let e = build(&mut cx, &g);
