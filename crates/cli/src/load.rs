@@ -62,8 +62,18 @@ pub fn derive(
     file: &mut model::ModelFile,
     budget: BudgetArgs,
 ) -> Result<mech::Derivation, Failure> {
+    derive_by(file, budget, mech::derive)
+}
+
+/// Like [`derive`], with `how` in place of the Lagrange derivation (such as
+/// [`mech::derive_energies`] for the recursive right-hand side).
+pub fn derive_by(
+    file: &mut model::ModelFile,
+    budget: BudgetArgs,
+    how: fn(&mut mech::Model) -> Result<mech::Derivation, mech::DeriveError>,
+) -> Result<mech::Derivation, Failure> {
     file.model.cx.set_budget(budget.budget()?);
-    let d = mech::derive(&mut file.model).map_err(|e| match file.locate(&e) {
+    let d = how(&mut file.model).map_err(|e| match file.locate(&e) {
         Some(diagnostic) => Failure::Model(model::LoadError::Model(Box::new(diagnostic))),
         None => Failure::Input(format!("{}: {e}", file.file)),
     });

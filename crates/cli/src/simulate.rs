@@ -2,7 +2,7 @@
 //! streams CSV rows as they are computed, draws plots, prints a summary. Every
 //! option and output path is checked before any work is done.
 
-use crate::load::{derive, load, setup_failure, BudgetArgs, Failure};
+use crate::load::{derive, derive_by, load, setup_failure, BudgetArgs, Failure};
 use crate::outputs::{check_distinct, plot_format, PlotFormat, Role};
 use crate::plot;
 use sim::{Method, Options, Settings, Sink, VecSink};
@@ -304,9 +304,16 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         "recursive" => sim::RhsChoice::Recursive,
         _ => sim::RhsChoice::Auto,
     };
-    let d = derive(&mut file, args.budget)?;
-    let mut system = sim::System::compile(&mut file.model, &d, &settings)
-        .map_err(|e| setup_failure(&file, e))?;
+    // a long chain goes straight to the recursive right-hand side: its dense
+    // equations would take minutes to derive and are not needed to simulate it
+    let mut system = if sim::System::prefers_tree(&mut file.model, settings.rhs) {
+        let d = derive_by(&mut file, args.budget, mech::derive_energies)?;
+        sim::System::compile_tree(&mut file.model, &d, &settings)
+    } else {
+        let d = derive(&mut file, args.budget)?;
+        sim::System::compile(&mut file.model, &d, &settings)
+    }
+    .map_err(|e| setup_failure(&file, e))?;
     if args.native {
         if system.rhs_kind() == "recursive" {
             eprintln!("compiling the recursive right-hand side's local laws to machine code…");

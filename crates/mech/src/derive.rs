@@ -194,3 +194,69 @@ pub fn eliminate_accelerations(model: &mut Model, d: &mut Derivation) {
         r.eliminated = Some(f);
     }
 }
+
+/// What simulating a tree-structured model with the recursive right-hand side
+/// needs of a derivation, without Lagrange's equations (which for a 100-link
+/// chain take minutes): the model validated as [`derive`] validates it, the
+/// kinematics, the potential energy V and the generalized forces of the
+/// nonconservative loads (for the work they do). The kinetic energy, equations,
+/// mass matrix, forcing and reactions are left empty or zero: the recursive
+/// sweeps compute T, q̈ and the reactions numerically.
+///
+/// ```
+/// let mut model = mech::Model::new("pendulum");
+/// let theta = model.coordinate("theta");
+/// let x = model.cx.parse("l*sin(theta)").unwrap();
+/// let y = model.cx.parse("-l*cos(theta)").unwrap();
+/// let m = model.cx.parse("m").unwrap();
+/// model.add_particle("bob", m, [x, y]);
+/// let g = model.cx.parse("g").unwrap();
+/// model.set_gravity(g);
+/// let d = mech::derive_energies(&mut model).unwrap();
+/// assert_eq!(model.cx.to_plain(d.potential_energy), "-g*l*m*cos(theta)");
+/// assert!(d.mass_matrix.is_empty());
+/// # let _ = theta;
+/// ```
+pub fn derive_energies(model: &mut Model) -> Result<Derivation, DeriveError> {
+    validate(model)?;
+    let kin = body_kinematics(model);
+    let contributions = element_contributions(model, &kin)?;
+    let (potentials, loads) = (&contributions.potentials, &contributions.loads);
+    let v: Vec<Id> = potentials.iter().flatten().copied().collect();
+    let v = model.cx.add(&v);
+    let potential_energy = model.cx.simplify(v);
+    let nonconservative: Vec<_> = loads
+        .iter()
+        .zip(potentials)
+        .filter(|(_, v)| v.is_none())
+        .flat_map(|(l, _)| l.iter().copied())
+        .collect();
+    let coords = coordinate_pairs(model);
+    let q = virtual_work(&mut model.cx, &coords, &kin, &nonconservative);
+    let generalized_forces: Vec<Id> = q.into_iter().map(|e| model.cx.simplify(e)).collect();
+    let zero = model.cx.zero();
+    let reactions = (0..model.joints.len())
+        .map(|joint| Reaction {
+            joint,
+            force: [zero; 3],
+            eliminated: None,
+        })
+        .collect();
+    Ok(Derivation {
+        kinematics: kin,
+        body_kinetic_energies: Vec::new(),
+        kinetic_energy: zero,
+        potential_energy,
+        lagrangian: zero,
+        terms: Vec::new(),
+        generalized_forces,
+        equations: Vec::new(),
+        mass_matrix: Vec::new(),
+        forcing: Vec::new(),
+        reactions,
+        frictions: Vec::new(),
+        symmetric: true,
+        constraints: Vec::new(),
+        minimal: None,
+    })
+}

@@ -57,7 +57,7 @@ pub use constraints::{
     Constraint, ConstraintForce, ConstraintForm, ConstraintKind, MinimalForm, Rolling,
 };
 pub use derivation::{Derivation, FrictionMode, Holding, LagrangeTerms, Reaction};
-pub use derive::{derive, eliminate_accelerations};
+pub use derive::{derive, derive_energies, eliminate_accelerations};
 pub use element::{Anchor, Element, Load, Scene};
 pub use error::DeriveError;
 pub use geometry::{Mat3, Rotation, Vec3};

@@ -25,4 +25,4 @@ pub use native::NativeProgram;
 pub use program::{Binding, CompileError, Function, Instruction, Operand, Program};
 pub use recursive::{NotPositiveDefinite, Recursive};
 pub use simulate::{simulate, Event, EventKind, Failure, Options, Sink, Summary, VecSink};
-pub use system::{FrictionJoint, Mode, RhsChoice, Settings, System};
+pub use system::{FrictionJoint, Mode, RhsChoice, Settings, System, TREE_PATH_MIN};

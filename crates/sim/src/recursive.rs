@@ -75,6 +75,8 @@ pub struct Recursive {
     regs: Vec<f64>,
     out: Vec<f64>,
     nodes: Vec<NodeLayout>,
+    /// The body of each node (an index into the model's bodies).
+    bodies: Vec<usize>,
     forces: Vec<ForceSlots>,
     moments: Vec<(usize, usize)>,
     generalized: Vec<(usize, usize)>,
@@ -264,6 +266,7 @@ impl Recursive {
             out: vec![0.0; program.output_count()],
             program,
             nodes,
+            bodies: tree.nodes.iter().map(|node| node.body).collect(),
             forces,
             moments,
             generalized,
@@ -304,6 +307,58 @@ impl Recursive {
         inputs: &[f64],
         qdd: &mut [f64],
     ) -> Result<(), NotPositiveDefinite> {
+        self.evaluate(inputs, qdd, false)
+    }
+
+    /// The kinetic energy Σ ½ (m v·v + ω·I ω) at `inputs` (and q̈ into `qdd`).
+    pub fn kinetic_energy(
+        &mut self,
+        inputs: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<f64, NotPositiveDefinite> {
+        self.evaluate(inputs, qdd, false)?;
+        let mut t = 0.0;
+        for (layout, k) in self.nodes.iter().zip(&self.kin) {
+            let o = &self.out[layout.base..];
+            let mass = o[Block::MASS];
+            let inertia = mat3(o, Block::INERTIA);
+            let w_body = mat_vec(&transpose(&k.rot), k.w);
+            let spin: f64 = (0..3)
+                .map(|i| w_body[i] * mat_vec(&inertia, w_body)[i])
+                .sum();
+            let v2: f64 = k.v.iter().map(|v| v * v).sum();
+            t += 0.5 * (mass * v2 + spin);
+        }
+        Ok(t)
+    }
+
+    /// The force the parent (or the ground) exerts on each body through its
+    /// joint — Σ over the body's subtree of m a minus the applied forces — at
+    /// `inputs`, into `out[body]` (after which `qdd` holds q̈).
+    pub fn joint_forces(
+        &mut self,
+        inputs: &[f64],
+        qdd: &mut [f64],
+        out: &mut [[f64; 3]],
+    ) -> Result<(), NotPositiveDefinite> {
+        self.evaluate(inputs, qdd, true)?;
+        let forces = if self.planar {
+            &self.sweep3.force
+        } else {
+            &self.sweep6.force
+        };
+        for (&b, f) in self.bodies.iter().zip(forces) {
+            out[b] = *f;
+        }
+        Ok(())
+    }
+
+    fn evaluate(
+        &mut self,
+        inputs: &[f64],
+        qdd: &mut [f64],
+        with_forces: bool,
+    ) -> Result<(), NotPositiveDefinite> {
         match &self.native {
             Some(native) => native.eval_all(inputs, &mut self.out),
             None => self.program.eval(inputs, &mut self.regs, &mut self.out),
@@ -322,9 +377,9 @@ impl Recursive {
             tau: &self.tau,
         };
         if self.planar {
-            shared.sweep(&mut self.kin, &mut self.sweep3, qdd)
+            shared.sweep(&mut self.kin, &mut self.sweep3, qdd, with_forces)
         } else {
-            shared.sweep(&mut self.kin, &mut self.sweep6, qdd)
+            shared.sweep(&mut self.kin, &mut self.sweep6, qdd, with_forces)
         }
     }
 }
@@ -354,6 +409,9 @@ struct Sweep<const D: usize> {
     squares: Vec<usize>,
     rhs: Vec<f64>,
     work: Vec<f64>,
+    /// Minus the applied force on each body, then the force through its joint.
+    applied: Vec<[f64; 3]>,
+    force: Vec<[f64; 3]>,
 }
 
 impl<const D: usize> Sweep<D> {
@@ -382,6 +440,8 @@ impl<const D: usize> Sweep<D> {
             squares,
             rhs: vec![0.0; nc],
             work: vec![0.0; 2 * kmax * kmax + kmax],
+            applied: vec![[0.0; 3]; count],
+            force: vec![[0.0; 3]; count],
         }
     }
 }
@@ -433,8 +493,12 @@ impl Shared<'_> {
         kin: &mut [Kinematics],
         sw: &mut Sweep<D>,
         qdd: &mut [f64],
+        with_forces: bool,
     ) -> Result<(), NotPositiveDefinite> {
         let o = self.out;
+        for a in sw.applied.iter_mut() {
+            *a = [0.0; 3];
+        }
         // outward: kinematics, X, S, c, and each body's own inertia and bias force
         for (i, layout) in self.nodes.iter().enumerate() {
             let k = layout.own.len();
@@ -547,6 +611,9 @@ impl Shared<'_> {
             for j in 0..D {
                 sw.pa[f.node][j] -= load[j];
             }
+            for j in 0..3 {
+                sw.applied[f.node][j] -= force[j];
+            }
         }
         for &(node, at) in self.moments {
             let load: [f64; D] = project([0.0; 3], vec3(o, at));
@@ -649,6 +716,27 @@ impl Shared<'_> {
                 }
             }
             sw.acc[i] = acc;
+        }
+        if with_forces {
+            // inward: Σ over each subtree of m a − F_applied
+            for f in sw.force.iter_mut() {
+                *f = [0.0; 3];
+            }
+            for i in (0..self.nodes.len()).rev() {
+                let layout = &self.nodes[i];
+                let mass = o[layout.base + Block::MASS];
+                let a = sw.acc[i];
+                let lin = if D == 3 {
+                    [a[0], a[1], 0.0]
+                } else {
+                    [a[0], a[1], a[2]]
+                };
+                let own = add(scale(mass, lin), sw.applied[i]);
+                sw.force[i] = add(sw.force[i], own);
+                if let Some(p) = layout.parent {
+                    sw.force[p] = add(sw.force[p], sw.force[i]);
+                }
+            }
         }
         Ok(())
     }

@@ -83,6 +83,10 @@ pub enum RhsChoice {
     Recursive,
 }
 
+/// Coordinates from which `simulate` takes a tree-structured model straight to
+/// the recursive right-hand side, without the dense derivation.
+pub const TREE_PATH_MIN: usize = 12;
+
 /// The per-node cost of the recursive sweeps, in register-program operations
 /// (counted from the sweeps' floating-point operations, planar and spatial, and
 /// checked against timings of the chain at N = 1…100).
@@ -175,6 +179,13 @@ pub struct System {
     recursive: Option<crate::recursive::Recursive>,
     /// q̈ comes from `recursive`.
     recursive_active: bool,
+    /// Compiled from [`mech::derive_energies`]: no M and f, no symbolic T or
+    /// reactions; the recursive sweeps give them.
+    tree_only: bool,
+    /// The child body of each joint (for reactions from the sweeps).
+    joint_children: Vec<usize>,
+    /// Scratch: the force through each body's joint.
+    body_forces: Vec<[f64; 3]>,
     main_regs: Vec<f64>,
     normals_regs: Vec<f64>,
     power_regs: Vec<f64>,
@@ -226,6 +237,58 @@ impl System {
         model: &mut Model,
         d: &Derivation,
         settings: &Settings,
+    ) -> Result<System, SetupError> {
+        Self::compile_with(model, d, settings, false)
+    }
+
+    /// Compiles a tree-structured model for the recursive right-hand side from
+    /// `d` = [`mech::derive_energies`] of it, with no Lagrange equations: what a
+    /// long chain is simulated with (its dense equations take minutes to derive).
+    /// T, q̈ and the reactions come from the recursive sweeps, V and the work of
+    /// the nonconservative forces from `d`. An error where the model is no tree.
+    ///
+    /// ```
+    /// let text = model::generate::chain(30);
+    /// let mut f = model::read_model("chain30.lag", &text).unwrap();
+    /// let d = mech::derive_energies(&mut f.model).unwrap();
+    /// let mut sys = sim::System::compile_tree(&mut f.model, &d, &Default::default()).unwrap();
+    /// assert_eq!(sys.rhs_kind(), "recursive");
+    /// let mut y = sys.initial.clone();
+    /// y.push(0.0);
+    /// sys.accelerations(0.0, &y).unwrap();
+    /// assert!(sys.qdd.iter().all(|a| a.is_finite()));
+    /// ```
+    pub fn compile_tree(
+        model: &mut Model,
+        d: &Derivation,
+        settings: &Settings,
+    ) -> Result<System, SetupError> {
+        let settings = Settings {
+            rhs: RhsChoice::Recursive,
+            ..settings.clone()
+        };
+        Self::compile_with(model, d, &settings, true)
+    }
+
+    /// Should `simulate` skip the Lagrange derivation and take
+    /// [`System::compile_tree`]? For a tree of at least [`TREE_PATH_MIN`]
+    /// coordinates (where the derivation is what costs), or whenever the
+    /// recursive right-hand side is asked for.
+    pub fn prefers_tree(model: &mut Model, rhs: RhsChoice) -> bool {
+        match rhs {
+            RhsChoice::Dense => false,
+            RhsChoice::Recursive => mech::tree_form(model).is_ok(),
+            RhsChoice::Auto => {
+                model.coordinates.len() >= TREE_PATH_MIN && mech::tree_form(model).is_ok()
+            }
+        }
+    }
+
+    fn compile_with(
+        model: &mut Model,
+        d: &Derivation,
+        settings: &Settings,
+        tree_only: bool,
     ) -> Result<System, SetupError> {
         let n = model.coordinates.len();
         let k = d.frictions.len();
@@ -336,7 +399,8 @@ impl System {
         let power_in_main = d.frictions.is_empty();
         // without friction M is symmetric positive definite: small systems get the
         // LDLᵀ solve unrolled into the program itself
-        let solved_in_program = power_in_main && mc == 0 && d.symmetric && n <= MAX_UNROLLED_SOLVE;
+        let solved_in_program =
+            !tree_only && power_in_main && mc == 0 && d.symmetric && n <= MAX_UNROLLED_SOLVE;
         // the unrolled solve pays off in machine code, not in the interpreter
         // (whose loops cost more per operation than the Rust LDLᵀ): it is built
         // here and used by `use_native`
@@ -455,6 +519,7 @@ impl System {
             (Err(reason), RhsChoice::Recursive) => return Err(SetupError::NotATree { reason }),
             (Err(_), _) => (None, false),
             (Ok(r), RhsChoice::Recursive) => (Some(r), true),
+            (Ok(r), _) if tree_only => (Some(r), true),
             (Ok(r), _) => {
                 let per_node = if model.is_planar() {
                     SWEEP_COST_PLANAR
@@ -596,6 +661,9 @@ impl System {
             native: None,
             recursive,
             recursive_active,
+            tree_only,
+            joint_children: model.joints.iter().map(|j| j.child).collect(),
+            body_forces: vec![[0.0; 3]; model.bodies.len()],
             mf: vec![0.0; (n * n + n).max(3 * n) + 1],
             aug: vec![0.0; m * m],
             rhs: vec![0.0; m],
@@ -1186,6 +1254,13 @@ impl System {
         let mut out = [0.0; 2];
         self.energy
             .eval(&self.inputs, &mut self.energy_regs, &mut out);
+        if self.tree_only {
+            if let Some(r) = &mut self.recursive {
+                out[0] = r
+                    .kinetic_energy(&self.inputs, &mut self.qdd)
+                    .unwrap_or(f64::NAN);
+            }
+        }
         (out[0], out[1])
     }
 
@@ -1194,6 +1269,23 @@ impl System {
     pub fn reaction_forces(&mut self, t: f64, y: &[f64], out: &mut [f64]) {
         let n = self.n;
         self.load_state(t, y);
+        if self.tree_only {
+            let c = self.reaction_components;
+            if let Some(r) = &mut self.recursive {
+                let ok = r
+                    .joint_forces(&self.inputs, &mut self.qdd, &mut self.body_forces)
+                    .is_ok();
+                for (j, &body) in self.joint_children.iter().enumerate() {
+                    let f = if ok {
+                        self.body_forces[body]
+                    } else {
+                        [f64::NAN; 3]
+                    };
+                    out[j * c..(j + 1) * c].copy_from_slice(&f[..c]);
+                }
+            }
+            return;
+        }
         self.inputs[1 + 2 * n..1 + 3 * n].copy_from_slice(&self.qdd);
         self.reactions
             .eval(&self.inputs, &mut self.reactions_regs, out);

@@ -237,3 +237,51 @@ fn recursive_agrees_with_a_hand_written_dense_chain_up_to_a_hundred_links() {
         }
     }
 }
+
+#[test]
+fn without_the_derivation_energies_reactions_and_power_match_the_dense_system() {
+    // System::compile_tree takes T, q̈ and the reactions from the sweeps; the
+    // dense system has them from Lagrange's equations and Newton–Euler on subtrees
+    for name in [
+        "cart_pendulum_forced",
+        "double_pendulum",
+        "elastic_pendulum",
+        "heavy_top",
+        "pendulum_moving_support",
+        "spherical_double_pendulum",
+    ] {
+        let text = std::fs::read_to_string(format!("{ROOT}/examples/{name}.lag")).unwrap();
+        let (mut f, d) = derived(name, &text);
+        let mut dense = compiled(&mut f, &d, RhsChoice::Dense).expect("compiles dense");
+        let mut g = model::read_model(name, &text).expect("reads");
+        let light = mech::derive_energies(&mut g.model).expect("energies");
+        let mut tree = System::compile_tree(&mut g.model, &light, &Settings::default())
+            .expect("compiles without the derivation");
+        let n = dense.n;
+        let joints = dense.joints.len() * dense.reaction_components;
+        let mut rng = Rng(name.len() as u64 + 11);
+        for _ in 0..10 {
+            let t = rng.next().abs();
+            let mut y: Vec<f64> = dense.initial.iter().map(|&v| v + rng.next()).collect();
+            y.push(0.0);
+            let (mut da, mut ta) = (vec![0.0; 2 * n + 1], vec![0.0; 2 * n + 1]);
+            dense.rhs(t, &y, &mut da).expect("dense");
+            tree.rhs(t, &y, &mut ta).expect("tree");
+            let (de, te) = (dense.energies(t, &y), tree.energies(t, &y));
+            let (mut dr, mut tr) = (vec![0.0; joints], vec![0.0; joints]);
+            dense.reaction_forces(t, &y, &mut dr);
+            tree.reaction_forces(t, &y, &mut tr);
+            let pairs = da
+                .iter()
+                .zip(&ta)
+                .chain([(&de.0, &te.0), (&de.1, &te.1)])
+                .chain(dr.iter().zip(&tr));
+            for (a, b) in pairs {
+                assert!(
+                    (a - b).abs() <= 1e-10 * (1.0 + a.abs()),
+                    "{name}: {a} against {b} (rates, power, T, V, reactions: {da:?} / {ta:?}, {de:?} / {te:?}, {dr:?} / {tr:?})"
+                );
+            }
+        }
+    }
+}
