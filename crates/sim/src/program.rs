@@ -671,6 +671,49 @@ impl Program {
         }
     }
 
+    /// The outputs that change with the inputs, as (output index, register):
+    /// the others are constants, written once by [`Program::eval`].
+    pub fn varying_outputs(&self) -> Vec<(u32, u32)> {
+        let first_op = (self.n_inputs + self.constants.len()) as u32;
+        self.outputs
+            .iter()
+            .enumerate()
+            .filter(|&(_, &r)| r >= first_op || (r as usize) < self.n_inputs)
+            .map(|(o, &r)| (o as u32, r))
+            .collect()
+    }
+
+    /// Like [`Program::eval`], copying only the outputs `varying` lists (from
+    /// [`Program::varying_outputs`]) into an `out` whose constant outputs an
+    /// earlier [`Program::eval`] wrote. Allocates nothing.
+    ///
+    /// ```
+    /// use sim::{Binding, Program};
+    /// let mut cx = sym::Context::new();
+    /// let (a, b) = (cx.parse("2*x").unwrap(), cx.parse("7").unwrap());
+    /// let x = cx.lookup("x").unwrap();
+    /// let p = Program::compile(&cx, &[a, b], &|s| (s == x).then_some(Binding::Input(0))).unwrap();
+    /// let (mut regs, mut out) = (p.registers(), vec![0.0; 2]);
+    /// p.eval(&[1.0], &mut regs, &mut out);
+    /// let varying = p.varying_outputs();
+    /// assert_eq!(varying.len(), 1);
+    /// p.eval_varying(&[3.0], &mut regs, &mut out, &varying);
+    /// assert_eq!(out, [6.0, 7.0]);
+    /// ```
+    #[inline]
+    pub fn eval_varying(
+        &self,
+        inputs: &[f64],
+        regs: &mut [f64],
+        out: &mut [f64],
+        varying: &[(u32, u32)],
+    ) {
+        self.run(inputs, regs, 0, 0, self.ops.len());
+        for &(o, r) in varying {
+            out[o as usize] = regs[r as usize];
+        }
+    }
+
     /// Evaluates the first stage of a staged program; `out` gets its outputs.
     #[inline]
     pub fn eval_first(&self, inputs: &[f64], regs: &mut [f64], out: &mut [f64]) {

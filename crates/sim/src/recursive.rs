@@ -71,6 +71,8 @@ struct Kinematics {
 /// The compiled recursive right-hand side.
 pub struct Recursive {
     program: Program,
+    /// The outputs that change with the state (most of a chain's are constants).
+    varying: Vec<(u32, u32)>,
     native: Option<crate::native::NativeProgram>,
     regs: Vec<f64>,
     out: Vec<f64>,
@@ -260,10 +262,15 @@ impl Recursive {
         debug_assert_eq!(base, program.output_count());
         let count = nodes.len();
         let own: Vec<usize> = nodes.iter().map(|l| l.own.len()).collect();
+        // the constant outputs, once (the inputs do not matter to them)
+        let mut regs = program.registers();
+        let mut out = vec![0.0; program.output_count()];
+        program.eval(&vec![0.0; program.input_count()], &mut regs, &mut out);
         Recursive {
             native: None,
-            regs: program.registers(),
-            out: vec![0.0; program.output_count()],
+            varying: program.varying_outputs(),
+            regs,
+            out,
             program,
             nodes,
             bodies: tree.nodes.iter().map(|node| node.body).collect(),
@@ -361,7 +368,9 @@ impl Recursive {
     ) -> Result<(), NotPositiveDefinite> {
         match &self.native {
             Some(native) => native.eval_all(inputs, &mut self.out),
-            None => self.program.eval(inputs, &mut self.regs, &mut self.out),
+            None => self
+                .program
+                .eval_varying(inputs, &mut self.regs, &mut self.out, &self.varying),
         }
         for v in self.tau.iter_mut() {
             *v = 0.0;
@@ -395,7 +404,7 @@ struct Shared<'a> {
 
 /// Scratch of the sweeps with D velocity components per body (3: planar, 6: spatial).
 struct Sweep<const D: usize> {
-    x: Vec<[[f64; D]; D]>,
+    x: Vec<Transfer>,
     c: Vec<[f64; D]>,
     ia: Vec<[[f64; D]; D]>,
     pa: Vec<[f64; D]>,
@@ -428,7 +437,7 @@ impl<const D: usize> Sweep<D> {
         }
         let count = own.len();
         Sweep {
-            x: vec![[[0.0; D]; D]; count],
+            x: vec![Transfer::default(); count],
             c: vec![[0.0; D]; count],
             ia: vec![[[0.0; D]; D]; count],
             pa: vec![[0.0; D]; count],
@@ -476,15 +485,62 @@ fn mat_vec_d<const D: usize>(m: &[[f64; D]; D], v: &[f64; D]) -> [f64; D] {
     r
 }
 
-/// Xᵀ v.
-fn mat_t_vec_d<const D: usize>(m: &[[f64; D]; D], v: &[f64; D]) -> [f64; D] {
-    let mut r = [0.0; D];
-    for i in 0..D {
-        for j in 0..D {
-            r[j] += m[i][j] * v[i];
+/// X of a node: a = a_p + α_p × E, α = κ α_p (κ = 1 for a relative
+/// orientation, 0 for an absolute one), applied without forming the matrix.
+#[derive(Clone, Copy, Debug, Default)]
+struct Transfer {
+    e: [f64; 3],
+    kappa: f64,
+}
+
+impl Transfer {
+    /// X a.
+    fn apply<const D: usize>(&self, a: &[f64; D]) -> [f64; D] {
+        let mut r = [0.0; D];
+        let e = self.e;
+        if D == 3 {
+            r[0] = a[0] - e[1] * a[2];
+            r[1] = a[1] + e[0] * a[2];
+            r[2] = self.kappa * a[2];
+        } else {
+            let alpha = [a[3], a[4], a[5]];
+            let lin = add([a[0], a[1], a[2]], cross(alpha, e));
+            r[..3].copy_from_slice(&lin);
+            r[3..6].copy_from_slice(&scale(self.kappa, alpha));
+        }
+        r
+    }
+
+    /// Xᵀ f: the linear part unchanged, the angular one κ f_ang + E × f_lin.
+    fn transpose_apply<const D: usize>(&self, f: &[f64; D]) -> [f64; D] {
+        let mut r = *f;
+        let e = self.e;
+        if D == 3 {
+            r[2] = self.kappa * f[2] + e[0] * f[1] - e[1] * f[0];
+        } else {
+            let m = add(
+                scale(self.kappa, [f[3], f[4], f[5]]),
+                cross(e, [f[0], f[1], f[2]]),
+            );
+            r[3..6].copy_from_slice(&m);
+        }
+        r
+    }
+
+    /// target += Xᵀ I X for a symmetric I, column by column: (Xᵀ I X) e_j =
+    /// Xᵀ (I (X e_j)).
+    fn add_congruence<const D: usize>(&self, i: &[[f64; D]; D], target: &mut [[f64; D]; D]) {
+        for col in 0..D {
+            let mut unit = [0.0; D];
+            unit[col] = 1.0;
+            let xc = self.apply(&unit);
+            let ixc = mat_vec_d(i, &xc);
+            let c = self.transpose_apply(&ixc);
+            for row in 0..D {
+                target[row][col] += c[row];
+            }
         }
     }
-    r
 }
 
 impl Shared<'_> {
@@ -512,6 +568,10 @@ impl Shared<'_> {
             let (a, a_rate, a_bias) = (vec3(o, va), vec3(o, va + 3), vec3(o, va + 6));
             let (b, b_rate, b_bias) = (vec3(o, vb), vec3(o, vb + 3), vec3(o, vb + 6));
             let (w_local, w_bias) = (vec3(o, vw), vec3(o, vw + 3));
+            if D == 3 {
+                planar_node(o, &block, layout.relative, &parent, &mut kin[i], sw, i);
+                continue;
+            }
             let m = mat3(o, block.matrix());
             let pr = &parent.rot;
             let (rot, w, c_w) = if layout.relative {
@@ -551,25 +611,10 @@ impl Shared<'_> {
             sw.c[i] = project(c_v, c_w);
             // X: a = a_p + α_p × E, α = κ α_p
             let kappa = if layout.relative { 1.0 } else { 0.0 };
-            let e = add(e1, scale(kappa, e2));
-            let x = &mut sw.x[i];
-            *x = [[0.0; D]; D];
-            for (j, row) in x.iter_mut().enumerate() {
-                row[j] = 1.0;
-            }
-            if D == 3 {
-                x[0][2] = -e[1];
-                x[1][2] = e[0];
-                x[2][2] = kappa;
-            } else {
-                let skew = [[0.0, e[2], -e[1]], [-e[2], 0.0, e[0]], [e[1], -e[0], 0.0]];
-                for r in 0..3 {
-                    for c in 0..3 {
-                        x[r][3 + c] = skew[r][c];
-                    }
-                    x[3 + r][3 + r] = kappa;
-                }
-            }
+            sw.x[i] = Transfer {
+                e: add(e1, scale(kappa, e2)),
+                kappa,
+            };
             // S, column by column
             for col in 0..k {
                 let ja = vec3(o, va + 9 + 3 * col);
@@ -581,16 +626,17 @@ impl Shared<'_> {
             }
             // the body's inertia at its mass centre, ground axes
             let mass = o[Block::MASS];
-            let inertia = mat3(o, Block::INERTIA);
-            let ig = mat_mul(&mat_mul(&rot, &inertia), &transpose(&rot));
             let ia = &mut sw.ia[i];
             *ia = [[0.0; D]; D];
             if D == 3 {
+                // a turn about z keeps I_zz
                 ia[0][0] = mass;
                 ia[1][1] = mass;
-                ia[2][2] = ig[2][2];
+                ia[2][2] = o[Block::INERTIA + 8];
                 sw.pa[i] = [0.0; D];
             } else {
+                let inertia = mat3(o, Block::INERTIA);
+                let ig = mat_mul(&mat_mul(&rot, &inertia), &transpose(&rot));
                 for r in 0..3 {
                     ia[r][r] = mass;
                     for c in 0..3 {
@@ -664,28 +710,9 @@ impl Shared<'_> {
                 pa[a] += iac[a];
             }
             // to the parent: Xᵀ I^a X and Xᵀ p^a
-            let x = &sw.x[i];
-            let mut iax = [[0.0; D]; D];
-            for a in 0..D {
-                for b in 0..D {
-                    let mut s = 0.0;
-                    for m in 0..D {
-                        s += ia[a][m] * x[m][b];
-                    }
-                    iax[a][b] = s;
-                }
-            }
-            let target = &mut sw.ia[p];
-            for a in 0..D {
-                for b in 0..D {
-                    let mut s = 0.0;
-                    for m in 0..D {
-                        s += x[m][a] * iax[m][b];
-                    }
-                    target[a][b] += s;
-                }
-            }
-            let xp = mat_t_vec_d(x, &pa);
+            let x = sw.x[i];
+            x.add_congruence(&ia, &mut sw.ia[p]);
+            let xp = x.transpose_apply(&pa);
             for a in 0..D {
                 sw.pa[p][a] += xp[a];
             }
@@ -695,7 +722,7 @@ impl Shared<'_> {
             let k = layout.own.len();
             let (c0, q0) = (sw.cols[i], sw.squares[i]);
             let mut acc = match layout.parent {
-                Some(p) => mat_vec_d(&sw.x[i], &sw.acc[p]),
+                Some(p) => sw.x[i].apply(&sw.acc[p]),
                 None => [0.0; D],
             };
             for a in 0..D {
@@ -742,6 +769,99 @@ impl Shared<'_> {
     }
 }
 
+/// The outward pass of one node of a planar model, in two dimensions: the same
+/// as the general code with every z component and the rotations' off-plane
+/// entries left out (vectors (x, y), angles about z, rotations as cos and sin).
+fn planar_node<const D: usize>(
+    o: &[f64],
+    block: &Block,
+    relative: bool,
+    parent: &Kinematics,
+    kin: &mut Kinematics,
+    sw: &mut Sweep<D>,
+    i: usize,
+) {
+    let [va, vb, vw] = [0, 1, 2].map(|w| block.vector(w));
+    let v2 = |at: usize| [o[at], o[at + 1]];
+    // rotation by the angle whose cosine and sine are (c, s)
+    let turn = |(c, s): (f64, f64), v: [f64; 2]| [c * v[0] - s * v[1], s * v[0] + c * v[1]];
+    // w ẑ × v
+    let spin = |w: f64, v: [f64; 2]| [-w * v[1], w * v[0]];
+    let add2 = |a: [f64; 2], b: [f64; 2]| [a[0] + b[0], a[1] + b[1]];
+    let scale2 = |s: f64, a: [f64; 2]| [s * a[0], s * a[1]];
+    let pr = (parent.rot[0][0], parent.rot[1][0]);
+    let m0 = block.matrix();
+    let local = (o[m0], o[m0 + 3]);
+    let (w_local, w_bias) = (o[vw + 2], o[vw + 5]);
+    let (rot, w, c_w) = if relative {
+        // cos(θp + φ), sin(θp + φ)
+        let c = pr.0 * local.0 - pr.1 * local.1;
+        let sn = pr.1 * local.0 + pr.0 * local.1;
+        ((c, sn), parent.w[2] + w_local, w_bias)
+    } else {
+        (local, w_local, w_bias)
+    };
+    let (a, a_rate, a_bias) = (v2(va), v2(va + 3), v2(va + 6));
+    let (b, b_rate, b_bias) = (v2(vb), v2(vb + 3), v2(vb + 6));
+    let wp = parent.w[2];
+    let e1 = turn(pr, a);
+    let e2 = turn(rot, b);
+    let a_dot = turn(pr, a_rate);
+    let b_dot = turn(rot, b_rate);
+    let pv = [parent.v[0], parent.v[1]];
+    let v = add2(
+        add2(pv, spin(wp, e1)),
+        add2(a_dot, add2(spin(w, e2), b_dot)),
+    );
+    let r = add2([parent.r[0], parent.r[1]], add2(e1, e2));
+    *kin = Kinematics {
+        r: [r[0], r[1], 0.0],
+        rot: [[rot.0, -rot.1, 0.0], [rot.1, rot.0, 0.0], [0.0, 0.0, 1.0]],
+        v: [v[0], v[1], 0.0],
+        w: [0.0, 0.0, w],
+    };
+    let c_v = add2(
+        add2(
+            scale2(-wp * wp, e1),
+            add2(scale2(2.0, spin(wp, a_dot)), turn(pr, a_bias)),
+        ),
+        add2(
+            add2(spin(c_w, e2), scale2(-w * w, e2)),
+            add2(scale2(2.0, spin(w, b_dot)), turn(rot, b_bias)),
+        ),
+    );
+    let mut c = [0.0; D];
+    c[0] = c_v[0];
+    c[1] = c_v[1];
+    c[2] = c_w;
+    sw.c[i] = c;
+    let kappa = if relative { 1.0 } else { 0.0 };
+    let e = add2(e1, scale2(kappa, e2));
+    sw.x[i] = Transfer {
+        e: [e[0], e[1], 0.0],
+        kappa,
+    };
+    for col in 0..block.k {
+        let ja = v2(va + 9 + 3 * col);
+        let jb = v2(vb + 9 + 3 * col);
+        let j = o[vw + 9 + 3 * col + 2];
+        let lin = add2(add2(turn(pr, ja), turn(rot, jb)), spin(j, e2));
+        let mut sc = [0.0; D];
+        sc[0] = lin[0];
+        sc[1] = lin[1];
+        sc[2] = j;
+        sw.s[sw.cols[i] + col] = sc;
+    }
+    let ia = &mut sw.ia[i];
+    *ia = [[0.0; D]; D];
+    let mass = o[Block::MASS];
+    ia[0][0] = mass;
+    ia[1][1] = mass;
+    // a turn about z keeps I_zz
+    ia[2][2] = o[Block::INERTIA + 8];
+    sw.pa[i] = [0.0; D];
+}
+
 /// `inv` = `m`⁻¹ for a symmetric positive definite k×k `m`, by Cholesky
 /// (`work`: k² + k). Fails on a pivot that is not clearly positive.
 fn invert_spd(
@@ -750,6 +870,15 @@ fn invert_spd(
     work: &mut [f64],
     inv: &mut [f64],
 ) -> Result<(), NotPositiveDefinite> {
+    if k == 1 {
+        // one own coordinate, the usual case: a positive number
+        let d = m[0];
+        if d.is_nan() || d <= 0.0 {
+            return Err(NotPositiveDefinite { negative: d < 0.0 });
+        }
+        inv[0] = 1.0 / d;
+        return Ok(());
+    }
     let scale = (0..k).fold(0.0f64, |s, i| s.max(m[i * k + i].abs()));
     let (l, y) = work.split_at_mut(k * k);
     for i in 0..k {

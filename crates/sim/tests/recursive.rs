@@ -285,3 +285,70 @@ fn without_the_derivation_energies_reactions_and_power_match_the_dense_system() 
         }
     }
 }
+
+/// Relative angles (bodies placed by pins turning with their parents), a bead
+/// sliding along a turning rod (a slider whose joint point moves with its own
+/// coordinate), a moment on a body and a spring between points: local laws the
+/// shipped examples do not have.
+const PLACED: &str = "\
+parameter m1 = 1.3
+parameter m2 = 0.7
+parameter m3 = 0.4
+parameter l1 = 0.9
+parameter l2 = 0.6
+parameter k = 12
+parameter g = 9.81
+coordinate q1 = 0.4 rate 0.3
+coordinate q2 = -0.7 rate 1.1
+coordinate q3 = 0.5 rate -0.6
+coordinate s = 0.2 rate 0.4
+body upper mass m1 inertia m1*l1^2/12
+body lower mass m2 inertia m2*l2^2/12
+body arm mass m3 inertia m3*l2^2/12
+particle bead mass m3
+joint shoulder pin ground upper angle q1 to (0, l1/2)
+joint elbow pin upper lower angle q2 from (0, -l1/2) to (0, l2/2)
+joint wrist pin lower arm angle q3 from (0, -l2/2) to (0, l2/2)
+joint rail slider arm bead along (0, 1) distance s
+gravity g
+point top on upper offset (0, 0.2, 0)
+point eye on bead offset (0, 0, 0)
+spring stiffness k between top eye length 0.3
+moment 0.3*sin(t) on lower
+damper coefficient 0.05 at elbow
+";
+
+#[test]
+fn relative_angles_sliders_moments_and_springs_agree_with_the_dense_side() {
+    let mut m = model::read_model("placed.lag", PLACED).expect("reads");
+    let tree = mech::tree_form(&mut m.model).expect("a tree");
+    let relative = tree.nodes.iter().filter(|n| n.turn.relative).count();
+    assert_eq!(
+        relative, 3,
+        "lower, arm and the bead turn with their parents"
+    );
+    let worst = disagreement("placed.lag", PLACED, 30);
+    assert!(worst < 1e-12, "q̈ differ by {worst:e}");
+    // and without the derivation, the energies and reactions too
+    let (mut f, d) = derived("placed.lag", PLACED);
+    let mut dense = compiled(&mut f, &d, RhsChoice::Dense).expect("compiles dense");
+    let mut g = model::read_model("placed.lag", PLACED).expect("reads");
+    let light = mech::derive_energies(&mut g.model).expect("energies");
+    let mut tree =
+        System::compile_tree(&mut g.model, &light, &Settings::default()).expect("a tree");
+    let mut y = dense.initial.clone();
+    y.push(0.0);
+    let joints = dense.joints.len() * dense.reaction_components;
+    let (mut dr, mut tr) = (vec![0.0; joints], vec![0.0; joints]);
+    dense.accelerations(0.7, &y).expect("dense");
+    tree.accelerations(0.7, &y).expect("tree");
+    dense.reaction_forces(0.7, &y, &mut dr);
+    tree.reaction_forces(0.7, &y, &mut tr);
+    let (de, te) = (dense.energies(0.7, &y), tree.energies(0.7, &y));
+    for (a, b) in dr.iter().zip(&tr).chain([(&de.0, &te.0), (&de.1, &te.1)]) {
+        assert!(
+            (a - b).abs() <= 1e-10 * (1.0 + a.abs()),
+            "{a} against {b}: {dr:?} / {tr:?}"
+        );
+    }
+}
