@@ -76,14 +76,7 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
             model.joints[j].origin,
         )?;
     }
-    let nonconservative: Vec<_> = loads
-        .iter()
-        .zip(potentials)
-        .filter(|(_, v)| v.is_none())
-        .flat_map(|(l, _)| l.iter().copied())
-        .collect();
-    let coords = coordinate_pairs(model);
-    let q = virtual_work(&mut model.cx, &coords, &kin, &nonconservative);
+    let q = nonconservative_work(model, &kin, &contributions);
     let frictions = friction_modes(model, &kin, &reaction_forces);
     let generalized_forces: Vec<Id> = q
         .into_iter()
@@ -195,6 +188,24 @@ pub fn eliminate_accelerations(model: &mut Model, d: &mut Derivation) {
     }
 }
 
+/// Qᵢ of the loads of the elements that have no potential (those with one are
+/// in V), by virtual work; unsimplified.
+fn nonconservative_work(
+    model: &mut Model,
+    kin: &[crate::kinematics::BodyKinematics],
+    contributions: &crate::lagrange::Contributions,
+) -> Vec<Id> {
+    let nonconservative: Vec<_> = contributions
+        .loads
+        .iter()
+        .zip(&contributions.potentials)
+        .filter(|(_, v)| v.is_none())
+        .flat_map(|(l, _)| l.iter().copied())
+        .collect();
+    let coords = coordinate_pairs(model);
+    virtual_work(&mut model.cx, &coords, kin, &nonconservative)
+}
+
 /// What simulating a tree-structured model with the recursive right-hand side
 /// needs of a derivation, without Lagrange's equations (which for a 100-link
 /// chain take minutes): the model validated as [`derive`] validates it, the
@@ -221,18 +232,11 @@ pub fn derive_energies(model: &mut Model) -> Result<Derivation, DeriveError> {
     validate(model)?;
     let kin = body_kinematics(model);
     let contributions = element_contributions(model, &kin)?;
-    let (potentials, loads) = (&contributions.potentials, &contributions.loads);
+    let potentials = &contributions.potentials;
     let v: Vec<Id> = potentials.iter().flatten().copied().collect();
     let v = model.cx.add(&v);
     let potential_energy = model.cx.simplify(v);
-    let nonconservative: Vec<_> = loads
-        .iter()
-        .zip(potentials)
-        .filter(|(_, v)| v.is_none())
-        .flat_map(|(l, _)| l.iter().copied())
-        .collect();
-    let coords = coordinate_pairs(model);
-    let q = virtual_work(&mut model.cx, &coords, &kin, &nonconservative);
+    let q = nonconservative_work(model, &kin, &contributions);
     let generalized_forces: Vec<Id> = q.into_iter().map(|e| model.cx.simplify(e)).collect();
     let zero = model.cx.zero();
     let reactions = (0..model.joints.len())

@@ -84,8 +84,10 @@ pub enum RhsChoice {
 }
 
 /// Coordinates from which `simulate` takes a tree-structured model straight to
-/// the recursive right-hand side, without the dense derivation.
-pub const TREE_PATH_MIN: usize = 12;
+/// the recursive right-hand side, without the dense derivation: from here on the
+/// sweeps cost less per evaluation than M and f with their factorization (the
+/// chain's benchmark), and the derivation they skip grows as N³ and more.
+pub const TREE_PATH_MIN: usize = 9;
 
 /// The per-node cost of the recursive sweeps, in register-program operations
 /// (counted from the sweeps' floating-point operations, planar and spatial, and
