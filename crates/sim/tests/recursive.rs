@@ -116,8 +116,8 @@ fn recursive_and_dense_agree_on_every_shipped_tree_model() {
 }
 
 #[test]
-fn recursive_and_dense_agree_on_chains_of_up_to_twenty_links_derived_both_ways() {
-    for links in [1, 2, 3, 5, 8, 13, 20] {
+fn recursive_and_dense_agree_on_chains_of_up_to_fifty_links_derived_both_ways() {
+    for links in [1, 2, 3, 5, 8, 13, 20, 35, 50] {
         let text = model::generate::chain(links);
         let worst = disagreement(
             &format!("chain{links}.lag"),
