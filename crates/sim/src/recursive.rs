@@ -530,6 +530,26 @@ impl Transfer {
     /// target += Xᵀ I X for a symmetric I, column by column: (Xᵀ I X) e_j =
     /// Xᵀ (I (X e_j)).
     fn add_congruence<const D: usize>(&self, i: &[[f64; D]; D], target: &mut [[f64; D]; D]) {
+        if D == 3 {
+            // X = [1 0 −E_y; 0 1 E_x; 0 0 κ]: its third column is x = (−E_y, E_x, κ)
+            let x = [-self.e[1], self.e[0], self.kappa];
+            let ix = [
+                i[0][0] * x[0] + i[0][1] * x[1] + i[0][2] * x[2],
+                i[1][0] * x[0] + i[1][1] * x[1] + i[1][2] * x[2],
+                i[2][0] * x[0] + i[2][1] * x[1] + i[2][2] * x[2],
+            ];
+            let corner = x[0] * ix[0] + x[1] * ix[1] + x[2] * ix[2];
+            target[0][0] += i[0][0];
+            target[0][1] += i[0][1];
+            target[1][0] += i[1][0];
+            target[1][1] += i[1][1];
+            target[0][2] += ix[0];
+            target[1][2] += ix[1];
+            target[2][0] += ix[0];
+            target[2][1] += ix[1];
+            target[2][2] += corner;
+            return;
+        }
         for col in 0..D {
             let mut unit = [0.0; D];
             unit[col] = 1.0;
@@ -672,6 +692,43 @@ impl Shared<'_> {
             let layout = &self.nodes[i];
             let k = layout.own.len();
             let (c0, q0) = (sw.cols[i], sw.squares[i]);
+            if k == 1 {
+                // one own coordinate (most joints): D is a number
+                let s = sw.s[c0];
+                let u = mat_vec_d(&sw.ia[i], &s);
+                let d = dot(&s, &u);
+                if d.is_nan() || d <= 0.0 {
+                    return Err(NotPositiveDefinite { negative: d < 0.0 });
+                }
+                let inv = 1.0 / d;
+                let rhs = self.tau[layout.own[0]] - dot(&s, &sw.pa[i]);
+                sw.u[c0] = u;
+                sw.dinv[q0] = inv;
+                sw.rhs[c0] = rhs;
+                let Some(p) = layout.parent else {
+                    continue;
+                };
+                let mut ia = sw.ia[i];
+                for a in 0..D {
+                    let ua = u[a] * inv;
+                    for b in 0..D {
+                        ia[a][b] -= ua * u[b];
+                    }
+                }
+                let iac = mat_vec_d(&ia, &sw.c[i]);
+                let mut pa = sw.pa[i];
+                let du = rhs * inv;
+                for a in 0..D {
+                    pa[a] += iac[a] + u[a] * du;
+                }
+                let x = sw.x[i];
+                x.add_congruence(&ia, &mut sw.ia[p]);
+                let xp = x.transpose_apply(&pa);
+                for a in 0..D {
+                    sw.pa[p][a] += xp[a];
+                }
+                continue;
+            }
             for col in 0..k {
                 sw.u[c0 + col] = mat_vec_d(&sw.ia[i], &sw.s[c0 + col]);
                 sw.rhs[c0 + col] = self.tau[layout.own[col]] - dot(&sw.s[c0 + col], &sw.pa[i]);
@@ -727,6 +784,15 @@ impl Shared<'_> {
             };
             for a in 0..D {
                 acc[a] += sw.c[i][a];
+            }
+            if k == 1 {
+                let q = sw.dinv[q0] * (sw.rhs[c0] - dot(&sw.u[c0], &acc));
+                qdd[layout.own[0]] = q;
+                for a in 0..D {
+                    acc[a] += sw.s[c0][a] * q;
+                }
+                sw.acc[i] = acc;
+                continue;
             }
             let rhs = &mut sw.work[..k];
             for r in 0..k {

@@ -69,6 +69,9 @@ struct Ours {
     dense_native_us: Option<f64>,
     recursive_us: f64,
     recursive_native_us: Option<f64>,
+    /// The system C compiler's time for the dense and the recursive program.
+    dense_cc_s: Option<f64>,
+    recursive_cc_s: Option<f64>,
     auto_kind: Option<&'static str>,
     sim: Vec<f64>,
     sim_native_s: Option<f64>,
@@ -134,6 +137,8 @@ fn ours(n: usize) -> Ours {
         dense_native_us: None,
         recursive_us: 0.0,
         recursive_native_us: None,
+        dense_cc_s: None,
+        recursive_cc_s: None,
         auto_kind: None,
         sim: Vec::new(),
         sim_native_s: None,
@@ -161,7 +166,8 @@ fn ours(n: usize) -> Ours {
     ) * 1e6;
     rec.accelerations(&inputs, &mut qdd).expect("evaluates");
     o.qdd_at_y0 = qdd.clone();
-    if rec.use_native().is_ok() {
+    if let Ok((_, took)) = rec.use_native() {
+        o.recursive_cc_s = Some(took.as_secs_f64());
         o.recursive_native_us = Some(
             per_call(
                 || {
@@ -210,7 +216,11 @@ fn ours(n: usize) -> Ours {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max),
     );
-    if n <= DENSE_NATIVE_MAX && dense.use_native().is_ok() {
+    let built = (n <= DENSE_NATIVE_MAX)
+        .then(|| dense.use_native().ok())
+        .flatten();
+    if let Some((_, took)) = built {
+        o.dense_cc_s = Some(took.as_secs_f64());
         o.dense_native_us = Some(timed_rhs(&mut dense, &y0));
     }
     o
@@ -740,8 +750,8 @@ fn main() {
     );
 
     let _ = writeln!(md, "\n## Simulation of 10 s (integration only)\n");
-    let _ = writeln!(md, "| N | ours (right-hand side chosen) | ours native | evaluations (steps) | KanesMethod lambdify | numba | PyDy | strongest peer / ours | our compile | lambdify | numba compile | PyDy compile |");
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "| N | ours (right-hand side chosen) | ours native | evaluations (steps) | KanesMethod lambdify | numba | PyDy | strongest peer / ours | our program build (dense) | our C compile (dense / recursive) | lambdify | numba compile | PyDy compile |");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in &rows {
         let o = &r.ours;
         let k = r.kane.first();
@@ -751,7 +761,7 @@ fn main() {
         let ours_sim = stat(o.sim.clone());
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} | {} |",
             o.n,
             match (ours_sim, o.auto_kind) {
                 (Some(s), Some(kind)) => format!("{} {kind}", fmt_stat(Some(s))),
@@ -767,6 +777,8 @@ fn main() {
             pydy.map_or("—".into(), fmt_s),
             ratio(min_opt(&[lamb, numba, pydy]), ours_sim.map(|s| s.median)),
             o.compile_s.map_or("—".into(), fmt_s),
+            o.dense_cc_s.map_or("—".into(), fmt_s),
+            o.recursive_cc_s.map_or("—".into(), fmt_s),
             compile_of("lambdify_mf").map_or("—".into(), fmt_s),
             compile_of("numba_compile").map_or("—".into(), fmt_s),
             compile_of("pydy_compile").map_or("—".into(), fmt_s),
