@@ -25,9 +25,14 @@ pub struct Args {
     #[arg(long)]
     pub plot: Vec<String>,
     /// Compile M and f to machine code with the system C compiler (`cc` or $CC)
-    /// instead of interpreting them; falls back to the interpreter with a note.
+    /// instead of interpreting them; without one, falls back to the JIT (`--jit`)
+    /// with a note.
     #[arg(long)]
     pub native: bool,
+    /// Compile the same program to machine code in-process (Cranelift): no C
+    /// compiler needed, milliseconds to build.
+    #[arg(long, conflicts_with = "native")]
+    pub jit: bool,
     /// How q̈ is computed: `dense` (M and f, then a factorization), `recursive`
     /// (O(N) sweeps over the tree of joints), or `auto` (the cheaper one).
     #[arg(long, default_value = "auto", value_parser = ["auto", "dense", "recursive"])]
@@ -322,6 +327,22 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         }
         match system.use_native() {
             Ok((cc, took)) => eprintln!("compiled with `{cc}` in {:.2} s", took.as_secs_f64()),
+            Err(e) => match system.use_jit() {
+                Ok(took) => eprintln!(
+                    "note: {e}; compiled with the JIT instead in {:.3} s",
+                    took.as_secs_f64()
+                ),
+                Err(j) => eprintln!("note: {e}; the JIT failed too ({j}); using the interpreter"),
+            },
+        }
+    }
+    if args.jit {
+        match system.use_jit() {
+            Ok(took) => eprintln!(
+                "compiled the {} right-hand side with the JIT in {:.3} s",
+                system.rhs_kind(),
+                took.as_secs_f64()
+            ),
             Err(e) => eprintln!("note: {e}; using the interpreter"),
         }
     }

@@ -432,7 +432,7 @@ fn native_builds_in_a_private_directory_and_leaves_nothing() {
         std::fs::read_to_string(&victim_file).unwrap(),
         "do not touch"
     );
-    // the compiler fails: the interpreter runs, nothing is left behind
+    // the compiler fails: the JIT builds the machine code instead, nothing is left behind
     let o = lagrange_in(
         d,
         &[("TMPDIR", tmpdir), ("CC", "false")],
@@ -448,7 +448,7 @@ fn native_builds_in_a_private_directory_and_leaves_nothing() {
     );
     assert_eq!(o.status.code(), Some(0));
     assert!(
-        stderr(&o).contains("using the interpreter"),
+        stderr(&o).contains("compiled with the JIT instead"),
         "{}",
         stderr(&o)
     );

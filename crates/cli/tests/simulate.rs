@@ -343,7 +343,7 @@ fn native_falls_back_to_the_interpreter_without_a_compiler() {
         .output()
         .unwrap();
     assert!(o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("using the interpreter"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("compiled with the JIT instead"));
     let (_, rows) = read_csv(&out);
     assert_eq!(rows.len(), 51);
 }

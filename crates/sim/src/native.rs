@@ -46,6 +46,23 @@ impl Drop for NativeProgram {
     }
 }
 
+/// Machine code for a program: from the system C compiler or from the JIT.
+pub(crate) enum MachineCode {
+    C(NativeProgram),
+    Jit(Box<crate::jit::JitProgram>),
+}
+
+impl MachineCode {
+    /// Every output (see [`NativeProgram::eval_all`]).
+    #[inline]
+    pub(crate) fn eval_all(&self, inputs: &[f64], out: &mut [f64]) {
+        match self {
+            MachineCode::C(c) => c.eval_all(inputs, out),
+            MachineCode::Jit(j) => j.eval_all(inputs, out),
+        }
+    }
+}
+
 /// Build directories that exist right now, removed by the interrupt handler.
 fn live_dirs() -> &'static Mutex<Vec<PathBuf>> {
     static DIRS: OnceLock<Mutex<Vec<PathBuf>>> = OnceLock::new();

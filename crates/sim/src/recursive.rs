@@ -73,7 +73,7 @@ pub struct Recursive {
     program: Program,
     /// The outputs that change with the state (most of a chain's are constants).
     varying: Vec<(u32, u32)>,
-    native: Option<crate::native::NativeProgram>,
+    native: Option<crate::native::MachineCode>,
     regs: Vec<f64>,
     out: Vec<f64>,
     nodes: Vec<NodeLayout>,
@@ -299,8 +299,16 @@ impl Recursive {
     pub fn use_native(&mut self) -> Result<(String, std::time::Duration), String> {
         let native = crate::native::NativeProgram::build(&self.program)?;
         let built = (native.compiler.clone(), native.compile_time);
-        self.native = Some(native);
+        self.native = Some(crate::native::MachineCode::C(native));
         Ok(built)
+    }
+
+    /// Runs the local laws as machine code from the JIT (no C compiler needed).
+    pub fn use_jit(&mut self) -> Result<std::time::Duration, String> {
+        let jit = crate::jit::JitProgram::build(&self.program)?;
+        let took = jit.compile_time;
+        self.native = Some(crate::native::MachineCode::Jit(Box::new(jit)));
+        Ok(took)
     }
 
     /// Are the local laws running as machine code?

@@ -175,8 +175,9 @@ pub struct System {
     solved: Option<Program>,
     /// The native code computes q̈ itself (from `solved`).
     solved_in_program: bool,
-    /// Machine code for `main`, when [`System::use_native`] succeeded.
-    native: Option<crate::native::NativeProgram>,
+    /// Machine code for `main`, when [`System::use_native`] or
+    /// [`System::use_jit`] succeeded.
+    native: Option<crate::native::MachineCode>,
     /// The O(N) right-hand side, where the model is a tree.
     recursive: Option<crate::recursive::Recursive>,
     /// q̈ comes from `recursive`.
@@ -703,9 +704,43 @@ impl System {
         };
         let native = crate::native::NativeProgram::build(program)?;
         let built = (native.compiler.clone(), native.compile_time);
-        self.native = Some(native);
+        self.native = Some(crate::native::MachineCode::C(native));
         self.solved_in_program = solved;
         Ok(built)
+    }
+
+    /// Like [`System::use_native`] with the JIT in place of the C compiler:
+    /// machine code in milliseconds, with no compiler installed. Returns how long
+    /// it took; on failure the interpreter stays in use.
+    ///
+    /// ```
+    /// let text = model::generate::chain(2);
+    /// let mut f = model::read_model("chain2.lag", &text).unwrap();
+    /// let d = mech::derive(&mut f.model).unwrap();
+    /// let mut a = sim::System::compile(&mut f.model, &d, &Default::default()).unwrap();
+    /// let mut b = sim::System::compile(&mut f.model, &d, &Default::default()).unwrap();
+    /// b.use_jit().unwrap();
+    /// let mut y = a.initial.clone();
+    /// y.push(0.0);
+    /// a.accelerations(0.3, &y).unwrap();
+    /// b.accelerations(0.3, &y).unwrap();
+    /// assert_eq!(a.qdd, b.qdd);
+    /// ```
+    pub fn use_jit(&mut self) -> Result<std::time::Duration, String> {
+        if self.recursive_active {
+            if let Some(r) = &mut self.recursive {
+                return r.use_jit();
+            }
+        }
+        let (program, solved) = match &self.solved {
+            Some(p) => (p, true),
+            None => (&self.main, false),
+        };
+        let jit = crate::jit::JitProgram::build(program)?;
+        let took = jit.compile_time;
+        self.native = Some(crate::native::MachineCode::Jit(Box::new(jit)));
+        self.solved_in_program = solved;
+        Ok(took)
     }
 
     /// Is the M-and-f program (or the recursive one) running as machine code?

@@ -67,6 +67,8 @@ struct Ours {
     compile_s: Option<f64>,
     dense_us: Option<f64>,
     dense_native_us: Option<f64>,
+    dense_jit_us: Option<f64>,
+    dense_jit_s: Option<f64>,
     recursive_us: f64,
     recursive_native_us: Option<f64>,
     /// The system C compiler's time for the dense and the recursive program.
@@ -135,6 +137,8 @@ fn ours(n: usize) -> Ours {
         compile_s: None,
         dense_us: None,
         dense_native_us: None,
+        dense_jit_us: None,
+        dense_jit_s: None,
         recursive_us: 0.0,
         recursive_native_us: None,
         dense_cc_s: None,
@@ -216,6 +220,11 @@ fn ours(n: usize) -> Ours {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max),
     );
+    let mut jitted = System::compile(&mut f.model, &d, &dense_settings).expect("compiles");
+    if let Ok(took) = jitted.use_jit() {
+        o.dense_jit_s = Some(took.as_secs_f64());
+        o.dense_jit_us = Some(timed_rhs(&mut jitted, &y0));
+    }
     let built = (n <= DENSE_NATIVE_MAX)
         .then(|| dense.use_native().ok())
         .flatten();
@@ -708,8 +717,8 @@ fn main() {
     }
 
     let _ = writeln!(md, "\n## One right-hand side (q̈ from the state)\n");
-    let _ = writeln!(md, "| N | ours dense | ours dense native | ours recursive | ours recursive native | C dense | C recursive | ours best / C best | KanesMethod lambdify | numba | PyDy | strongest peer / ours best |");
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "| N | ours dense | ours dense native | ours dense JIT (its build) | ours recursive | ours recursive native | C dense | C recursive | ours best / C best | KanesMethod lambdify | numba | PyDy | strongest peer / ours best |");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (r, c) in rows.iter().zip(&c_ref) {
         let o = &r.ours;
         let k = r.kane.first();
@@ -719,6 +728,7 @@ fn main() {
         let ours_best = min_opt(&[
             o.dense_us,
             o.dense_native_us,
+            o.dense_jit_us,
             Some(o.recursive_us),
             o.recursive_native_us,
         ]);
@@ -726,10 +736,14 @@ fn main() {
         let peer_best = min_opt(&[lamb, numba, pydy]);
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             o.n,
             fmt_us(o.dense_us),
             fmt_us(o.dense_native_us),
+            match (o.dense_jit_us, o.dense_jit_s) {
+                (Some(us), Some(s)) => format!("{} ({})", fmt_us(Some(us)), fmt_s(s)),
+                _ => "—".into(),
+            },
             fmt_us(Some(o.recursive_us)),
             fmt_us(o.recursive_native_us),
             fmt_us(c.map(|c| c.0 / 1000.0)),
