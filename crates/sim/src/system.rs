@@ -698,15 +698,21 @@ impl System {
                 return r.use_native();
             }
         }
-        let (program, solved) = match &self.solved {
-            Some(p) => (p, true),
-            None => (&self.main, false),
-        };
-        let native = crate::native::NativeProgram::build(program)?;
+        let native = crate::native::NativeProgram::build(self.machine_program())?;
         let built = (native.compiler.clone(), native.compile_time);
-        self.native = Some(crate::native::MachineCode::C(native));
-        self.solved_in_program = solved;
+        self.run_machine_code(crate::native::MachineCode::C(native));
         Ok(built)
+    }
+
+    /// The program machine code runs: the one with the solve unrolled, where
+    /// there is one.
+    fn machine_program(&self) -> &Program {
+        self.solved.as_ref().unwrap_or(&self.main)
+    }
+
+    fn run_machine_code(&mut self, code: crate::native::MachineCode) {
+        self.solved_in_program = self.solved.is_some();
+        self.native = Some(code);
     }
 
     /// Like [`System::use_native`] with the JIT in place of the C compiler:
@@ -724,7 +730,8 @@ impl System {
     /// y.push(0.0);
     /// a.accelerations(0.3, &y).unwrap();
     /// b.accelerations(0.3, &y).unwrap();
-    /// assert_eq!(a.qdd, b.qdd);
+    /// // the machine code runs the solve unrolled: equal to rounding
+    /// assert!(a.qdd.iter().zip(&b.qdd).all(|(x, y)| (x - y).abs() < 1e-12));
     /// ```
     pub fn use_jit(&mut self) -> Result<std::time::Duration, String> {
         if self.recursive_active {
@@ -732,14 +739,9 @@ impl System {
                 return r.use_jit();
             }
         }
-        let (program, solved) = match &self.solved {
-            Some(p) => (p, true),
-            None => (&self.main, false),
-        };
-        let jit = crate::jit::JitProgram::build(program)?;
+        let jit = crate::jit::JitProgram::build(self.machine_program())?;
         let took = jit.compile_time;
-        self.native = Some(crate::native::MachineCode::Jit(Box::new(jit)));
-        self.solved_in_program = solved;
+        self.run_machine_code(crate::native::MachineCode::Jit(Box::new(jit)));
         Ok(took)
     }
 
