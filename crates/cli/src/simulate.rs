@@ -298,6 +298,32 @@ pub fn settings(file: &mut model::ModelFile, values: &Values) -> Result<Settings
     Ok(settings)
 }
 
+/// The compiled system of a run: for a long tree straight to the recursive
+/// right-hand side (its dense equations would take minutes to derive and are not
+/// needed to simulate it), else from the Lagrange derivation.
+fn compile_as_simulate(
+    file: &mut model::ModelFile,
+    settings: &Settings,
+    budget: BudgetArgs,
+) -> Result<sim::System, Failure> {
+    let derive_as = |file: &mut model::ModelFile, full: bool| {
+        if full {
+            derive(file, budget)
+        } else {
+            derive_by(file, budget, mech::derive_energies)
+        }
+    };
+    if sim::System::prefers_tree(&file.model, settings.rhs) {
+        let d = derive_as(file, false)?;
+        match sim::System::compile_tree(&mut file.model, &d, settings) {
+            Err(sim::SetupError::NotATree { .. }) if settings.rhs == sim::RhsChoice::Auto => {}
+            other => return other.map_err(|e| setup_failure(file, e)),
+        }
+    }
+    let d = derive_as(file, true)?;
+    sim::System::compile(&mut file.model, &d, settings).map_err(|e| setup_failure(file, e))
+}
+
 /// Runs `simulate`.
 pub fn run(args: Args) -> Result<ExitCode, Failure> {
     let options = options(&args.integration)?;
@@ -311,14 +337,7 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     };
     // a long chain goes straight to the recursive right-hand side: its dense
     // equations would take minutes to derive and are not needed to simulate it
-    let mut system = if sim::System::prefers_tree(&mut file.model, settings.rhs) {
-        let d = derive_by(&mut file, args.budget, mech::derive_energies)?;
-        sim::System::compile_tree(&mut file.model, &d, &settings)
-    } else {
-        let d = derive(&mut file, args.budget)?;
-        sim::System::compile(&mut file.model, &d, &settings)
-    }
-    .map_err(|e| setup_failure(&file, e))?;
+    let mut system = compile_as_simulate(&mut file, &settings, args.budget)?;
     if args.native {
         if system.rhs_kind() == "recursive" {
             eprintln!("compiling the recursive right-hand side's local laws to machine code…");

@@ -338,9 +338,8 @@ impl Recursive {
             let mass = o[Block::MASS];
             let inertia = mat3(o, Block::INERTIA);
             let w_body = mat_vec(&transpose(&k.rot), k.w);
-            let spin: f64 = (0..3)
-                .map(|i| w_body[i] * mat_vec(&inertia, w_body)[i])
-                .sum();
+            let iw = mat_vec(&inertia, w_body);
+            let spin: f64 = (0..3).map(|i| w_body[i] * iw[i]).sum();
             let v2: f64 = k.v.iter().map(|v| v * v).sum();
             t += 0.5 * (mass * v2 + spin);
         }
@@ -592,14 +591,15 @@ impl Shared<'_> {
                 rot: IDENTITY,
                 ..Kinematics::default()
             });
-            let [va, vb, vw] = [0, 1, 2].map(|w| block.vector(w));
-            let (a, a_rate, a_bias) = (vec3(o, va), vec3(o, va + 3), vec3(o, va + 6));
-            let (b, b_rate, b_bias) = (vec3(o, vb), vec3(o, vb + 3), vec3(o, vb + 6));
-            let (w_local, w_bias) = (vec3(o, vw), vec3(o, vw + 3));
             if D == 3 {
                 planar_node(o, &block, layout.relative, &parent, &mut kin[i], sw, i);
                 continue;
             }
+            // spatial from here on
+            let [va, vb, vw] = [0, 1, 2].map(|w| block.vector(w));
+            let (a, a_rate, a_bias) = (vec3(o, va), vec3(o, va + 3), vec3(o, va + 6));
+            let (b, b_rate, b_bias) = (vec3(o, vb), vec3(o, vb + 3), vec3(o, vb + 6));
+            let (w_local, w_bias) = (vec3(o, vw), vec3(o, vw + 3));
             let m = mat3(o, block.matrix());
             let pr = &parent.rot;
             let (rot, w, c_w) = if layout.relative {
@@ -656,23 +656,15 @@ impl Shared<'_> {
             let mass = o[Block::MASS];
             let ia = &mut sw.ia[i];
             *ia = [[0.0; D]; D];
-            if D == 3 {
-                // a turn about z keeps I_zz
-                ia[0][0] = mass;
-                ia[1][1] = mass;
-                ia[2][2] = o[Block::INERTIA + 8];
-                sw.pa[i] = [0.0; D];
-            } else {
-                let inertia = mat3(o, Block::INERTIA);
-                let ig = mat_mul(&mat_mul(&rot, &inertia), &transpose(&rot));
-                for r in 0..3 {
-                    ia[r][r] = mass;
-                    for c in 0..3 {
-                        ia[3 + r][3 + c] = ig[r][c];
-                    }
+            let inertia = mat3(o, Block::INERTIA);
+            let ig = mat_mul(&mat_mul(&rot, &inertia), &transpose(&rot));
+            for r in 0..3 {
+                ia[r][r] = mass;
+                for c in 0..3 {
+                    ia[3 + r][3 + c] = ig[r][c];
                 }
-                sw.pa[i] = project([0.0; 3], cross(w, mat_vec(&ig, w)));
             }
+            sw.pa[i] = project([0.0; 3], cross(w, mat_vec(&ig, w)));
         }
         // the applied loads, against the bias forces
         for f in self.forces {
@@ -937,22 +929,14 @@ fn planar_node<const D: usize>(
 }
 
 /// `inv` = `m`⁻¹ for a symmetric positive definite k×k `m`, by Cholesky
-/// (`work`: k² + k). Fails on a pivot that is not clearly positive.
+/// (`work`: k² + k), for nodes of more than one own coordinate (the sweeps take
+/// one without it). Fails on a pivot that is not clearly positive.
 fn invert_spd(
     m: &[f64],
     k: usize,
     work: &mut [f64],
     inv: &mut [f64],
 ) -> Result<(), NotPositiveDefinite> {
-    if k == 1 {
-        // one own coordinate, the usual case: a positive number
-        let d = m[0];
-        if d.is_nan() || d <= 0.0 {
-            return Err(NotPositiveDefinite { negative: d < 0.0 });
-        }
-        inv[0] = 1.0 / d;
-        return Ok(());
-    }
     let scale = (0..k).fold(0.0f64, |s, i| s.max(m[i * k + i].abs()));
     let (l, y) = work.split_at_mut(k * k);
     for i in 0..k {

@@ -274,15 +274,20 @@ impl System {
     }
 
     /// Should `simulate` skip the Lagrange derivation and take
-    /// [`System::compile_tree`]? For a tree of at least [`TREE_PATH_MIN`]
-    /// coordinates (where the derivation is what costs), or whenever the
-    /// recursive right-hand side is asked for.
-    pub fn prefers_tree(model: &mut Model, rhs: RhsChoice) -> bool {
+    /// [`System::compile_tree`]? Whenever the recursive right-hand side is asked
+    /// for; with `auto`, for a model of at least [`TREE_PATH_MIN`] coordinates
+    /// (where the derivation is what costs) with no friction, constraints or
+    /// loops — whether it is a tree [`System::compile_tree`] finds out.
+    pub fn prefers_tree(model: &Model, rhs: RhsChoice) -> bool {
         match rhs {
             RhsChoice::Dense => false,
-            RhsChoice::Recursive => mech::tree_form(model).is_ok(),
+            RhsChoice::Recursive => true,
             RhsChoice::Auto => {
-                model.coordinates.len() >= TREE_PATH_MIN && mech::tree_form(model).is_ok()
+                model.coordinates.len() >= TREE_PATH_MIN
+                    && model.frictions.is_empty()
+                    && model.constraints.is_empty()
+                    && model.rolling.is_empty()
+                    && model.joints.iter().all(|j| j.closure.is_none())
             }
         }
     }

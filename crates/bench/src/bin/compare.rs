@@ -243,14 +243,15 @@ fn simulate_as_simulate_does(text: &str, o: &mut Ours) {
     let compile = || {
         let mut f = model::read_model("chain.lag", text).expect("reads");
         let settings = Settings::default();
-        let sys = if System::prefers_tree(&mut f.model, settings.rhs) {
+        // as `simulate` does (crates/cli/src/simulate.rs, `compile_as_simulate`)
+        if System::prefers_tree(&f.model, settings.rhs) {
             let d = mech::derive_energies(&mut f.model).expect("derives");
-            System::compile_tree(&mut f.model, &d, &settings)
-        } else {
-            let d = mech::derive(&mut f.model).expect("derives");
-            System::compile(&mut f.model, &d, &settings)
-        };
-        sys.expect("compiles")
+            if let Ok(sys) = System::compile_tree(&mut f.model, &d, &settings) {
+                return sys;
+            }
+        }
+        let d = mech::derive(&mut f.model).expect("derives");
+        System::compile(&mut f.model, &d, &settings).expect("compiles")
     };
     for _ in 0..if o.n <= 20 { 3 } else { 1 } {
         let mut sys = compile();
