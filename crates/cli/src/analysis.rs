@@ -126,7 +126,8 @@ fn values_and_point(
             .ok_or_else(|| {
                 Failure::Input(format!("--set: `{k}` is not a parameter of the model"))
             })?;
-        overrides.push((p.symbol, number(v, "--set")?));
+        // in the parameter's declared unit
+        overrides.push((p.symbol, file.model.in_si(p.symbol, number(v, "--set")?)));
     }
     let values = file.model.parameter_values(&overrides);
     let n = file.model.coordinates.len();
@@ -194,14 +195,9 @@ pub fn linearize(args: LinearizeArgs) -> Result<ExitCode, Failure> {
         Some(about) => {
             for part in split_top(about) {
                 let (k, v) = pair(part, "--about")?;
-                let (i, rate) = coordinate_index(&file.model, k).ok_or_else(|| {
-                    Failure::Input(format!(
-                        "--about: `{k}` is not a coordinate or a rate of the model"
-                    ))
-                })?;
-                let e = file
-                    .constant(&format!("--about {k}"), v)
-                    .map_err(Failure::Input)?;
+                let (i, rate, e) = file
+                    .state_value(k, v)
+                    .map_err(|e| Failure::Input(format!("--about: {e}")))?;
                 if rate {
                     point.qd[i] = e;
                 } else {
@@ -487,7 +483,10 @@ pub fn equilibria(args: EquilibriaArgs) -> Result<ExitCode, Failure> {
         let (lo, hi) = v
             .split_once(':')
             .ok_or_else(|| Failure::Input(format!("--range expects Q=LOW:HIGH, got `{r}`")))?;
+        // in the coordinate's declared unit
+        let q = file.model.coordinates[i].symbol;
         let (lo, hi) = (number(lo, "--range")?, number(hi, "--range")?);
+        let (lo, hi) = (file.model.in_si(q, lo), file.model.in_si(q, hi));
         if lo >= hi {
             return Err(Failure::Input(format!(
                 "--range {k}: LOW must be below HIGH"

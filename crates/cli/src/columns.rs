@@ -45,3 +45,28 @@ pub fn moved_by_time(model: &mech::Model) -> bool {
         })
     })
 }
+
+/// A note naming the quantities declared in units other than SI, whose values
+/// the output gives in SI (`th in rad (declared in deg)`); `None` when all are SI.
+pub fn si_note(model: &mech::Model) -> Option<String> {
+    let mut parts = Vec::new();
+    let mut note =
+        |s: sym::SymId, unit: &Option<String>, scale: &sym::Scale, d: Option<sym::Dimension>| {
+            if let (Some(u), Some(d), false) = (unit, d, scale.is_one()) {
+                parts.push(format!(
+                    "{} in {d} (declared in {u})",
+                    model.cx.symbol(s).name
+                ));
+            }
+        };
+    for p in &model.parameters {
+        note(p.symbol, &p.unit, &p.to_si, p.dimension);
+    }
+    for c in &model.coordinates {
+        note(c.symbol, &c.unit, &c.to_si, c.dimension);
+    }
+    for i in &model.inputs {
+        note(i.symbol, &i.unit, &i.to_si, i.dimension);
+    }
+    (!parts.is_empty()).then(|| format!("note: values are in SI units: {}", parts.join(", ")))
+}

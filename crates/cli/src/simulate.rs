@@ -412,6 +412,9 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
                 .map_err(|e| Failure::Io(format!("cannot draw `{path}`: {e}")))?;
         }
     }
+    if let Some(note) = crate::columns::si_note(&file.model) {
+        eprintln!("{note}");
+    }
     let st = summary.stats;
     let balance = if summary.max_energy_balance_error.is_nan() {
         "NaN".to_string()

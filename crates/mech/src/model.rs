@@ -26,6 +26,9 @@ pub struct Parameter {
     pub unit: Option<String>,
     /// The unit's dimension (`None` without a unit: unknown).
     pub dimension: Option<sym::Dimension>,
+    /// The factor from its unit to SI: the value is stored in SI, and a number
+    /// given for it at run time (`--set m=500` with `unit g`) is multiplied by it.
+    pub to_si: sym::Scale,
 }
 
 /// A derived quantity `let w = m*g`: kept as a symbol in the derivation, replaced by
@@ -55,6 +58,11 @@ pub struct Coordinate {
     pub guess: Option<Id>,
     /// The dimension of q (`None`: unknown).
     pub dimension: Option<sym::Dimension>,
+    /// Its unit as written (`deg`, `mm`), for reports.
+    pub unit: Option<String>,
+    /// The factor from its unit to SI, for q and q̇ alike (values are SI inside;
+    /// a number given at run time, `--init th=30` with `unit deg`, is multiplied by it).
+    pub to_si: sym::Scale,
 }
 
 /// A named input f(t), with an optional default definition in terms of `t`.
@@ -66,6 +74,10 @@ pub struct Input {
     pub definition: Option<Id>,
     /// Its dimension (`None`: unknown).
     pub dimension: Option<sym::Dimension>,
+    /// Its unit as written (`kN`), for reports.
+    pub unit: Option<String>,
+    /// The factor from its unit to SI (a definition given in `kN` is taken times 1000).
+    pub to_si: sym::Scale,
 }
 
 /// The inertia tensor of a body about its mass centre, in body axes.
@@ -356,6 +368,8 @@ impl Model {
             initial_rate: None,
             guess: None,
             dimension: None,
+            unit: None,
+            to_si: sym::Scale::ONE,
         });
         q
     }
@@ -372,6 +386,7 @@ impl Model {
             value,
             unit: None,
             dimension: None,
+            to_si: sym::Scale::ONE,
         });
         p
     }
@@ -492,15 +507,55 @@ impl Model {
     /// let k = m.cx.lookup("k").unwrap();
     /// assert_eq!(m.parameter_overrides(&[("k".into(), 60.0), ("c".into(), 1.0)]), vec![(k, 60.0)]);
     /// ```
+    ///
+    /// The values are in the parameters' declared units and come back in SI
+    /// (`--set m=500` for `parameter m = 1 unit kg`… `unit g` gives 0.5).
     pub fn parameter_overrides(&self, values: &[(String, f64)]) -> Vec<(SymId, f64)> {
         self.parameters
             .iter()
             .filter_map(|p| {
                 let name = &self.cx.symbol(p.symbol).name;
                 let v = values.iter().find(|(n, _)| n == name)?.1;
-                Some((p.symbol, v))
+                Some((p.symbol, self.in_si(p.symbol, v)))
             })
             .collect()
+    }
+
+    /// The factor from the declared unit of a parameter, coordinate, rate
+    /// (its coordinate's unit per second) or input to SI; one where none is declared.
+    ///
+    /// ```
+    /// let mut f = mech::Model::new("m");
+    /// let k = f.parameter("k", None);
+    /// let k = f.cx.as_symbol(k).unwrap();
+    /// f.parameters[0].to_si = sym::Unit::parse("kN/m").unwrap().scale;
+    /// assert_eq!(f.in_si(k, 2.0), 2000.0);
+    /// ```
+    pub fn to_si(&self, s: SymId) -> &sym::Scale {
+        if let Some(p) = self.parameters.iter().find(|p| p.symbol == s) {
+            return &p.to_si;
+        }
+        if let Some(c) = self
+            .coordinates
+            .iter()
+            .find(|c| c.symbol == s || c.velocity == s)
+        {
+            return &c.to_si;
+        }
+        match self.inputs.iter().find(|i| i.symbol == s) {
+            Some(i) => &i.to_si,
+            None => &sym::Scale::ONE,
+        }
+    }
+
+    /// A number given at run time for `s` (in its declared unit) in SI.
+    pub fn in_si(&self, s: SymId, v: f64) -> f64 {
+        let scale = self.to_si(s);
+        if scale.is_one() {
+            v
+        } else {
+            v * scale.to_f64()
+        }
     }
 
     /// What every defined input stands for (its definition, or the one given by

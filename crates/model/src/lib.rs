@@ -37,6 +37,7 @@ mod scope;
 mod source;
 mod statements;
 mod syntax;
+mod units;
 
 pub use clauses::{CLAUSES, STATEMENTS};
 pub use dimensions::{DimensionProblem, DimensionReport};

@@ -108,7 +108,81 @@ impl ModelFile {
             };
             return Err(format!("`{name}` is not an input of the model; {known}"));
         }
-        self.command_line(&format!("--input {name}"), text, &scope::INPUT_DEFINITION)
+        let what = format!("--input {name}");
+        let e = self.command_line(&what, text, &scope::INPUT_DEFINITION)?;
+        self.command_line_in_si(&what, name, e)
+    }
+
+    /// A value given on a command line for the quantity `name` (in its declared
+    /// unit) in SI, or why it cannot be converted.
+    fn command_line_in_si(&mut self, what: &str, name: &str, e: Id) -> Result<Id, String> {
+        let Some(s) = self.model.cx.lookup(name) else {
+            return Ok(e);
+        };
+        let scale = self.model.to_si(s).clone();
+        let unit = self.declared_unit(s).unwrap_or_default();
+        crate::units::in_si(&mut self.model, e, &scale).map_err(|m| {
+            let (message, hint) = m.explain(&unit);
+            format!("{what}: {message} ({hint})")
+        })
+    }
+
+    /// The unit `s` was declared in, as written.
+    fn declared_unit(&self, s: SymId) -> Option<String> {
+        let m = &self.model;
+        if let Some(p) = m.parameters.iter().find(|p| p.symbol == s) {
+            return p.unit.clone();
+        }
+        if let Some(c) = m
+            .coordinates
+            .iter()
+            .find(|c| c.symbol == s || c.velocity == s)
+        {
+            return c.unit.as_ref().map(|u| {
+                if c.velocity == s {
+                    format!("{u}/s")
+                } else {
+                    u.clone()
+                }
+            });
+        }
+        m.inputs.iter().find(|i| i.symbol == s)?.unit.clone()
+    }
+
+    /// The value of a coordinate or rate given on a command line (an operating
+    /// point, `--about theta=pi`), in SI: the coordinate's index, whether it is
+    /// the rate, and the value. The text is in the coordinate's declared unit.
+    ///
+    /// ```
+    /// let mut f = model::read_model("m.lag", "coordinate th unit deg\nparticle p mass 1 at (sin(th), -cos(th))").unwrap();
+    /// let (i, rate, e) = f.state_value("th", "180").unwrap();
+    /// assert_eq!((i, rate, f.model.cx.to_plain(e).as_str()), (0, false, "pi"));
+    /// assert!(f.state_value("x", "1").unwrap_err().contains("not a coordinate"));
+    /// ```
+    pub fn state_value(&mut self, name: &str, text: &str) -> Result<(usize, bool, Id), String> {
+        let m = &self.model;
+        let found = m.coordinates.iter().enumerate().find_map(|(i, c)| {
+            if m.cx.symbol(c.symbol).name == name {
+                Some((i, false))
+            } else if m.cx.symbol(c.velocity).name == name {
+                Some((i, true))
+            } else {
+                None
+            }
+        });
+        let Some((i, rate)) = found else {
+            let names: Vec<String> = sweep_names(m);
+            let hint = sym::suggest(name, names.iter().map(String::as_str))
+                .map(|c| format!("; did you mean `{c}`?"))
+                .unwrap_or_default();
+            return Err(format!(
+                "`{name}` is not a coordinate or a rate of the model{hint}"
+            ));
+        };
+        let what = format!("--about {name}");
+        let e = self.command_line(&what, text, &scope::POINT_VALUE)?;
+        let e = self.command_line_in_si(&what, name, e)?;
+        Ok((i, rate, e))
     }
 
     /// Builds a constant from expression text given on a command line (an
@@ -155,6 +229,15 @@ impl ModelFile {
                 format!("{what}: {} (at column {}){hint}", e.message, e.column)
             })
     }
+}
+
+/// The coordinates' and rates' names.
+fn sweep_names(m: &Model) -> Vec<String> {
+    m.coordinates
+        .iter()
+        .flat_map(|c| [c.symbol, c.velocity])
+        .map(|s| m.cx.symbol(s).name.clone())
+        .collect()
 }
 
 /// Reads a model from its text; `file` names it in diagnostics.
@@ -372,8 +455,10 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
             }
             Kind::Coordinate { latex, unit, .. } => {
                 let q = model.coordinate(name);
-                if let Some(c) = model.coordinates.last_mut() {
-                    c.dimension = unit.as_ref().map(|u| u.dimension);
+                if let (Some(c), Some(u)) = (model.coordinates.last_mut(), unit) {
+                    c.dimension = Some(u.dimension);
+                    c.unit = Some(u.text.clone());
+                    c.to_si = u.to_si.clone();
                 }
                 let c = model
                     .coordinates
@@ -412,6 +497,8 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
                     symbol: s,
                     definition: None,
                     dimension: unit.as_ref().map(|u| u.dimension),
+                    unit: unit.as_ref().map(|u| u.text.clone()),
+                    to_si: unit.as_ref().map_or(sym::Scale::ONE, |u| u.to_si.clone()),
                 });
             }
             _ => {}
@@ -473,19 +560,23 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
                 .copied()
                 .find(|&(i, _)| decls[i].name.as_ref().is_some_and(|n| n.name == def.name))
                 .unwrap_or_else(|| unreachable!("every parameter definition is a parameter"));
-            let value = def
-                .value
-                .map(|v| scope.build(src, &mut model.cx, v, &scope::PARAMETER_VALUE))
-                .transpose()?;
             let unit = match &decls[i].kind {
                 Kind::Parameter { unit, .. } => unit.clone(),
                 _ => None,
+            };
+            let value = match def.value {
+                Some(v) => {
+                    let built = scope.build(src, &mut model.cx, v, &scope::PARAMETER_VALUE)?;
+                    Some(value_in_si(src, model, v, built, unit.as_ref())?)
+                }
+                None => None,
             };
             model.parameters.push(mech::Parameter {
                 symbol: s,
                 value,
                 unit: unit.as_ref().map(|u| u.text.clone()),
-                dimension: unit.map(|u| u.dimension),
+                dimension: unit.as_ref().map(|u| u.dimension),
+                to_si: unit.map_or(sym::Scale::ONE, |u| u.to_si),
             });
         }
     }
@@ -497,27 +588,26 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
                 initial,
                 rate,
                 guess,
+                unit,
                 ..
             } => {
-                let initial = initial
-                    .as_ref()
-                    .map(|e| scope.build(src, &mut model.cx, e, &scope::INITIAL_VALUE))
-                    .transpose()?;
-                model.coordinates[c].guess = guess
-                    .as_ref()
-                    .map(|e| scope.build(src, &mut model.cx, e, &scope::INITIAL_VALUE))
-                    .transpose()?;
-                let rate = rate
-                    .as_ref()
-                    .map(|e| scope.build(src, &mut model.cx, e, &scope::INITIAL_VALUE))
-                    .transpose()?;
+                let mut value = |e: &Option<crate::clauses::Expr>| -> R<Option<Id>> {
+                    let Some(e) = e else { return Ok(None) };
+                    let built = scope.build(src, &mut model.cx, e, &scope::INITIAL_VALUE)?;
+                    value_in_si(src, model, e, built, unit.as_ref()).map(Some)
+                };
+                let (initial, guess, rate) = (value(initial)?, value(guess)?, value(rate)?);
+                model.coordinates[c].guess = guess;
                 model.coordinates[c].initial = initial;
                 model.coordinates[c].initial_rate = rate;
                 c += 1;
             }
-            Kind::Input { definition, .. } => {
+            Kind::Input {
+                definition, unit, ..
+            } => {
                 if let (Some(e), Some(n)) = (definition, &d.name) {
                     let def = scope.build(src, &mut model.cx, e, &scope::INPUT_DEFINITION)?;
+                    let def = value_in_si(src, model, e, def, unit.as_ref())?;
                     let sym = model.cx.lookup(&n.name);
                     if let Some(i) = model.inputs.iter_mut().find(|i| Some(i.symbol) == sym) {
                         i.definition = Some(def);
@@ -528,6 +618,22 @@ fn symbols(src: &Source, model: &mut Model, decls: &[Decl]) -> R<(Scope, Vec<Ran
         }
     }
     Ok((scope, coordinate_spans))
+}
+
+/// A value written for a quantity declared in `unit`, in SI (see [`crate::units`]);
+/// what cannot be converted is an error at the value.
+fn value_in_si(
+    src: &Source,
+    model: &mut Model,
+    written: &crate::clauses::Expr,
+    value: Id,
+    unit: Option<&crate::statements::UnitSpec>,
+) -> R<Id> {
+    let Some(unit) = unit else { return Ok(value) };
+    crate::units::in_si(model, value, &unit.to_si).map_err(|m| {
+        let (message, hint) = m.explain(&unit.text);
+        src.err(written.span.clone(), message, "here", Some(hint))
+    })
 }
 
 /// A `let` may hold anything; its uses are checked against their roles.

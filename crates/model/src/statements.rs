@@ -134,11 +134,12 @@ pub(crate) enum MomentValue {
     Vector(Vector),
 }
 
-/// A unit as written, and its dimension.
+/// A unit as written, its dimension, and its factor to SI.
 #[derive(Clone, Debug)]
 pub(crate) struct UnitSpec {
     pub text: String,
     pub dimension: sym::Dimension,
+    pub to_si: sym::Scale,
 }
 
 /// The content of a statement.
@@ -507,8 +508,12 @@ impl<'s> Stmt<'_, 's> {
         }
         let span = span_of(toks);
         let text = self.r.src.text[span.clone()].to_string();
-        match sym::Dimension::parse_unit(&text) {
-            Ok(dimension) => Ok(Some(UnitSpec { text, dimension })),
+        match sym::Unit::parse(&text) {
+            Ok(u) => Ok(Some(UnitSpec {
+                text,
+                dimension: u.dimension,
+                to_si: u.scale,
+            })),
             Err(e) => {
                 let start = span.start + e.at;
                 Err(self.r.src.err(
@@ -516,7 +521,7 @@ impl<'s> Stmt<'_, 's> {
                     format!("`{text}` is not a unit I can read: {}", e.message),
                     "here",
                     Some(
-                        "units are products and quotients of SI units with powers, e.g. `kg*m^2`, `N/m`, `rad/s`; a pure number is `1`".into(),
+                        "units are products and quotients of units with powers, e.g. `kg*m^2`, `N/m`, `deg/s`, `kN*mm`; a pure number is `1`".into(),
                     ),
                 ))
             }

@@ -313,10 +313,8 @@ fn simulate<'py>(
             ..Default::default()
         };
         for (name, expr) in inputs {
-            let e =
-                f.model.cx.parse(&expr).map_err(|e| {
-                    Failed::Other(format!("input `{name}`: `{expr}`: {}", e.message))
-                })?;
+            // the CLI's checks: a known input, what its definition may use, its unit
+            let e = f.input_definition(&name, &expr).map_err(Failed::Other)?;
             settings.inputs.push((name, e));
         }
         let mut sys = sim::System::compile(&mut f.model, &d, &settings).map_err(|e| {
@@ -471,7 +469,7 @@ fn values_and_point(
             .ok_or_else(|| {
                 PyValueError::new_err(format!("`{k}` is not a parameter of the model"))
             })?;
-        overrides.push((p.symbol, *v));
+        overrides.push((p.symbol, f.model.in_si(p.symbol, *v)));
     }
     let values = f.model.parameter_values(&overrides);
     let n = f.model.coordinates.len();
@@ -519,26 +517,13 @@ fn linearize(
         point.q = e.exact.clone();
     }
     for (k, v) in &about {
-        let e = f
-            .constant(&format!("about {k}"), v)
-            .map_err(PyValueError::new_err)?;
-        let m = &f.model;
-        match m.coordinates.iter().enumerate().find_map(|(i, c)| {
-            if m.cx.symbol(c.symbol).name == *k {
-                Some((i, false))
-            } else if m.cx.symbol(c.velocity).name == *k {
-                Some((i, true))
-            } else {
-                None
-            }
-        }) {
-            Some((i, false)) => point.q[i] = e,
-            Some((i, true)) => point.qd[i] = e,
-            None => {
-                return Err(PyValueError::new_err(format!(
-                    "about: `{k}` is not a coordinate or a rate of the model"
-                )))
-            }
+        let (i, rate, e) = f
+            .state_value(k, v)
+            .map_err(|e| PyValueError::new_err(format!("about: {e}")))?;
+        if rate {
+            point.qd[i] = e;
+        } else {
+            point.q[i] = e;
         }
     }
     let mut outs = Vec::new();

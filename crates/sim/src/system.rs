@@ -631,7 +631,8 @@ impl System {
                     unknown(name, "a coordinate or rate", &state_names)
                 }
             })?;
-            initial[i] = *v;
+            // in the coordinate's declared unit (`--init th=30` with `unit deg`)
+            initial[i] = model.in_si(model.coordinates[i % n].symbol, *v);
             given[i] = true;
         }
 

@@ -6,6 +6,7 @@
 
 use crate::context::Context;
 use crate::node::{Func, Node};
+use crate::unit::UnitError;
 use crate::{Id, SymId};
 use std::fmt;
 
@@ -47,6 +48,11 @@ impl Exponent {
 
     fn is_zero(self) -> bool {
         self.num == 0
+    }
+
+    /// Numerator and denominator.
+    pub(crate) fn parts(self) -> (i32, i32) {
+        (self.num, self.den)
     }
 }
 
@@ -95,54 +101,6 @@ impl std::hash::Hash for Dimension {
     }
 }
 
-/// A unit that could not be read, with the byte offset in its text.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct UnitError {
-    /// Byte offset of the offending part.
-    pub at: usize,
-    /// Its length.
-    pub len: usize,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl fmt::Display for UnitError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-/// The units [`Dimension::parse_unit`] knows, with their dimensions as exponents
-/// of kg, m, s, A, K, mol, cd.
-pub const UNIT_NAMES: &str =
-    "kg, g, m, s, A, K, mol, cd, N, J, W, Pa, Hz, rad, deg, C, V, 1 (dimensionless)";
-
-fn named_unit(name: &str) -> Option<(Dimension, bool)> {
-    let e = |v: [i32; 7]| Dimension {
-        exponents: v.map(|n| Exponent::new(n, 1)),
-        angle: false,
-    };
-    Some(match name {
-        "kg" | "g" => (e([1, 0, 0, 0, 0, 0, 0]), false),
-        "m" => (e([0, 1, 0, 0, 0, 0, 0]), false),
-        "s" => (e([0, 0, 1, 0, 0, 0, 0]), false),
-        "A" => (e([0, 0, 0, 1, 0, 0, 0]), false),
-        "K" => (e([0, 0, 0, 0, 1, 0, 0]), false),
-        "mol" => (e([0, 0, 0, 0, 0, 1, 0]), false),
-        "cd" => (e([0, 0, 0, 0, 0, 0, 1]), false),
-        "N" => (e([1, 1, -2, 0, 0, 0, 0]), false),
-        "J" => (e([1, 2, -2, 0, 0, 0, 0]), false),
-        "W" => (e([1, 2, -3, 0, 0, 0, 0]), false),
-        "Pa" => (e([1, -1, -2, 0, 0, 0, 0]), false),
-        "Hz" => (e([0, 0, -1, 0, 0, 0, 0]), false),
-        "C" => (e([0, 0, 1, 1, 0, 0, 0]), false),
-        "V" => (e([1, 2, -3, -1, 0, 0, 0]), false),
-        "rad" | "deg" => (Dimension::NONE, true),
-        "1" => (Dimension::NONE, false),
-        _ => return None,
-    })
-}
-
 impl Dimension {
     /// Dimensionless.
     pub const NONE: Dimension = Dimension {
@@ -175,6 +133,14 @@ impl Dimension {
     /// Force (N).
     pub fn force() -> Dimension {
         Dimension::energy().over(Dimension::length())
+    }
+
+    /// The dimension with these whole-number exponents of kg, m, s, A, K, mol, cd.
+    pub(crate) fn from_exponents(e: [i32; 7]) -> Dimension {
+        Dimension {
+            exponents: e.map(|n| Exponent::new(n, 1)),
+            angle: false,
+        }
     }
 
     fn with(mut self, base: usize, n: i32) -> Dimension {
@@ -245,128 +211,9 @@ impl Dimension {
         self
     }
 
-    /// Reads a unit: names from [`UNIT_NAMES`] joined by `*` (or `·`) and `/`,
-    /// each with an optional integer power `^n` (negative allowed, `^(1/2)` too).
+    /// Reads a unit's dimension; see [`crate::Unit::parse`] for the syntax.
     pub fn parse_unit(text: &str) -> Result<Dimension, UnitError> {
-        let mut p = UnitParser { s: text, i: 0 };
-        let d = p.product()?;
-        p.skip_space();
-        if p.i < text.len() {
-            return Err(p.error(1, "expected `*`, `/` or the end of the unit"));
-        }
-        Ok(d)
-    }
-}
-
-struct UnitParser<'a> {
-    s: &'a str,
-    i: usize,
-}
-
-impl UnitParser<'_> {
-    fn skip_space(&mut self) {
-        while self.s[self.i..].starts_with(' ') {
-            self.i += 1;
-        }
-    }
-
-    fn error(&self, len: usize, message: &str) -> UnitError {
-        UnitError {
-            at: self.i,
-            len: len.max(1).min(self.s.len().saturating_sub(self.i).max(1)),
-            message: message.to_string(),
-        }
-    }
-
-    fn product(&mut self) -> Result<Dimension, UnitError> {
-        let mut d = self.factor()?;
-        loop {
-            self.skip_space();
-            let rest = &self.s[self.i..];
-            let (divide, len) = if rest.starts_with('*') {
-                (false, 1)
-            } else if rest.starts_with('·') {
-                (false, '·'.len_utf8())
-            } else if rest.starts_with('/') {
-                (true, 1)
-            } else {
-                return Ok(d);
-            };
-            self.i += len;
-            let f = self.factor()?;
-            d = if divide { d.over(f) } else { d.times(f) };
-        }
-    }
-
-    fn factor(&mut self) -> Result<Dimension, UnitError> {
-        self.skip_space();
-        let rest = &self.s[self.i..];
-        if rest.starts_with('(') {
-            self.i += 1;
-            let d = self.product()?;
-            self.skip_space();
-            if !self.s[self.i..].starts_with(')') {
-                return Err(self.error(1, "expected `)`"));
-            }
-            self.i += 1;
-            return self.power(d);
-        }
-        let len = rest
-            .char_indices()
-            .find(|(_, c)| !(c.is_ascii_alphanumeric()))
-            .map_or(rest.len(), |(k, _)| k);
-        if len == 0 {
-            return Err(self.error(1, "expected a unit name"));
-        }
-        let name = &rest[..len];
-        let Some((d, angle)) = named_unit(name) else {
-            return Err(UnitError {
-                at: self.i,
-                len,
-                message: format!("unknown unit `{name}` (known: {UNIT_NAMES})"),
-            });
-        };
-        self.i += len;
-        self.power(d.as_angle(angle))
-    }
-
-    fn power(&mut self, d: Dimension) -> Result<Dimension, UnitError> {
-        self.skip_space();
-        if !self.s[self.i..].starts_with('^') {
-            return Ok(d);
-        }
-        self.i += 1;
-        self.skip_space();
-        let rest = &self.s[self.i..];
-        let (body, wrapped) = if let Some(r) = rest.strip_prefix('(') {
-            match r.find(')') {
-                Some(k) => (&r[..k], true),
-                None => return Err(self.error(1, "expected `)` after the power")),
-            }
-        } else {
-            let len = rest
-                .char_indices()
-                .find(|&(k, c)| !(c.is_ascii_digit() || (k == 0 && c == '-')))
-                .map_or(rest.len(), |(k, _)| k);
-            (&rest[..len], false)
-        };
-        let parsed = match body.split_once('/') {
-            Some((n, m)) => n
-                .trim()
-                .parse::<i32>()
-                .ok()
-                .zip(m.trim().parse::<i32>().ok().filter(|&m| m != 0))
-                .map(|(n, m)| Exponent::new(n, m)),
-            None => body.trim().parse::<i32>().ok().map(|n| Exponent::new(n, 1)),
-        };
-        let Some(e) = parsed.filter(|e| e.num.abs() <= 12) else {
-            return Err(self.error(
-                body.len(),
-                "a unit's power is a small whole number or fraction, e.g. `m^2`, `s^-1`, `m^(1/2)`",
-            ));
-        };
-        self.i += body.len() + if wrapped { 2 } else { 0 };
-        Ok(d.pow(e))
+        crate::Unit::parse(text).map(|u| u.dimension)
     }
 }
 
@@ -377,7 +224,7 @@ impl Dimension {
             return if self.angle { "\\mathrm{rad}" } else { "1" }.to_string();
         }
         for named in ["N", "J", "W", "Pa", "Hz"] {
-            if let Some((d, _)) = named_unit(named) {
+            if let Some(d) = crate::unit::named_dimension(named) {
                 if d == *self {
                     return format!("\\mathrm{{{named}}}");
                 }
@@ -424,7 +271,7 @@ impl fmt::Display for Dimension {
             return f.write_str(if self.angle { "rad" } else { "1" });
         }
         for named in ["N", "J", "W", "Pa", "Hz"] {
-            if let Some((d, _)) = named_unit(named) {
+            if let Some(d) = crate::unit::named_dimension(named) {
                 if d == *self {
                     // a moment and an energy share J's dimension
                     return f.write_str(if named == "J" { "J (or N·m)" } else { named });

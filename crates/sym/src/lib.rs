@@ -53,10 +53,11 @@ mod subs;
 mod symbol;
 mod together;
 mod trig;
+mod unit;
 
 pub use context::{Budget, Context, StopReason};
 pub use cse::Cse;
-pub use dimension::{Dimension, DimensionError, Exponent, UnitError, UNIT_NAMES};
+pub use dimension::{Dimension, DimensionError, Exponent};
 pub use eval::{apply as apply_function, sign};
 pub use expand::{MAX_EXPANDED_POWER, MAX_EXPANDED_TERMS};
 pub use linear::{LinearForm, NotLinear};
@@ -72,3 +73,4 @@ pub use print::Style;
 pub use rational::Rational;
 pub use symbol::{derivative_suffix, split_derivative_name, SymId, Symbol, SymbolKind};
 pub use trig::{Eliminate, MAX_ANGLE_MULTIPLE};
+pub use unit::{Scale, Unit, UnitError, UNIT_NAMES};
