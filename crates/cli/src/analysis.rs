@@ -130,6 +130,12 @@ fn values_and_point(
         overrides.push((p.symbol, file.model.in_si(p.symbol, number(v, "--set")?)));
     }
     let values = file.model.parameter_values(&overrides);
+    if let Some(broken) = file.model.broken_rule(&values) {
+        let diagnostic = file.rule_error(&broken, "--set");
+        return Err(Failure::Model(model::LoadError::Model(Box::new(
+            diagnostic,
+        ))));
+    }
     let n = file.model.coordinates.len();
     let zero = file.model.cx.zero();
     let mut point = analysis::Point::at_rest(&mut file.model, vec![zero; n]);

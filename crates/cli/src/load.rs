@@ -88,6 +88,10 @@ pub fn derive_by(
 /// A simulator setup error as a failure: one that concerns a statement (a
 /// constraint that cannot be met) is shown at that statement.
 pub fn setup_failure(file: &model::ModelFile, e: sim::SetupError) -> Failure {
+    if let sim::SetupError::BrokenRule(broken) = &e {
+        let diagnostic = file.rule_error(broken, "given at run time");
+        return Failure::Model(model::LoadError::Model(Box::new(diagnostic)));
+    }
     if let sim::SetupError::Constraint {
         origin: Some(origin),
         ..

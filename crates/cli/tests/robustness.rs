@@ -251,7 +251,8 @@ fn numeric_failures_say_what_they_are() {
         "{}",
         stderr(&o)
     );
-    // a negative mass given at run time: not positive definite, not "singular"
+    // a negative mass given at run time: refused up front, as the reader refuses
+    // it in the file (it used to run into "not positive definite" at t = 0)
     let dir = with_model(SPRING);
     let o = run(
         dir.path(),
@@ -266,9 +267,9 @@ fn numeric_failures_say_what_they_are() {
             "n.csv",
         ],
     );
-    assert_eq!(o.status.code(), Some(3));
+    assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("the mass matrix is not positive definite at t = 0"),
+        stderr(&o).contains("would be -1 with the values given"),
         "{}",
         stderr(&o)
     );

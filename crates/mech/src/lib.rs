@@ -48,6 +48,7 @@ mod mass_matrix;
 mod model;
 mod newton_euler;
 mod reactions;
+mod rules;
 mod tree;
 mod validate;
 pub mod verify;
@@ -67,6 +68,7 @@ pub use model::{
     Model, NormalForce, Origin, Parameter, Point,
 };
 pub use newton_euler::newton_euler_equations;
+pub use rules::{Bound, BrokenRule, ValueRule};
 pub use tree::{
     tree_form, LocalTurn, LocalVector, NodeForce, NodeMoment, NotATree, TreeForm, TreeNode,
 };

@@ -323,6 +323,9 @@ pub struct Model {
     pub constraints: Vec<crate::constraints::Constraint>,
     /// Wheels rolling without slipping (each generates constraints).
     pub rolling: Vec<crate::constraints::Rolling>,
+    /// What the parameter values must satisfy (masses positive, stiffnesses not
+    /// negative, …), checked wherever values are given.
+    pub value_rules: Vec<crate::rules::ValueRule>,
 }
 
 impl Model {
@@ -342,6 +345,7 @@ impl Model {
             frictions: Vec::new(),
             constraints: Vec::new(),
             rolling: Vec::new(),
+            value_rules: Vec::new(),
         }
     }
 

@@ -42,6 +42,10 @@ pub(crate) struct Builder<'a> {
     pub values: HashMap<SymId, f64>,
     /// The statement that declared gravity, once one has.
     pub gravity: Option<Range<usize>>,
+    /// The statement being built.
+    pub origin: Option<Origin>,
+    /// Where each of the model's value rules was written.
+    pub rule_spans: Vec<Range<usize>>,
 }
 
 impl Builder<'_> {
@@ -154,9 +158,27 @@ impl Builder<'_> {
         v.is_finite().then_some(v)
     }
 
+    /// Records that quantity `v`, written at `span`, must keep `bound` whatever
+    /// values are given later.
+    fn rule(&mut self, v: Id, bound: mech::Bound, what: String, span: Range<usize>) {
+        self.model.value_rules.push(mech::ValueRule {
+            quantity: v,
+            bound,
+            what,
+            origin: self.origin,
+        });
+        self.rule_spans.push(span);
+    }
+
     /// A quantity that cannot be negative (a stiffness, a coefficient).
     fn not_negative(&mut self, e: &Expr, role: &Role, what: &str) -> R<Id> {
         let v = self.expr_of(e, role)?;
+        self.rule(
+            v,
+            mech::Bound::NonNegative,
+            what.to_string(),
+            e.span.clone(),
+        );
         match self.numeric(v) {
             Some(x) if x < 0.0 => Err(self.src.err(
                 e.span.clone(),
@@ -177,6 +199,7 @@ impl Builder<'_> {
         frames: &HashMap<usize, JointFrame>,
     ) -> R<()> {
         let origin = Some(Origin(index as u32));
+        self.origin = origin;
         let name = d.name.as_ref().map(|n| n.name.clone()).unwrap_or_default();
         match &d.kind {
             Kind::Particle { mass, .. } => self.particle(name, mass, origin),
@@ -808,6 +831,13 @@ impl Builder<'_> {
             Some(e) => {
                 let mu_s =
                     self.not_negative(e, &scope::FRICTION_COEFFICIENT, "a friction coefficient")?;
+                let excess = self.model.cx.sub(mu_s, mu);
+                self.rule(
+                    excess,
+                    mech::Bound::NonNegative,
+                    "the static friction coefficient minus the kinetic one (μ_s − μ_k)".into(),
+                    e.span.clone(),
+                );
                 if let (Some(a), Some(b)) = (self.numeric(mu_s), self.numeric(mu)) {
                     if a < b {
                         return Err(self.src.err(
@@ -901,6 +931,12 @@ impl Builder<'_> {
 
     fn mass(&mut self, mass: &Expr, body: &str) -> R<Id> {
         let m = self.expr_of(mass, &scope::MASS)?;
+        self.rule(
+            m,
+            mech::Bound::Positive,
+            format!("the mass of `{body}`"),
+            mass.span.clone(),
+        );
         if self.model.cx.is_zero(m) {
             return Err(self.src.err(
                 mass.span.clone(),

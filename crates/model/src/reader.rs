@@ -29,6 +29,8 @@ pub struct ModelFile {
     pub file: String,
     /// Byte span of each statement, indexed by [`Origin`].
     statement_spans: Vec<Range<usize>>,
+    /// Byte span of the quantity of each of the model's value rules.
+    rule_spans: Vec<Range<usize>>,
     pub(crate) scope: Scope,
     /// What the dimension check found (reported by `check`).
     pub dimensions: crate::dimensions::DimensionReport,
@@ -52,6 +54,34 @@ impl ModelFile {
             "this constraint",
             Some("constraints are solved for the coordinates and rates whose initial values are left out".into()),
         ))
+    }
+
+    /// A value rule that the values given at run time break (`how`: which values,
+    /// e.g. `--set m=-1`), shown at the quantity it concerns.
+    ///
+    /// ```
+    /// let mut f = model::read_model("m.lag", "parameter m = 2\ncoordinate x\nparticle p mass m at (x, 0)").unwrap();
+    /// let m = f.model.cx.lookup("m").unwrap();
+    /// let values = f.model.parameter_values(&[(m, -1.0)]);
+    /// let broken = f.model.broken_rule(&values).unwrap();
+    /// let e = f.rule_error(&broken, "--set m=-1");
+    /// assert_eq!((e.line, e.column), (3, 17));
+    /// assert!(e.message.contains("the mass of `p` would be -1"), "{}", e.message);
+    /// ```
+    pub fn rule_error(&self, broken: &mech::BrokenRule, how: &str) -> ModelError {
+        let span = self.rule_spans.get(broken.index).cloned().unwrap_or(0..0);
+        ModelError::new(
+            &self.file,
+            &self.text,
+            span,
+            format!("{broken} ({how})"),
+            "this quantity",
+            Some(format!(
+                "{} {}: give values that keep it so",
+                broken.what,
+                broken.bound.requirement()
+            )),
+        )
     }
 
     /// A derivation error as a diagnostic at the statement it concerns, when it
@@ -279,6 +309,8 @@ pub fn read_model(file: &str, text: &str) -> R<ModelFile> {
         model: &mut model,
         values,
         gravity: None,
+        origin: None,
+        rule_spans: Vec::new(),
     };
     // bodies, their poses, then what stands on bodies, then joints, then what acts
     // at points and joints
@@ -299,6 +331,7 @@ pub fn read_model(file: &str, text: &str) -> R<ModelFile> {
             }
         }
     }
+    let rule_spans = std::mem::take(&mut builder.rule_spans);
     let dimensions = crate::dimensions::check_model(&decls, &scope, &model);
     let file = ModelFile {
         model,
@@ -306,6 +339,7 @@ pub fn read_model(file: &str, text: &str) -> R<ModelFile> {
         text: src.text.clone(),
         file: src.file.clone(),
         statement_spans: decls.iter().map(|d| d.span.clone()).collect(),
+        rule_spans,
         scope,
         dimensions,
     };

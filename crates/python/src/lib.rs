@@ -323,6 +323,7 @@ fn simulate<'py>(
                     origin: Some(origin),
                     ..
                 } => f.constraint_error(*origin, e.to_string()),
+                sim::SetupError::BrokenRule(broken) => Some(f.rule_error(broken, "given in set=")),
                 _ => None,
             };
             located.map_or_else(
@@ -455,6 +456,7 @@ fn generate_code<'py>(
 /// rest at q = 0 with the inputs held at `inputs` (constants), as the CLI's
 /// `--set` and `--input` give them.
 fn values_and_point(
+    py: Python<'_>,
     f: &mut model::ModelFile,
     set: &[(String, f64)],
     inputs: &[(String, String)],
@@ -469,9 +471,17 @@ fn values_and_point(
             .ok_or_else(|| {
                 PyValueError::new_err(format!("`{k}` is not a parameter of the model"))
             })?;
+        if !v.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "set: `{k}` = {v}: a parameter's value must be a finite number"
+            )));
+        }
         overrides.push((p.symbol, f.model.in_si(p.symbol, *v)));
     }
     let values = f.model.parameter_values(&overrides);
+    if let Some(broken) = f.model.broken_rule(&values) {
+        return Err(model_error(py, &f.rule_error(&broken, "given in set=")));
+    }
     let n = f.model.coordinates.len();
     let zero = f.model.cx.zero();
     let mut point = analysis::Point::at_rest(&mut f.model, vec![zero; n]);
@@ -504,7 +514,7 @@ fn linearize(
     let (mut f, d) = derived(py, text, file)?;
     let fail = |e: analysis::AnalysisError| LagrangeError::new_err(e.to_string());
     analysis::linearizable(&d).map_err(fail)?;
-    let (values, mut point) = values_and_point(&mut f, &set, &inputs)?;
+    let (values, mut point) = values_and_point(py, &mut f, &set, &inputs)?;
     if about.is_empty() {
         let options = analysis::Options {
             ranges: Vec::new(),
@@ -552,7 +562,7 @@ fn equilibria(
     let (mut f, d) = derived(py, text, file)?;
     let fail = |e: analysis::AnalysisError| LagrangeError::new_err(e.to_string());
     analysis::linearizable(&d).map_err(fail)?;
-    let (values, point) = values_and_point(&mut f, &set, &inputs)?;
+    let (values, point) = values_and_point(py, &mut f, &set, &inputs)?;
     let options = analysis::Options {
         ranges: Vec::new(),
         starts,

@@ -31,6 +31,10 @@ pub enum SetupError {
         /// What it is.
         what: String,
     },
+    /// The values given break one of the model's value rules (a mass ≤ 0, a
+    /// negative stiffness, friction coefficient, radius, …).
+    #[error("{0}")]
+    BrokenRule(mech::BrokenRule),
     /// A constraint cannot be met (or repeats others) at the initial state.
     #[error("constraint `{name}`: {problem}")]
     Constraint {

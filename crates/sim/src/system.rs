@@ -314,8 +314,18 @@ impl System {
         // numeric values for evaluation, and the same values as exact numbers to
         // substitute before compiling: terms that differ only in parameters (Σ m_k)
         // then merge into one, which shrinks the programs of chains a lot
+        for (name, v) in settings.parameters.iter().chain(&settings.initial) {
+            if !v.is_finite() {
+                return Err(SetupError::NotFinite {
+                    what: format!("the value given for `{name}` ({v})"),
+                });
+            }
+        }
         let overrides = model.parameter_overrides(&settings.parameters);
         let values = model.parameter_values(&overrides);
+        if let Some(broken) = model.broken_rule(&values) {
+            return Err(SetupError::BrokenRule(broken));
+        }
         let mut exact: Vec<(SymId, Id)> = Vec::new();
         for p in model.parameters.clone() {
             if let Some(&(_, v)) = overrides.iter().find(|(s, _)| *s == p.symbol) {

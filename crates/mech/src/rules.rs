@@ -1,0 +1,118 @@
+//! What the values of a model must satisfy to make sense: a mass is positive, a
+//! stiffness, a damping coefficient, a friction coefficient, a radius and a
+//! moment of inertia are not negative. The reader records one [`ValueRule`] per
+//! quantity it checks against the values written in the file, so that every
+//! other way a value gets in — `--set`, a sweep's grid, Python's `set=`, an
+//! FMU's `fmi2SetReal` — can be held to the same rules.
+
+use crate::model::{Model, Origin};
+use std::collections::HashMap;
+use sym::{Id, SymId, SymbolKind};
+
+/// The bound a quantity must keep.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bound {
+    /// > 0 (a mass).
+    Positive,
+    /// ≥ 0 (a stiffness, a coefficient, a radius).
+    NonNegative,
+}
+
+impl Bound {
+    /// Does `v` keep the bound? (NaN never does.)
+    pub fn holds(self, v: f64) -> bool {
+        match self {
+            Bound::Positive => v > 0.0,
+            Bound::NonNegative => v >= 0.0,
+        }
+    }
+
+    /// `must be positive`, `must be zero or positive`.
+    pub fn requirement(self) -> &'static str {
+        match self {
+            Bound::Positive => "must be positive",
+            Bound::NonNegative => "must be zero or positive",
+        }
+    }
+}
+
+/// A quantity of the model (an expression of its parameters) with its bound.
+#[derive(Clone, Debug)]
+pub struct ValueRule {
+    /// The quantity, as written (it may use parameters and `let`s).
+    pub quantity: Id,
+    /// What it must keep.
+    pub bound: Bound,
+    /// What it is, for messages: `the mass of \`bob\``, `a stiffness`.
+    pub what: String,
+    /// The statement that declared it.
+    pub origin: Option<Origin>,
+}
+
+/// A rule that values break.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BrokenRule {
+    /// Its index in [`Model::value_rules`].
+    pub index: usize,
+    /// What the quantity is.
+    pub what: String,
+    /// The bound it breaks.
+    pub bound: Bound,
+    /// Its value with the values given.
+    pub value: f64,
+}
+
+impl std::fmt::Display for BrokenRule {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} would be {} with the values given: it {}",
+            self.what,
+            self.value,
+            self.bound.requirement()
+        )
+    }
+}
+
+impl Model {
+    /// The first rule of [`Model::value_rules`] that the parameter values
+    /// `values` (SI, as [`Model::parameter_values`] gives them) break. A
+    /// quantity that also depends on something without a value (a coordinate,
+    /// time, a parameter left unset) is not judged here.
+    ///
+    /// ```
+    /// use mech::{Bound, ValueRule};
+    /// let mut f = mech::Model::new("m");
+    /// let m = f.parameter("m", None);
+    /// f.value_rules.push(ValueRule { quantity: m, bound: Bound::Positive, what: "the mass of `p`".into(), origin: None });
+    /// let m = f.cx.as_symbol(m).unwrap();
+    /// let fine = f.parameter_values(&[(m, 2.0)]);
+    /// assert!(f.broken_rule(&fine).is_none());
+    /// let bad = f.parameter_values(&[(m, -1.0)]);
+    /// let broken = f.broken_rule(&bad).unwrap();
+    /// assert_eq!(broken.to_string(), "the mass of `p` would be -1 with the values given: it must be positive");
+    /// // a quantity with no value is not judged
+    /// assert!(f.broken_rule(&Default::default()).is_none());
+    /// ```
+    pub fn broken_rule(&mut self, values: &HashMap<SymId, f64>) -> Option<BrokenRule> {
+        for (index, rule) in self.value_rules.clone().into_iter().enumerate() {
+            let q = self.expand_definitions(rule.quantity);
+            let judged = self.cx.free_symbols(q).into_iter().all(|s| {
+                values.contains_key(&s) || matches!(self.cx.symbol(s).kind, SymbolKind::Constant(_))
+            });
+            if !judged {
+                continue;
+            }
+            let value = self.cx.eval(q, &|s| values.get(&s).copied());
+            if !rule.bound.holds(value) {
+                return Some(BrokenRule {
+                    index,
+                    what: rule.what,
+                    bound: rule.bound,
+                    value,
+                });
+            }
+        }
+        None
+    }
+}
