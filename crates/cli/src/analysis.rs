@@ -132,9 +132,7 @@ fn values_and_point(
     let values = file.model.parameter_values(&overrides);
     if let Some(broken) = file.model.broken_rule(&values) {
         let diagnostic = file.rule_error(&broken, "--set");
-        return Err(Failure::Model(model::LoadError::Model(Box::new(
-            diagnostic,
-        ))));
+        return Err(Failure::model(diagnostic));
     }
     let n = file.model.coordinates.len();
     let zero = file.model.cx.zero();

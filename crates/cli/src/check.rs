@@ -90,9 +90,7 @@ pub fn run(path: &str, args: CheckArgs, budget: BudgetArgs) -> Result<ExitCode, 
         Some(g) => {
             let text = std::fs::read_to_string(g)
                 .map_err(|e| Failure::Io(format!("cannot read `{g}`: {e}")))?;
-            let hand = file
-                .read_hand(g, &text)
-                .map_err(|e| Failure::Model(model::LoadError::Model(Box::new(e))))?;
+            let hand = file.read_hand(g, &text).map_err(Failure::model)?;
             let results = mech::verify::verify(&mut file.model, &d, &hand.steps);
             Some((hand, results))
         }

@@ -2,9 +2,9 @@
 //! web page with the derivation, the plots and the mechanism moving. The run
 //! behind it ([`motion`]) is shared with `animate`.
 
-use crate::load::{derive, load, setup_failure, BudgetArgs, Failure};
+use crate::load::{load, BudgetArgs, Failure};
 use crate::outputs::check_output;
-use crate::simulate::{options, settings, Integration, PlotRows, Values};
+use crate::simulate::{options, Integration, PlotRows, Values};
 use std::process::ExitCode;
 
 /// What `report` and `animate` run: the model with `simulate`'s options.
@@ -49,10 +49,17 @@ pub fn motion(run: &Run, out: &str) -> Result<Motion, Failure> {
     let options = options(&run.integration)?;
     let mut file = load(&run.model)?;
     check_output(&file.file, out)?;
-    let settings = settings(&mut file, &run.values)?;
-    let d = derive(&mut file, run.budget)?;
-    let mut system = sim::System::compile(&mut file.model, &d, &settings)
-        .map_err(|e| setup_failure(&file, e))?;
+    // the same system `simulate` builds (a long tree runs on the sweeps)
+    let request = run.values.request(run.budget)?;
+    let built = pipeline::system(&mut file, &request)?;
+    let mut system = built.system;
+    let d = match built.derivation {
+        Some(d) => d,
+        // the page shows what was derived: the energies of a tree run without
+        // Lagrange's equations
+        None => pipeline::derive_as(&mut file, &request.budget, pipeline::Derivation::Energies)?,
+    };
+    let settings = request.values.settings(&mut file)?;
     let mut rows = PlotRows::new();
     let result = sim::simulate(&mut system, &options, &mut rows);
     let (summary, failure) = match result {

@@ -1,12 +1,13 @@
-//! Loading and deriving a model, with errors rendered for people.
+//! The pipeline's errors rendered for people, and what the commands share to
+//! reach it: the budget flags, reading and deriving.
 
 use std::process::ExitCode;
-use std::time::Duration;
 
 /// A failure that ends the command: how to show it and which exit code to give.
 pub enum Failure {
-    /// A model-file error: rendered with the offending text underlined.
-    Model(model::LoadError),
+    /// An error of the pipeline: a model error is rendered with the offending
+    /// text underlined.
+    Pipeline(pipeline::Error),
     /// Any other error of the user's input.
     Input(String),
     /// Writing output failed.
@@ -14,10 +15,45 @@ pub enum Failure {
 }
 
 impl Failure {
+    /// A model error, rendered at its place.
+    pub fn model(e: model::ModelError) -> Failure {
+        Failure::Pipeline(pipeline::Error::Model(Box::new(e)))
+    }
+}
+
+impl From<pipeline::Error> for Failure {
+    fn from(e: pipeline::Error) -> Failure {
+        Failure::Pipeline(e)
+    }
+}
+
+/// An option's keyword as the command line spells it: `t_end` → `--t-end`,
+/// `rtol and atol` → `--rtol and --atol`.
+pub fn flag(option: &str) -> String {
+    option
+        .split(" and ")
+        .map(|o| {
+            if o.contains(' ') || o.starts_with('-') {
+                o.to_string()
+            } else {
+                format!("--{}", o.replace('_', "-"))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" and ")
+}
+
+impl Failure {
     /// Prints the failure on stderr and returns the exit code (2 for bad input).
     pub fn report(self) -> ExitCode {
         match self {
-            Failure::Model(e) => eprintln!("{:?}", miette::Report::new(e)),
+            Failure::Pipeline(pipeline::Error::Model(e)) => {
+                eprintln!("{:?}", miette::Report::new(model::LoadError::Model(e)))
+            }
+            Failure::Pipeline(pipeline::Error::Invalid { option, message }) => {
+                eprintln!("error: {} {message}", flag(&option))
+            }
+            Failure::Pipeline(e) => eprintln!("error: {e}"),
             Failure::Input(m) => eprintln!("error: {m}"),
             Failure::Io(m) => eprintln!("error: {m}"),
         }
@@ -29,31 +65,26 @@ impl Failure {
 #[derive(clap::Args, Clone, Copy, Debug)]
 pub struct BudgetArgs {
     /// Most expression nodes the derivation may build (about 100 bytes each).
-    #[arg(long, default_value_t = sym::Budget::default().max_nodes, value_name = "N")]
+    #[arg(long, default_value_t = pipeline::Budget::default().max_nodes, value_name = "N")]
     pub max_nodes: usize,
     /// Longest the derivation may take, in seconds.
-    #[arg(long, default_value_t = 300.0, value_name = "SECONDS")]
+    #[arg(long, default_value_t = pipeline::Budget::default().max_seconds, value_name = "SECONDS")]
     pub max_seconds: f64,
 }
 
 impl BudgetArgs {
-    fn budget(self) -> Result<sym::Budget, Failure> {
-        if !(self.max_seconds.is_finite() && self.max_seconds > 0.0) {
-            return Err(Failure::Input(format!(
-                "--max-seconds must be a positive number of seconds, got {}",
-                self.max_seconds
-            )));
-        }
-        Ok(sym::Budget {
+    /// The pipeline's budget.
+    pub fn budget(self) -> pipeline::Budget {
+        pipeline::Budget {
             max_nodes: self.max_nodes,
-            max_time: Some(Duration::from_secs_f64(self.max_seconds)),
-        })
+            max_seconds: self.max_seconds,
+        }
     }
 }
 
 /// Reads a model file.
 pub fn load(path: &str) -> Result<model::ModelFile, Failure> {
-    model::load(path).map_err(Failure::Model)
+    Ok(pipeline::load(path)?)
 }
 
 /// Derives the equations of a loaded model within `budget`; an error that
@@ -62,46 +93,7 @@ pub fn derive(
     file: &mut model::ModelFile,
     budget: BudgetArgs,
 ) -> Result<mech::Derivation, Failure> {
-    derive_by(file, budget, mech::derive)
-}
-
-/// Like [`derive`], with `how` in place of the Lagrange derivation (such as
-/// [`mech::derive_energies`] for the recursive right-hand side).
-pub fn derive_by(
-    file: &mut model::ModelFile,
-    budget: BudgetArgs,
-    how: fn(&mut mech::Model) -> Result<mech::Derivation, mech::DeriveError>,
-) -> Result<mech::Derivation, Failure> {
-    file.model.cx.set_budget(budget.budget()?);
-    let d = how(&mut file.model).map_err(|e| match file.locate(&e) {
-        Some(diagnostic) => Failure::Model(model::LoadError::Model(Box::new(diagnostic))),
-        None => Failure::Input(format!("{}: {e}", file.file)),
-    });
-    // what follows (reports, compilation) is bounded by the derivation's size
-    file.model.cx.set_budget(sym::Budget {
-        max_nodes: usize::MAX,
-        max_time: None,
-    });
-    d
-}
-
-/// A simulator setup error as a failure: one that concerns a statement (a
-/// constraint that cannot be met) is shown at that statement.
-pub fn setup_failure(file: &model::ModelFile, e: sim::SetupError) -> Failure {
-    if let sim::SetupError::BrokenRule(broken) = &e {
-        let diagnostic = file.rule_error(broken, "given at run time");
-        return Failure::Model(model::LoadError::Model(Box::new(diagnostic)));
-    }
-    if let sim::SetupError::Constraint {
-        origin: Some(origin),
-        ..
-    } = &e
-    {
-        if let Some(diagnostic) = file.constraint_error(*origin, e.to_string()) {
-            return Failure::Model(model::LoadError::Model(Box::new(diagnostic)));
-        }
-    }
-    Failure::Input(e.to_string())
+    Ok(pipeline::derive(file, &budget.budget())?)
 }
 
 /// Reads a model file and derives its equations.

@@ -213,10 +213,10 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let n = sys.coordinates.len();
+    let n = sys.coordinates().len();
     let rows = 2 + n.div_ceil(2);
     let areas = root.split_evenly((rows, 2));
-    let q: Vec<String> = sys.coordinates.clone();
+    let q: Vec<String> = sys.coordinates().to_vec();
     let qd: Vec<String> = q.iter().map(|c| format!("{c}_dot")).collect();
     let labelled = |names: &[String]| -> Vec<Series> {
         series(data, "t", names)
@@ -306,7 +306,7 @@ pub fn draw(
     notes: &Annotations,
 ) -> Result<(), String> {
     register_font();
-    let rows = 2 + sys.coordinates.len().div_ceil(2);
+    let rows = 2 + sys.coordinates().len().div_ceil(2);
     let size = (1400, 320 * rows as u32);
     match format {
         PlotFormat::Svg => draw_on(

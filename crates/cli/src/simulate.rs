@@ -2,10 +2,10 @@
 //! streams CSV rows as they are computed, draws plots, prints a summary. Every
 //! option and output path is checked before any work is done.
 
-use crate::load::{derive, derive_by, load, setup_failure, BudgetArgs, Failure};
+use crate::load::{load, BudgetArgs, Failure};
 use crate::outputs::{check_distinct, plot_format, PlotFormat, Role};
 use crate::plot;
-use sim::{Method, Options, Settings, Sink, VecSink};
+use sim::{Options, Sink, VecSink};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -33,15 +33,12 @@ pub struct Args {
     /// compiler needed, milliseconds to build.
     #[arg(long, conflicts_with = "native")]
     pub jit: bool,
-    /// How q̈ is computed: `dense` (M and f, then a factorization), `recursive`
-    /// (O(N) sweeps over the tree of joints), or `auto` (the cheaper one).
-    #[arg(long, default_value = "auto", value_parser = ["auto", "dense", "recursive"])]
-    pub rhs: String,
     #[command(flatten)]
     pub budget: BudgetArgs,
 }
 
-/// The values a run may override: parameters, initial state, inputs.
+/// The values a run may override: parameters, initial state, inputs; and how
+/// q̈ is computed.
 #[derive(clap::Args, Clone, Debug)]
 pub struct Values {
     /// Override a parameter's value, e.g. `--set k=60` (repeatable).
@@ -53,6 +50,10 @@ pub struct Values {
     /// Define an input as a function of t, e.g. `--input 'f1=2*sin(3*t)'` (repeatable).
     #[arg(long, value_name = "NAME=EXPR", allow_hyphen_values = true)]
     pub input: Vec<String>,
+    /// How q̈ is computed: `dense` (M and f, then a factorization), `recursive`
+    /// (O(N) sweeps over the tree of joints), or `auto` (the cheaper one).
+    #[arg(long, default_value = "auto", value_parser = ["auto", "dense", "recursive"])]
+    pub rhs: String,
 }
 
 /// The integration flags `simulate`, `sweep`, `report` and `animate` share.
@@ -70,13 +71,24 @@ pub struct Integration {
     /// Absolute tolerance (0 for a purely relative one).
     #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
     pub atol: f64,
-    /// Integration method: dopri5 (default), dop853 (tight tolerances), ros2 (stiff).
+    /// Integration method: dopri5 (default), dop853 (tight tolerances), ros2 or
+    /// radau5 (stiff).
     #[arg(long, default_value = "dopri5")]
     pub method: String,
 }
 
-/// Output rows above which a run is warned about (its CSV would be gigabytes).
-const MANY_ROWS: f64 = 1e7;
+impl Integration {
+    /// The pipeline's integration options.
+    pub fn to_pipeline(&self) -> pipeline::Integration {
+        pipeline::Integration {
+            t_end: self.t_end,
+            dt_out: self.dt_out,
+            rtol: self.rtol,
+            atol: self.atol,
+            method: self.method.clone(),
+        }
+    }
+}
 
 /// Rows kept for the plots: at most this many, evenly thinned.
 const PLOT_ROWS: usize = 20_000;
@@ -208,49 +220,47 @@ fn number(text: &str, flag: &str) -> Result<f64, Failure> {
         .ok_or_else(|| Failure::Input(format!("{flag}: `{text}` is not a number")))
 }
 
-/// The integration options, each value checked on its own.
+/// The integration options, each value checked on its own (a warning when they
+/// ask for very many rows).
 pub fn options(args: &Integration) -> Result<Options, Failure> {
-    let method = Method::from_name(&args.method).ok_or_else(|| {
-        Failure::Input(format!(
-            "unknown method `{}`: use dopri5, dop853 or ros2",
-            args.method
-        ))
-    })?;
-    for (flag, v) in [("--t-end", args.t_end), ("--dt-out", args.dt_out)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(Failure::Input(format!("{flag} must be positive, got {v}")));
-        }
-    }
-    for (flag, v) in [("--rtol", args.rtol), ("--atol", args.atol)] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(Failure::Input(format!(
-                "{flag} must be zero or positive, got {v}"
-            )));
-        }
-    }
-    if args.rtol == 0.0 && args.atol == 0.0 {
-        return Err(Failure::Input(
-            "--rtol and --atol cannot both be zero: give at least one tolerance".into(),
-        ));
-    }
-    let rows = args.t_end / args.dt_out;
-    if rows > MANY_ROWS {
+    let integration = args.to_pipeline();
+    let options = integration.options()?;
+    if let Some(w) = integration.rows_warning() {
         eprintln!(
-            "warning: --t-end {} with --dt-out {} asks for {:.2e} rows (about {:.0} GB of CSV); a larger --dt-out gives fewer",
-            args.t_end,
-            args.dt_out,
-            rows,
-            rows * 25.0 * (1.0 + 2.0) * 8.0 / 1e9
+            "warning: {}",
+            w.replace("t_end", "--t-end").replace("dt_out", "--dt-out")
         );
     }
-    Ok(Options {
-        t_end: args.t_end,
-        dt_out: args.dt_out,
-        rtol: args.rtol,
-        atol: args.atol,
-        method,
-        ..Options::default()
-    })
+    Ok(options)
+}
+
+impl Values {
+    /// The pipeline's values: every `NAME=VALUE` read.
+    pub fn to_pipeline(&self) -> Result<pipeline::Values, Failure> {
+        let mut v = pipeline::Values::default();
+        for s in &self.set {
+            let (k, x) = pair(s, "--set")?;
+            v.set.push((k, number(&x, "--set")?));
+        }
+        for s in &self.init {
+            let (k, x) = pair(s, "--init")?;
+            v.init.push((k, number(&x, "--init")?));
+        }
+        for s in &self.input {
+            v.inputs.push(pair(s, "--input")?);
+        }
+        Ok(v)
+    }
+
+    /// The pipeline's request for these values.
+    pub fn request(&self, budget: BudgetArgs) -> Result<pipeline::Request, Failure> {
+        Ok(pipeline::Request {
+            values: self.to_pipeline()?,
+            rhs: sim::RhsChoice::from_name(&self.rhs).unwrap_or_default(),
+            free: Vec::new(),
+            budget: budget.budget(),
+        })
+    }
 }
 
 /// Every output path, before any work: distinct from the model and each other,
@@ -279,91 +289,29 @@ fn check_outputs(args: &Args, model_path: &str) -> Result<Vec<PlotFormat>, Failu
     Ok(formats)
 }
 
-/// The simulator's settings from `--set`, `--init` and `--input`.
-pub fn settings(file: &mut model::ModelFile, values: &Values) -> Result<Settings, Failure> {
-    let mut settings = Settings::default();
-    for s in &values.set {
-        let (k, v) = pair(s, "--set")?;
-        settings.parameters.push((k, number(&v, "--set")?));
-    }
-    for s in &values.init {
-        let (k, v) = pair(s, "--init")?;
-        settings.initial.push((k, number(&v, "--init")?));
-    }
-    for s in &values.input {
-        let (k, v) = pair(s, "--input")?;
-        let e = file.input_definition(&k, &v).map_err(Failure::Input)?;
-        settings.inputs.push((k, e));
-    }
-    Ok(settings)
-}
-
-/// The compiled system of a run: for a long tree straight to the recursive
-/// right-hand side (its dense equations would take minutes to derive and are not
-/// needed to simulate it), else from the Lagrange derivation.
-fn compile_as_simulate(
-    file: &mut model::ModelFile,
-    settings: &Settings,
-    budget: BudgetArgs,
-) -> Result<sim::System, Failure> {
-    let derive_as = |file: &mut model::ModelFile, full: bool| {
-        if full {
-            derive(file, budget)
-        } else {
-            derive_by(file, budget, mech::derive_energies)
-        }
-    };
-    if sim::System::prefers_tree(&file.model, settings.rhs) {
-        let d = derive_as(file, false)?;
-        match sim::System::compile_tree(&mut file.model, &d, settings) {
-            Err(sim::SetupError::NotATree { .. }) if settings.rhs == sim::RhsChoice::Auto => {}
-            other => return other.map_err(|e| setup_failure(file, e)),
-        }
-    }
-    let d = derive_as(file, true)?;
-    sim::System::compile(&mut file.model, &d, settings).map_err(|e| setup_failure(file, e))
-}
-
 /// Runs `simulate`.
 pub fn run(args: Args) -> Result<ExitCode, Failure> {
     let options = options(&args.integration)?;
     let mut file = load(&args.model)?;
     let formats = check_outputs(&args, &file.file.clone())?;
-    let mut settings = settings(&mut file, &args.values)?;
-    settings.rhs = match args.rhs.as_str() {
-        "dense" => sim::RhsChoice::Dense,
-        "recursive" => sim::RhsChoice::Recursive,
-        _ => sim::RhsChoice::Auto,
-    };
     // a long chain goes straight to the recursive right-hand side: its dense
     // equations would take minutes to derive and are not needed to simulate it
-    let mut system = compile_as_simulate(&mut file, &settings, args.budget)?;
-    if args.native {
-        if system.rhs_kind() == "recursive" {
-            eprintln!("compiling the recursive right-hand side's local laws to machine code…");
+    let request = args.values.request(args.budget)?;
+    let mut system = pipeline::system(&mut file, &request)?.system;
+    if args.native || args.jit {
+        if args.native {
+            if system.rhs_kind() == sim::RhsKind::Recursive {
+                eprintln!("compiling the recursive right-hand side's local laws to machine code…");
+            } else {
+                eprintln!("compiling M and f to machine code…");
+            }
+        }
+        let backend = if args.native {
+            pipeline::Backend::Native
         } else {
-            eprintln!("compiling M and f to machine code…");
-        }
-        match system.use_native() {
-            Ok((cc, took)) => eprintln!("compiled with `{cc}` in {:.2} s", took.as_secs_f64()),
-            Err(e) => match system.use_jit() {
-                Ok(took) => eprintln!(
-                    "note: {e}; compiled with the JIT instead in {:.3} s",
-                    took.as_secs_f64()
-                ),
-                Err(j) => eprintln!("note: {e}; the JIT failed too ({j}); using the interpreter"),
-            },
-        }
-    }
-    if args.jit {
-        match system.use_jit() {
-            Ok(took) => eprintln!(
-                "compiled the {} right-hand side with the JIT in {:.3} s",
-                system.rhs_kind(),
-                took.as_secs_f64()
-            ),
-            Err(e) => eprintln!("note: {e}; using the interpreter"),
-        }
+            pipeline::Backend::Jit
+        };
+        eprintln!("{}", pipeline::use_backend(&mut system, backend));
     }
     let out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(

@@ -37,32 +37,27 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
         .iter()
         .map(|g| sweep::Axis::parse(g).map_err(|e| Failure::Input(format!("--grid {e}"))))
         .collect::<Result<Vec<_>, _>>()?;
-    for (i, a) in axes.iter().enumerate() {
-        if axes[..i].iter().any(|b| b.name == a.name) {
-            return Err(Failure::Input(format!(
-                "--grid `{}` is given twice",
-                a.name
-            )));
-        }
-    }
-    let runs = sweep::grid(&axes);
-    // the model read and derived once here, for its errors with their places
-    let (file, _) = crate::load::derived(&args.model, args.budget)?;
+    let grid = sweep::Grid::new(axes).map_err(|e| Failure::Input(format!("--grid {e}")))?;
+    let mut file = crate::load::load(&args.model)?;
     if let Some(o) = &args.out {
         crate::outputs::check_output(&file.file, o)?;
     }
-    let states = sweep::state_names(&file.model);
-    let text = file.text.clone();
-    let path = file.file.clone();
-    let budget = args.budget;
-    let build = move || {
-        let mut f = model::read_model(&path, &text).map_err(|e| e.one_line())?;
-        crate::load::derive(&mut f, budget)
-            .map(|d| (f.model, d))
-            .map_err(|_| "the derivation failed".to_string())
+    // one compiled system, the swept parameters its free inputs, shared by every thread
+    let request = pipeline::Request {
+        free: grid.parameters(&file.model),
+        budget: args.budget.budget(),
+        ..Default::default()
     };
+    let built = pipeline::system(&mut file, &request)?;
+    let compiled = built.system.compiled().clone();
+    // a name the grid sweeps must be a parameter, a coordinate or a rate
+    if let Some(e) = sweep::unknown_name(&compiled, &grid) {
+        return Err(Failure::Input(format!("--grid {e}")));
+    }
+    let states = sweep::state_names(&file.model);
+    let names = grid.names();
     let bar = std::io::IsTerminal::is_terminal(&std::io::stderr()).then(|| {
-        let p = indicatif::ProgressBar::new(runs.len() as u64);
+        let p = indicatif::ProgressBar::new(grid.len() as u64);
         p.set_style(
             indicatif::ProgressStyle::with_template(
                 "{spinner} sweeping [{bar:40}] {pos}/{len} runs {elapsed} (eta {eta})",
@@ -72,17 +67,15 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
         p
     });
     let started = std::time::Instant::now();
-    let outcomes = sweep::run(&build, &runs, &opts, &|k| {
+    let outcomes = sweep::run(&compiled, &grid, &opts, &|k| {
         if let Some(b) = &bar {
             b.set_position(k as u64);
         }
-    })
-    .map_err(Failure::Input)?;
+    });
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
     let wall = started.elapsed().as_secs_f64();
-    let names: Vec<String> = axes.iter().map(|a| a.name.clone()).collect();
     crate::load::write_output(
         args.out.as_deref(),
         &sweep::to_csv(&outcomes, &names, &states),
@@ -94,12 +87,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
         failed,
         wall,
         outcomes.len() as f64 / wall.max(1e-9),
-        rayon_threads()
+        sweep::threads()
     );
     Ok(ExitCode::SUCCESS)
-}
-
-/// The worker threads the sweep ran on.
-fn rayon_threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
 }

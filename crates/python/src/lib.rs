@@ -53,37 +53,14 @@ fn model_error(py: Python<'_>, e: &model::ModelError) -> PyErr {
     err
 }
 
-/// Why work on a model's own thread failed.
-enum Failed {
-    /// The model file (with its place).
-    Model(Box<model::ModelError>),
-    /// The derivation.
-    Derive(String),
-    /// Setting up the run.
-    Other(String),
-}
-
-impl Failed {
-    fn into_py(self, py: Python<'_>) -> PyErr {
-        match self {
-            Failed::Model(e) => model_error(py, &e),
-            Failed::Derive(m) => DerivationError::new_err(m),
-            Failed::Other(m) => PyValueError::new_err(m),
-        }
+/// A pipeline error as the Python exception for it.
+fn pipeline_error(py: Python<'_>, e: pipeline::Error) -> PyErr {
+    match e {
+        pipeline::Error::Model(m) => model_error(py, &m),
+        pipeline::Error::Derive { .. } => DerivationError::new_err(e.to_string()),
+        pipeline::Error::Invalid { .. } => PyValueError::new_err(e.to_string()),
+        other => LagrangeError::new_err(other.to_string()),
     }
-}
-
-/// Reads and derives a model off the interpreter's thread.
-fn derived_detached(
-    text: &str,
-    file: &str,
-) -> Result<(model::ModelFile, mech::Derivation), Failed> {
-    let mut f = model::read_model(file, text).map_err(|e| Failed::Model(Box::new(e)))?;
-    let d = mech::derive(&mut f.model).map_err(|e| match f.locate(&e) {
-        Some(place) => Failed::Model(Box::new(place)),
-        None => Failed::Derive(e.to_string()),
-    })?;
-    Ok((f, d))
 }
 
 /// Reads and derives a model.
@@ -92,7 +69,9 @@ fn derived(
     text: &str,
     file: &str,
 ) -> PyResult<(model::ModelFile, mech::Derivation)> {
-    derived_detached(text, file).map_err(|e| e.into_py(py))
+    let mut f = pipeline::read(file, text).map_err(|e| pipeline_error(py, e))?;
+    let d = pipeline::derive(&mut f, &Default::default()).map_err(|e| pipeline_error(py, e))?;
+    Ok((f, d))
 }
 
 /// `read(text, file)`: the model's names (coordinates, rates, parameters with
@@ -205,29 +184,24 @@ fn check(
     Ok(report::check::json(&f, &r, pd, &derived_dims, hand.as_ref(), passed).to_string())
 }
 
-/// Integration options from the keyword arguments.
-fn options(t_end: f64, dt_out: f64, rtol: f64, atol: f64, method: &str) -> PyResult<sim::Options> {
-    let method = sim::Method::from_name(method).ok_or_else(|| {
-        PyValueError::new_err(format!(
-            "unknown method `{method}`: use dopri5, dop853 or ros2"
-        ))
-    })?;
-    if !(t_end.is_finite() && t_end > 0.0 && dt_out.is_finite() && dt_out > 0.0) {
-        return Err(PyValueError::new_err("t_end and dt_out must be positive"));
-    }
-    if !(rtol >= 0.0 && atol >= 0.0 && rtol + atol > 0.0) {
-        return Err(PyValueError::new_err(
-            "rtol and atol must be zero or positive, and not both zero",
-        ));
-    }
-    Ok(sim::Options {
+/// Integration options from the keyword arguments, checked as the CLI checks them.
+fn options(
+    py: Python<'_>,
+    t_end: f64,
+    dt_out: f64,
+    rtol: f64,
+    atol: f64,
+    method: &str,
+) -> PyResult<sim::Options> {
+    pipeline::Integration {
         t_end,
         dt_out,
         rtol,
         atol,
-        method,
-        ..Default::default()
-    })
+        method: method.to_string(),
+    }
+    .options()
+    .map_err(|e| pipeline_error(py, e))
 }
 
 /// Runs `work` on a thread of its own with the GIL released, checking for
@@ -301,36 +275,18 @@ fn simulate<'py>(
     init: Vec<(String, f64)>,
     inputs: Vec<(String, String)>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut opts = options(t_end, dt_out, rtol, atol, method)?;
+    let mut opts = options(py, t_end, dt_out, rtol, atol, method)?;
     let flag = Arc::new(AtomicBool::new(false));
     opts.interrupt = Some(flag.clone());
     let (text, file) = (text.to_string(), file.to_string());
-    let result = interruptible(py, flag, move || -> Result<Simulated, Failed> {
-        let (mut f, d) = derived_detached(&text, &file)?;
-        let mut settings = sim::Settings {
-            parameters: set,
-            initial: init,
+    let result = interruptible(py, flag, move || -> Result<Simulated, pipeline::Error> {
+        // the road `lagrange simulate` takes: the same checks, the same system
+        let mut f = pipeline::read(&file, &text)?;
+        let request = pipeline::Request {
+            values: pipeline::Values { set, init, inputs },
             ..Default::default()
         };
-        for (name, expr) in inputs {
-            // the CLI's checks: a known input, what its definition may use, its unit
-            let e = f.input_definition(&name, &expr).map_err(Failed::Other)?;
-            settings.inputs.push((name, e));
-        }
-        let mut sys = sim::System::compile(&mut f.model, &d, &settings).map_err(|e| {
-            let located = match &e {
-                sim::SetupError::Constraint {
-                    origin: Some(origin),
-                    ..
-                } => f.constraint_error(*origin, e.to_string()),
-                sim::SetupError::BrokenRule(broken) => Some(f.rule_error(broken, "given in set=")),
-                _ => None,
-            };
-            located.map_or_else(
-                || Failed::Other(e.to_string()),
-                |m| Failed::Model(Box::new(m)),
-            )
-        })?;
+        let mut sys = pipeline::system(&mut f, &request)?.system;
         let mut sink = sim::VecSink::default();
         let n = f.model.coordinates.len();
         let (summary, error) = match sim::simulate(&mut sys, &opts, &mut sink) {
@@ -359,7 +315,7 @@ fn simulate<'py>(
             ),
         })
     })?
-    .map_err(|e| e.into_py(py))?;
+    .map_err(|e| pipeline_error(py, e))?;
     let out = PyDict::new(py);
     out.set_item("columns", result.columns.clone())?;
     out.set_item("rows", result.rows.clone())?;
@@ -398,20 +354,40 @@ fn sweep_runs<'py>(
     atol: f64,
     method: &str,
 ) -> PyResult<Bound<'py, PyList>> {
-    let mut opts = options(t_end, dt_out, rtol, atol, method)?;
-    derived(py, text, file)?;
+    let mut opts = options(py, t_end, dt_out, rtol, atol, method)?;
+    // the grid's axes from the runs (each run assigns the same names)
+    let names: Vec<String> = runs
+        .first()
+        .map(|r| r.iter().map(|(n, _)| n.clone()).collect())
+        .unwrap_or_default();
+    let mut f = pipeline::read(file, text).map_err(|e| pipeline_error(py, e))?;
+    let free: Vec<String> = names
+        .iter()
+        .filter(|n| {
+            f.model
+                .parameters
+                .iter()
+                .any(|p| f.model.cx.symbol(p.symbol).name == **n)
+        })
+        .cloned()
+        .collect();
+    let request = pipeline::Request {
+        free,
+        ..Default::default()
+    };
+    let compiled = pipeline::system(&mut f, &request)
+        .map_err(|e| pipeline_error(py, e))?
+        .system
+        .compiled()
+        .clone();
+    if let Some(e) = sweep::unknown_name(&compiled, &runs) {
+        return Err(PyValueError::new_err(e));
+    }
     let flag = Arc::new(AtomicBool::new(false));
     opts.interrupt = Some(flag.clone());
-    let (text, file) = (text.to_string(), file.to_string());
     let outcomes = interruptible(py, flag, move || {
-        let build = || {
-            let mut f = model::read_model(&file, &text).map_err(|e| e.one_line())?;
-            let d = mech::derive(&mut f.model).map_err(|e| e.to_string())?;
-            Ok((f.model, d))
-        };
-        sweep::run(&build, &runs, &opts, &|_| {})
-    })?
-    .map_err(PyValueError::new_err)?;
+        sweep::run(&compiled, &runs, &opts, &|_| {})
+    })?;
     let out = PyList::empty(py);
     for o in outcomes {
         let x = PyDict::new(py);

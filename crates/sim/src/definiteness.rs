@@ -4,9 +4,10 @@
 //! fold), and M is not checked where the model is undefined (a body's position
 //! or an entry of M is not a finite number).
 
+use crate::bind::Settings;
 use crate::error::SetupError;
 use crate::linalg::cholesky_solve;
-use crate::system::{Settings, System};
+use crate::system::System;
 use mech::{Derivation, Model};
 
 /// What [`definiteness`] found.
@@ -90,8 +91,8 @@ pub fn definiteness(
         }
     }
     let mut sys = System::compile(model, d, &settings)?;
-    let n = sys.n;
-    let center: Vec<f64> = sys.initial[..n].to_vec();
+    let n = sys.n();
+    let center: Vec<f64> = sys.initial()[..n].to_vec();
     let mut m = vec![0.0; n * n];
     let mut places = vec![0.0; 3 * sys.body_count()];
     let mut q = vec![0.0; n];
@@ -123,7 +124,7 @@ pub fn definiteness(
             undefined,
             radius,
             center: sys
-                .coordinates
+                .coordinates()
                 .iter()
                 .cloned()
                 .zip(center.iter().copied())

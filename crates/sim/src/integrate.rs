@@ -32,6 +32,11 @@ impl Method {
         }
     }
 
+    /// The methods' names, as [`Method::from_name`] reads them.
+    pub fn names() -> &'static [&'static str] {
+        &["dopri5", "dop853", "ros2"]
+    }
+
     /// Parses `dopri5`, `dop853`, `ros2`.
     pub fn from_name(s: &str) -> Option<Method> {
         Some(match s {

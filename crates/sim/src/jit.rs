@@ -26,8 +26,10 @@ pub struct JitProgram {
 }
 
 // SAFETY: the compiled function is pure (reads `inputs`, writes `out`, calls only
-// the pure functions below) and the module is never changed after finalizing.
+// the pure functions below) and the module is never changed after finalizing:
+// nothing reachable from `&JitProgram` mutates, so threads may share and call it.
 unsafe impl Send for JitProgram {}
+unsafe impl Sync for JitProgram {}
 
 extern "C" fn sin(x: f64) -> f64 {
     x.sin()

@@ -1,30 +1,63 @@
 //! # sim — compiled equations of motion, integrated
 //!
-//! [`System::compile`] turns a [`mech::Derivation`] into flat register
-//! [`Program`]s for M, f and the outputs (energies, power of nonconservative
-//! forces, reactions, friction normals); [`simulate`] integrates them with an
-//! adaptive method, locating stick–slip events of joint friction, and streams
+//! [`CompiledSystem::compile`] turns a [`mech::Derivation`] into flat register
+//! [`Program`]s for M and f (or the O(N) recursive sweeps), the constraints, the
+//! friction joints and the outputs (energies, power of nonconservative forces,
+//! reactions, positions): immutable, `Send + Sync`, shared by every thread of a
+//! sweep. A [`Workspace`] holds one thread's numbers; a [`System`] is the two
+//! together, what [`simulate`] integrates — with an adaptive method, locating
+//! the events of the hybrid parts (stick–slip of joint friction) — streaming
 //! samples to a [`Sink`].
+//!
+//! ```
+//! let text = "parameter k = 4\ncoordinate x = 1\nparticle p mass 1 at (x, 0)\nspring stiffness k on x\n";
+//! let mut f = model::read_model("spring.lag", text).unwrap();
+//! let d = mech::derive(&mut f.model).unwrap();
+//! let mut sys = sim::System::compile(&mut f.model, &d, &Default::default()).unwrap();
+//! let opts = sim::Options { t_end: std::f64::consts::PI / 2.0, ..Default::default() };
+//! let mut rows = sim::VecSink::default();
+//! sim::simulate(&mut sys, &opts, &mut rows).unwrap();
+//! // x = cos 2t: at t = π/2, x = −1
+//! let x = rows.column("x").unwrap();
+//! assert!((x.last().unwrap() + 1.0).abs() < 1e-7);
+//! ```
 
+mod bind;
+mod compiled;
 mod constraints;
 mod definiteness;
+mod dynamics;
 mod error;
+mod events;
+mod friction;
+mod hybrid;
 mod integrate;
 mod jit;
 mod linalg;
 mod native;
+mod outputs;
 mod program;
-mod recursive;
+mod prologue;
 mod simulate;
+mod slots;
 mod system;
+mod workspace;
 
+pub use bind::Settings;
+pub use compiled::{compilations, CompiledSystem};
 pub use definiteness::{definiteness, Definiteness, Rng};
+pub use dynamics::dense::MAX_UNROLLED_SOLVE;
+pub use dynamics::recursive::SweepScratch;
+pub use dynamics::{Choice, NotPositiveDefinite, Recursive, RhsChoice, RhsKind, TREE_PATH_MIN};
 pub use error::{SetupError, SimError};
+pub use events::{Event, EventKind, Hybrid};
+pub use friction::Mode;
 pub use integrate::{Method, OdeRhs, Stats, Stepper};
 pub use jit::JitProgram;
 pub use linalg::{cholesky_solve, lu_solve, Singular};
 pub use native::NativeProgram;
 pub use program::{Binding, CompileError, Function, Instruction, Operand, Program};
-pub use recursive::{NotPositiveDefinite, Recursive};
-pub use simulate::{simulate, Event, EventKind, Failure, Options, Sink, Summary, VecSink};
-pub use system::{FrictionJoint, Mode, RhsChoice, Settings, System, TREE_PATH_MIN};
+pub use simulate::{simulate, Failure, Options, Sink, Summary, VecSink};
+pub use slots::Slots;
+pub use system::System;
+pub use workspace::Workspace;

@@ -34,8 +34,10 @@ pub struct NativeProgram {
     pub compile_time: Duration,
 }
 
-// SAFETY: the loaded functions are pure (read `in`, write `out`, no globals).
+// SAFETY: the loaded functions are pure (read `in`, write `out`, no globals) and
+// the handle is only closed on drop: threads may share and call them.
 unsafe impl Send for NativeProgram {}
+unsafe impl Sync for NativeProgram {}
 
 impl Drop for NativeProgram {
     fn drop(&mut self) {

@@ -4,8 +4,9 @@
 //! are computed, so a failed run keeps everything before the failure.
 
 use crate::error::SimError;
+use crate::events::{chattering, locate, Event, Hybrid};
 use crate::integrate::{Method, OdeRhs, Stats, Stepper};
-use crate::system::{Mode, System};
+use crate::system::System;
 use std::time::{Duration, Instant};
 
 /// Options of a run.
@@ -88,28 +89,6 @@ impl VecSink {
     }
 }
 
-/// What happened at a friction joint.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum EventKind {
-    /// Sliding stopped and the joint locked.
-    Stick,
-    /// A locked joint broke loose.
-    Slip,
-    /// Sliding stopped and immediately reversed.
-    Reverse,
-}
-
-/// A located event.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Event {
-    /// Time.
-    pub t: f64,
-    /// Joint.
-    pub joint: String,
-    /// What happened.
-    pub kind: EventKind,
-}
-
 /// The record of a run.
 #[derive(Clone, Debug, Default)]
 pub struct Summary {
@@ -151,11 +130,11 @@ impl OdeRhs for Rhs<'_> {
 /// The column names of the output.
 pub fn columns(sys: &System) -> Vec<String> {
     let mut c = vec!["t".to_string()];
-    c.extend(sys.coordinates.iter().cloned());
-    c.extend(sys.coordinates.iter().map(|q| format!("{q}_dot")));
+    c.extend(sys.coordinates().iter().cloned());
+    c.extend(sys.coordinates().iter().map(|q| format!("{q}_dot")));
     c.extend(["T", "V", "E", "W_nc"].map(String::from));
-    for j in &sys.joints {
-        for axis in ["x", "y", "z"].iter().take(sys.reaction_components) {
+    for j in sys.joints() {
+        for axis in ["x", "y", "z"].iter().take(sys.reaction_components()) {
             c.push(format!("R_{j}_{axis}"));
         }
     }
@@ -163,10 +142,10 @@ pub fn columns(sys: &System) -> Vec<String> {
         c.push(format!("lambda_{name}"));
         c.push(format!("g_{name}"));
     }
-    for f in &sys.frictions {
-        c.push(format!("mode_{}", f.joint));
-        c.push(format!("N_{}", f.joint));
-        c.push(format!("tau_{}", f.joint));
+    for f in sys.friction_joints() {
+        c.push(format!("mode_{f}"));
+        c.push(format!("N_{f}"));
+        c.push(format!("tau_{f}"));
     }
     c
 }
@@ -182,7 +161,7 @@ struct Run<'a> {
 impl Run<'_> {
     /// Writes the sample at (t, y).
     fn sample(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
-        let n = self.sys.n;
+        let n = self.sys.n();
         self.sys.accelerations(t, y)?;
         let (tk, v) = self.sys.energies(t, y);
         let w = y[2 * n];
@@ -195,8 +174,8 @@ impl Run<'_> {
         self.row.extend_from_slice(&r);
         self.reactions = r;
         self.sys.constraint_values(t, y, &mut self.row);
-        for j in 0..self.sys.frictions.len() {
-            self.row.push(self.sys.frictions[j].mode.value());
+        for j in 0..self.sys.friction_joints().len() {
+            self.row.push(self.sys.mode(j).value());
             self.row.push(self.sys.normal_force(j));
             self.row.push(self.sys.holding_effort(j));
         }
@@ -213,42 +192,6 @@ impl Run<'_> {
     }
 }
 
-/// Guard of friction joint `j` in its current mode: positive while the mode
-/// holds — s·ω_rel while sliding, μ e |N| − |τ| while stuck.
-fn guard(sys: &mut System, t: f64, y: &[f64], j: usize) -> Result<f64, SimError> {
-    match sys.frictions[j].mode {
-        Mode::Slide(s) => Ok(s as f64 * sys.relative_rate(t, y, j)),
-        Mode::Stick => {
-            let (tau, cap) = sys.holding_check(t, y, j)?;
-            Ok(cap - tau.abs())
-        }
-    }
-}
-
-/// The mode a joint enters at (t, y) when its relative rotation is zero: stuck if
-/// friction can hold it, otherwise sliding opposite to the holding moment.
-///
-/// In a mechanism whose constraints make the joint's relative rate pass through
-/// zero for every admissible motion (a four-bar's coupler and rocker turning
-/// alike for an instant), locking the joint repeats the constraints: it cannot
-/// stick on its own, and slides on in the direction its motion takes.
-fn mode_at_rest(sys: &mut System, t: f64, y: &[f64], j: usize) -> Result<Mode, SimError> {
-    if sys.lock_repeats_constraints(t, y, j) {
-        return Ok(Mode::Slide(sys.passing_direction(t, y, j)?));
-    }
-    match sys.holding_check(t, y, j) {
-        Ok((tau, cap)) => Ok(if tau.abs() <= cap {
-            Mode::Stick
-        } else {
-            Mode::Slide(if tau > 0.0 { -1 } else { 1 })
-        }),
-        Err(SimError::SingularMassMatrix { .. }) if sys.is_constrained() => {
-            Ok(Mode::Slide(sys.passing_direction(t, y, j)?))
-        }
-        Err(e) => Err(e),
-    }
-}
-
 /// Integrates `sys` from its initial state over `[t_start, t_end]`.
 pub fn simulate(
     sys: &mut System,
@@ -256,9 +199,9 @@ pub fn simulate(
     sink: &mut dyn Sink,
 ) -> Result<Summary, Box<Failure>> {
     let started = Instant::now();
-    let mut y = sys.initial.clone();
+    let mut y = sys.initial().to_vec();
     y.push(0.0);
-    let reactions = vec![0.0; sys.reaction_components * sys.joints.len()];
+    let reactions = vec![0.0; sys.reaction_components() * sys.joints().len()];
     let mut run = Run {
         sys,
         sink,
@@ -278,18 +221,10 @@ pub fn simulate(
 }
 
 fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
-    let n = run.sys.n;
+    let n = run.sys.n();
     let mut t = opts.t_start;
     run.summary.t_reached = t;
-    // initial modes of friction joints
-    for j in 0..run.sys.frictions.len() {
-        let w = run.sys.relative_rate(t, y, j);
-        run.sys.frictions[j].mode = if w != 0.0 {
-            Mode::Slide(if w > 0.0 { 1 } else { -1 })
-        } else {
-            mode_at_rest(run.sys, t, y, j)?
-        };
-    }
+    run.sys.start_modes(t, y)?;
     let (t0, v0) = run.sys.energies(t, y);
     run.summary.initial_energy = t0 + v0;
     let cols = columns(run.sys);
@@ -308,15 +243,14 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
     let mut k_out = 1u64;
     let next_out = |k: u64| opts.t_start + k as f64 * opts.dt_out;
     let mut ye = vec![0.0; dim];
-    let frictions = run.sys.frictions.len();
-    let mut g_start = vec![0.0; frictions];
+    let mut g_start = vec![0.0; run.sys.guard_count()];
     let mut stall = StallWatch::new(t, opts.t_end, run.sys.switch_labels().len());
     loop {
         let remaining = opts.t_end - t;
         if remaining <= 1e-14 * t.abs().max(1.0) {
             break;
         }
-        h = h.min(remaining);
+        h = h.min(remaining).min(run.sys.step_bound(t, y)?);
         if h < opts.h_min * t.abs().max(1.0) {
             return Err(SimError::StepSizeTooSmall {
                 t,
@@ -325,54 +259,15 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
                 stiff_solver: opts.method == Method::Ros2,
             });
         }
-        let err = {
-            let mut f = Rhs { sys: run.sys };
-            stepper.attempt(&mut f, t, y, h)
-        };
-        let err = match err {
-            Ok(e) if e.is_finite() => e,
-            // a failed evaluation inside a trial step: retry smaller; a genuine
-            // failure persists down to the step-size floor and is reported there
-            Ok(_) | Err(SimError::NotFinite { .. }) | Err(SimError::SingularMassMatrix { .. })
-                if h > 1e3 * opts.h_min * t.abs().max(1.0) =>
-            {
-                stepper.stats.rejected += 1;
-                h *= 0.25;
-                continue;
-            }
-            Ok(_) => {
-                return Err(SimError::NotFinite {
-                    what: "the error estimate".into(),
-                    t,
-                    state: run.sys.describe_state(y),
-                })
-            }
-            Err(e) => return Err(e),
-        };
-        if err > 1.0 {
-            stepper.stats.rejected += 1;
-            h = stepper.next_step(h, err);
+        let Some(err) = attempt(run, &mut stepper, opts, t, y, &mut h)? else {
             continue;
-        }
+        };
         {
             let mut f = Rhs { sys: run.sys };
             stepper.accept(&mut f, t, y, h)?;
         }
         let t1 = t + h;
-        // the earliest guard that changes sign inside (t, t1]
-        for (j, g) in g_start.iter_mut().enumerate() {
-            *g = guard(run.sys, t, y, j)?;
-        }
-        let mut first: Option<(f64, usize)> = None;
-        for (j, &g0) in g_start.iter().enumerate() {
-            let g1 = guard(run.sys, t1, &stepper.y_new, j)?;
-            if g1 < 0.0 {
-                let te = locate(run.sys, &mut stepper, t, t1, j, g0.max(0.0), g1)?;
-                if first.is_none_or(|(tf, _)| te < tf) {
-                    first = Some((te, j));
-                }
-            }
-        }
+        let first = first_event(run.sys, &mut stepper, &mut g_start, (t, y), t1)?;
         stall.accepted(run.sys, t1, &stepper.y_new, opts)?;
         if opts.max_steps.is_some_and(|m| stepper.stats.steps >= m) {
             return Err(SimError::TooManySteps {
@@ -408,39 +303,7 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
             }
             Some((te, j)) => {
                 stepper.interpolate(te, &mut ye);
-                let old = run.sys.frictions[j].mode;
-                let kind = match old {
-                    Mode::Slide(s) => {
-                        let new = mode_at_rest(run.sys, te, &ye, j)?;
-                        run.sys.frictions[j].mode = new;
-                        match new {
-                            Mode::Stick => {
-                                run.sys.lock_relative_rate(te, &mut ye, j);
-                                EventKind::Stick
-                            }
-                            Mode::Slide(s2) if s2 != s => EventKind::Reverse,
-                            Mode::Slide(_) => EventKind::Reverse,
-                        }
-                    }
-                    Mode::Stick => {
-                        let (tau, _) = run.sys.holding_check(te, &ye, j)?;
-                        run.sys.frictions[j].mode = Mode::Slide(if tau > 0.0 { -1 } else { 1 });
-                        EventKind::Slip
-                    }
-                };
-                run.summary.events.push(crate::simulate::Event {
-                    t: te,
-                    joint: run.sys.frictions[j].joint.clone(),
-                    kind,
-                });
-                if run.summary.events.len() > opts.max_events {
-                    return Err(SimError::TooManyEvents {
-                        t: te,
-                        limit: opts.max_events,
-                    });
-                }
-                chattering(&run.summary.events, te, span)?;
-                run.sample(te, &ye)?;
+                switch_at(run, opts, span, te, &mut ye, j)?;
                 t = te;
                 y.copy_from_slice(&ye);
                 stepper.reset();
@@ -448,7 +311,7 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
         }
         run.summary.t_reached = t;
         run.summary.stats = stepper.stats;
-        run.summary.stats.evaluations = run.sys.evaluations;
+        run.summary.stats.evaluations = run.sys.evaluations();
         h = stepper.next_step(h, err);
     }
     // the end point, when the sample grid did not land on it
@@ -458,8 +321,104 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
     }
     run.summary.t_reached = t;
     run.summary.stats = stepper.stats;
-    run.summary.stats.evaluations = run.sys.evaluations;
+    run.summary.stats.evaluations = run.sys.evaluations();
     Ok(())
+}
+
+/// Attempts a step of size `h` from (t, y): the error norm when accepted, `None`
+/// when rejected (with `h` reduced for the next attempt).
+fn attempt(
+    run: &mut Run,
+    stepper: &mut Stepper,
+    opts: &Options,
+    t: f64,
+    y: &[f64],
+    h: &mut f64,
+) -> Result<Option<f64>, SimError> {
+    let err = {
+        let mut f = Rhs { sys: run.sys };
+        stepper.attempt(&mut f, t, y, *h)
+    };
+    let err = match err {
+        Ok(e) if e.is_finite() => e,
+        // a failed evaluation inside a trial step: retry smaller; a genuine
+        // failure persists down to the step-size floor and is reported there
+        Ok(_) | Err(SimError::NotFinite { .. }) | Err(SimError::SingularMassMatrix { .. })
+            if *h > 1e3 * opts.h_min * t.abs().max(1.0) =>
+        {
+            stepper.stats.rejected += 1;
+            *h *= 0.25;
+            return Ok(None);
+        }
+        Ok(_) => {
+            return Err(SimError::NotFinite {
+                what: "the error estimate".into(),
+                t,
+                state: run.sys.describe_state(y),
+            })
+        }
+        Err(e) => return Err(e),
+    };
+    if err > 1.0 {
+        stepper.stats.rejected += 1;
+        *h = stepper.next_step(*h, err);
+        return Ok(None);
+    }
+    Ok(Some(err))
+}
+
+/// The earliest guard that changes sign inside (t, t1] of the step just accepted
+/// (whose end is `stepper.y_new`), located: its time and index.
+fn first_event(
+    sys: &mut System,
+    stepper: &mut Stepper,
+    g_start: &mut [f64],
+    (t, y): (f64, &[f64]),
+    t1: f64,
+) -> Result<Option<(f64, usize)>, SimError> {
+    for (j, g) in g_start.iter_mut().enumerate() {
+        *g = sys.guard(t, y, j)?;
+    }
+    let mut first: Option<(f64, usize)> = None;
+    let dim = stepper.y_new.len();
+    for (j, &g0) in g_start.iter().enumerate() {
+        let g1 = sys.guard(t1, &stepper.y_new, j)?;
+        if g1 < 0.0 {
+            let sys = &mut *sys;
+            let stepper = &mut *stepper;
+            let te = {
+                let mut guard = |c: f64, y: &[f64]| sys.guard(c, y, j);
+                let mut at = |c: f64, out: &mut [f64]| stepper.interpolate(c, out);
+                locate(&mut guard, &mut at, dim, (t, g0.max(0.0)), (t1, g1))?
+            };
+            if first.is_none_or(|(tf, _)| te < tf) {
+                first = Some((te, j));
+            }
+        }
+    }
+    Ok(first)
+}
+
+/// The event of guard `j` at `te` (state `ye`, which a switch may reset): the
+/// mode switched, the event recorded and sampled.
+fn switch_at(
+    run: &mut Run,
+    opts: &Options,
+    span: f64,
+    te: f64,
+    ye: &mut [f64],
+    j: usize,
+) -> Result<(), SimError> {
+    let event: Event = run.sys.switch(te, ye, j)?;
+    run.summary.events.push(event);
+    if run.summary.events.len() > opts.max_events {
+        return Err(SimError::TooManyEvents {
+            t: te,
+            limit: opts.max_events,
+        });
+    }
+    chattering(&run.summary.events, te, span)?;
+    run.sample(te, ye)
 }
 
 /// Accepted steps per window of the stall watch.
@@ -468,9 +427,6 @@ const STALL_WINDOW: u64 = 2000;
 /// A window of steps at whose pace the rest of the run would take more steps than
 /// this is a stall (about a minute of work even for the smallest systems).
 const STALL_STEPS: f64 = 1e8;
-
-/// Friction events within this fraction of the span chatter.
-const STALL_FRACTION: f64 = 1e-6;
 
 /// Watches for integration that takes steps without getting anywhere (a
 /// discontinuous force chattering, a stiff or singular problem), so that it stops
@@ -547,73 +503,4 @@ impl StallWatch {
         self.steps = 0;
         Ok(())
     }
-}
-
-/// Events of friction joints this close together are chattering.
-const CHATTER_EVENTS: usize = 1000;
-
-/// Fails when the last [`CHATTER_EVENTS`] friction events all fell within a
-/// millionth of the simulated span.
-fn chattering(events: &[Event], t: f64, span: f64) -> Result<(), SimError> {
-    if events.len() < CHATTER_EVENTS {
-        return Ok(());
-    }
-    let first = &events[events.len() - CHATTER_EVENTS];
-    let window = t - first.t;
-    if window < STALL_FRACTION * span {
-        return Err(SimError::Chattering {
-            joint: events[events.len() - 1].joint.clone(),
-            t,
-            events: CHATTER_EVENTS,
-            window,
-        });
-    }
-    Ok(())
-}
-
-/// The time in (t0, t1] where guard `j` crosses zero, from the dense output,
-/// by the Illinois variant of regula falsi (to 1e-13 relative in t).
-fn locate(
-    sys: &mut System,
-    stepper: &mut Stepper,
-    t0: f64,
-    t1: f64,
-    j: usize,
-    g0: f64,
-    g1: f64,
-) -> Result<f64, SimError> {
-    let mut y = vec![0.0; stepper.y_new.len()];
-    let (mut a, mut fa, mut b, mut fb) = (t0, g0, t1, g1);
-    let mut side = 0i8;
-    for _ in 0..200 {
-        if (b - a).abs() <= 1e-13 * b.abs().max(1.0) {
-            break;
-        }
-        let mut c = if fa != fb {
-            (a * fb - b * fa) / (fb - fa)
-        } else {
-            0.5 * (a + b)
-        };
-        if !(c > a && c < b) {
-            c = 0.5 * (a + b);
-        }
-        stepper.interpolate(c, &mut y);
-        let fc = guard(sys, c, &y, j)?;
-        if fc < 0.0 {
-            b = c;
-            fb = fc;
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            a = c;
-            fa = fc;
-            if side == 1 {
-                fb *= 0.5;
-            }
-            side = 1;
-        }
-    }
-    Ok(b)
 }

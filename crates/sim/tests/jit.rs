@@ -49,9 +49,9 @@ fn jit_and_interpreter_agree_on_every_example() {
             let mut jit = System::compile(&mut f.model, &d, &settings).expect("compiles");
             jit.use_jit().unwrap_or_else(|e| panic!("{name}: {e}"));
             assert!(jit.is_native());
-            for y in states(&interp.initial, 5) {
-                let a = interp.accelerations(0.4, &y).map(|_| interp.qdd.clone());
-                let b = jit.accelerations(0.4, &y).map(|_| jit.qdd.clone());
+            for y in states(interp.initial(), 5) {
+                let a = interp.accelerations(0.4, &y).map(|_| interp.qdd().to_vec());
+                let b = jit.accelerations(0.4, &y).map(|_| jit.qdd().to_vec());
                 match (a, b) {
                     (Ok(a), Ok(b)) => {
                         let scale = a.iter().fold(1.0f64, |m, v| m.max(v.abs()));

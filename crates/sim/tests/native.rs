@@ -30,7 +30,7 @@ fn native_and_interpreted_evaluations_agree() {
             return;
         }
         assert!(b.is_native() && !a.is_native());
-        let mut y = a.initial.clone();
+        let mut y = a.initial().to_vec();
         y.push(0.0);
         let (mut da, mut db) = (vec![0.0; y.len()], vec![0.0; y.len()]);
         for step in 0..5 {

@@ -47,23 +47,23 @@ fn disagreement(name: &str, text: &str, points: usize) -> f64 {
     let (mut f, d) = derived(name, text);
     let mut dense = compiled(&mut f, &d, RhsChoice::Dense).expect("compiles dense");
     let mut recursive = compiled(&mut f, &d, RhsChoice::Recursive).expect("compiles recursive");
-    assert_eq!(dense.rhs_kind(), "dense");
-    assert_eq!(recursive.rhs_kind(), "recursive");
-    let n = dense.n;
+    assert_eq!(dense.rhs_kind(), sim::RhsKind::Dense);
+    assert_eq!(recursive.rhs_kind(), sim::RhsKind::Recursive);
+    let n = dense.n();
     let mut rng = Rng(n as u64 * 7919 + name.len() as u64);
     let mut worst = 0.0f64;
     for _ in 0..points {
         let t = 2.0 * rng.next().abs();
         let y: Vec<f64> = dense
-            .initial
+            .initial()
             .iter()
             .map(|&v| v + 1.5 * rng.next())
             .chain([0.0])
             .collect();
         dense.accelerations(t, &y).expect("dense evaluates");
         recursive.accelerations(t, &y).expect("recursive evaluates");
-        let scale = dense.qdd.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-        for (a, b) in dense.qdd.iter().zip(&recursive.qdd) {
+        let scale = dense.qdd().iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        for (a, b) in dense.qdd().iter().zip(recursive.qdd()) {
             worst = worst.max((a - b).abs() / scale);
         }
     }
@@ -211,10 +211,11 @@ fn recursive_agrees_with_a_hand_written_dense_chain_up_to_a_hundred_links() {
                 .collect();
             let t = rng.next().abs();
             let y: Vec<f64> = (0..2 * n).map(|_| 1.5 * rng.next()).collect();
-            let mut rhs = sim::Recursive::from_model(&mut f.model, &params).expect("a tree");
+            let rhs = sim::Recursive::from_model(&mut f.model, &params).expect("a tree");
             let inputs: Vec<f64> = std::iter::once(t).chain(y.iter().copied()).collect();
             let mut qdd = vec![0.0; n];
-            rhs.accelerations(&inputs, &mut qdd).expect("evaluates");
+            rhs.accelerations(&mut rhs.scratch(), &inputs, &mut qdd)
+                .expect("evaluates");
             ours.push(qdd);
             let numbers: Vec<String> = std::iter::once(t)
                 .chain(y)
@@ -257,12 +258,12 @@ fn without_the_derivation_energies_reactions_and_power_match_the_dense_system() 
         let light = mech::derive_energies(&mut g.model).expect("energies");
         let mut tree = System::compile_tree(&mut g.model, &light, &Settings::default())
             .expect("compiles without the derivation");
-        let n = dense.n;
-        let joints = dense.joints.len() * dense.reaction_components;
+        let n = dense.n();
+        let joints = dense.joints().len() * dense.reaction_components();
         let mut rng = Rng(name.len() as u64 + 11);
         for _ in 0..10 {
             let t = rng.next().abs();
-            let mut y: Vec<f64> = dense.initial.iter().map(|&v| v + rng.next()).collect();
+            let mut y: Vec<f64> = dense.initial().iter().map(|&v| v + rng.next()).collect();
             y.push(0.0);
             let (mut da, mut ta) = (vec![0.0; 2 * n + 1], vec![0.0; 2 * n + 1]);
             dense.rhs(t, &y, &mut da).expect("dense");
@@ -336,9 +337,9 @@ fn relative_angles_sliders_moments_and_springs_agree_with_the_dense_side() {
     let light = mech::derive_energies(&mut g.model).expect("energies");
     let mut tree =
         System::compile_tree(&mut g.model, &light, &Settings::default()).expect("a tree");
-    let mut y = dense.initial.clone();
+    let mut y = dense.initial().to_vec();
     y.push(0.0);
-    let joints = dense.joints.len() * dense.reaction_components;
+    let joints = dense.joints().len() * dense.reaction_components();
     let (mut dr, mut tr) = (vec![0.0; joints], vec![0.0; joints]);
     dense.accelerations(0.7, &y).expect("dense");
     tree.accelerations(0.7, &y).expect("tree");

@@ -128,10 +128,10 @@ fn heavy_top_precesses_steadily_at_the_closed_form_rate() {
         },
     )
     .unwrap();
-    let mut y = sys.initial.clone();
+    let mut y = sys.initial().to_vec();
     y.push(0.0);
     sys.accelerations(0.0, &y).unwrap();
-    assert!(sys.qdd[1].abs() < 1e-9, "θ̈ = {}", sys.qdd[1]);
+    assert!(sys.qdd()[1].abs() < 1e-9, "θ̈ = {}", sys.qdd()[1]);
     // and the motion keeps θ = θ₀ and φ̇ = the rate
     let s = run(
         "heavy_top",

@@ -1,125 +1,36 @@
 //! # sweep — one model simulated over many parameter values and initial states
 //!
-//! A sweep is a list of runs, each a set of assignments (`k = 60`, `theta = 0.3`:
+//! A sweep is a grid of runs, each a set of assignments (`k = 60`, `theta = 0.3`:
 //! parameters, coordinates or rates), simulated with the same options in
-//! parallel on every core (rayon; no interpreter per run). Every run gives one
-//! [`Outcome`]: the final state, each state's largest magnitude, the energy
-//! balance error, the friction events — or the error that stopped it, with
-//! what it had reached. A failed run is a row like any other; a sweep is never
-//! lost to one.
+//! parallel on every core (rayon). The model is compiled once, with the swept
+//! parameters as program inputs, and every thread runs that one compiled system
+//! through a workspace of its own. Every run gives one [`Outcome`]: the final
+//! state, each state's largest magnitude, the energy balance error, the events —
+//! or the error that stopped it, with what it had reached. A failed run is a
+//! row like any other; a sweep is never lost to one. Outcomes are handed over
+//! in the grid's order as soon as they and all before them are done, so that a
+//! long sweep's rows can be written as it goes.
 //!
 //! ```
-//! let text = "parameter k = 4\ncoordinate x = 1\nparticle p mass 1 at (x, 0)\nspring stiffness k on x\n";
-//! let build = || {
-//!     let mut f = model::read_model("spring.lag", text).map_err(|e| e.to_string())?;
-//!     let d = mech::derive(&mut f.model).map_err(|e| e.to_string())?;
-//!     Ok((f.model, d))
-//! };
-//! let axes = vec![sweep::Axis::parse("k=1,4,9").unwrap()];
-//! let runs = sweep::grid(&axes);
+//! let mut f = pipeline::read("spring.lag", "parameter k = 4\ncoordinate x = 1\nparticle p mass 1 at (x, 0)\nspring stiffness k on x\n").unwrap();
+//! let grid = sweep::Grid::new(vec![sweep::Axis::parse("k=1,4,9").unwrap()]).unwrap();
+//! let request = pipeline::Request { free: grid.parameters(&f.model), ..Default::default() };
+//! let built = pipeline::system(&mut f, &request).unwrap();
 //! let opts = sim::Options { t_end: std::f64::consts::PI, ..Default::default() };
-//! let outcomes = sweep::run(&build, &runs, &opts, &|_| {}).unwrap();
+//! let outcomes = sweep::run(built.system.compiled(), &grid, &opts, &|_| {});
 //! // x = cos(√k t): at t = π, cos(π) = −1, cos(2π) = 1, cos(3π) = −1
 //! for (o, want) in outcomes.iter().zip([-1.0, 1.0, -1.0]) {
 //!     assert!((o.final_state[0] - want).abs() < 1e-6);
 //! }
 //! ```
 
-use mech::{Derivation, Model};
+mod grid;
+
+pub use grid::{Axis, Grid, GridError, Runs, MAX_RUNS};
+
 use rayon::prelude::*;
-use sim::{Options, Settings, Sink};
-
-/// One swept quantity and its values.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Axis {
-    /// A parameter, coordinate or rate name.
-    pub name: String,
-    /// Its values, in order.
-    pub values: Vec<f64>,
-}
-
-impl Axis {
-    /// `name=lo:hi:step` (from lo to hi inclusive, in steps), `name=lo:hi/n` (n
-    /// values evenly spaced, ends included) or `name=v1,v2,…`.
-    ///
-    /// ```
-    /// let a = sweep::Axis::parse("k=10:30:10").unwrap();
-    /// assert_eq!(a.values, vec![10.0, 20.0, 30.0]);
-    /// assert_eq!(sweep::Axis::parse("c=0:1/5").unwrap().values, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
-    /// assert_eq!(sweep::Axis::parse("m=1,2").unwrap().values, vec![1.0, 2.0]);
-    /// assert!(sweep::Axis::parse("k=1:2:0").is_err());
-    /// ```
-    pub fn parse(text: &str) -> Result<Axis, String> {
-        let (name, spec) = text.split_once('=').ok_or_else(|| {
-            format!("`{text}`: write NAME=LOW:HIGH:STEP, NAME=LOW:HIGH/COUNT or NAME=V1,V2,…")
-        })?;
-        let name = name.trim().to_string();
-        let number = |s: &str| -> Result<f64, String> {
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("`{text}`: `{}` is not a finite number", s.trim()))
-        };
-        let values = if let Some((lo, rest)) = spec.split_once(':') {
-            let lo = number(lo)?;
-            if let Some((hi, count)) = rest.split_once('/') {
-                let hi = number(hi)?;
-                let count: usize =
-                    count
-                        .trim()
-                        .parse()
-                        .ok()
-                        .filter(|&c| c >= 2)
-                        .ok_or_else(|| {
-                            format!("`{text}`: the count after `/` is a whole number ≥ 2")
-                        })?;
-                (0..count)
-                    .map(|i| lo + (hi - lo) * i as f64 / (count - 1) as f64)
-                    .collect()
-            } else {
-                let (hi, step) = rest.split_once(':').ok_or_else(|| {
-                    format!("`{text}`: a range is LOW:HIGH:STEP or LOW:HIGH/COUNT")
-                })?;
-                let (hi, step) = (number(hi)?, number(step)?);
-                if step <= 0.0 || hi < lo {
-                    return Err(format!(
-                        "`{text}`: the step must be positive and HIGH at least LOW"
-                    ));
-                }
-                let count = ((hi - lo) / step * (1.0 + 1e-12)).floor() as usize + 1;
-                if count > 10_000_000 {
-                    return Err(format!("`{text}`: {count} values are too many"));
-                }
-                (0..count).map(|i| lo + step * i as f64).collect()
-            }
-        } else {
-            spec.split(',').map(number).collect::<Result<Vec<_>, _>>()?
-        };
-        if name.is_empty() {
-            return Err(format!("`{text}`: the name is missing"));
-        }
-        Ok(Axis { name, values })
-    }
-}
-
-/// Every combination of the axes' values (the last axis varying fastest).
-pub fn grid(axes: &[Axis]) -> Vec<Vec<(String, f64)>> {
-    let mut runs: Vec<Vec<(String, f64)>> = vec![Vec::new()];
-    for a in axes {
-        runs = runs
-            .into_iter()
-            .flat_map(|r| {
-                a.values.iter().map(move |&v| {
-                    let mut r = r.clone();
-                    r.push((a.name.clone(), v));
-                    r
-                })
-            })
-            .collect();
-    }
-    runs
-}
+use sim::{CompiledSystem, Options, Sink};
+use std::sync::Arc;
 
 /// What one run gave.
 #[derive(Clone, Debug, Default)]
@@ -136,14 +47,14 @@ pub struct Outcome {
     pub maxima: Vec<f64>,
     /// max |E − E(0) − W_nc| over the samples.
     pub energy_error: f64,
-    /// Friction events.
+    /// Events (friction switches).
     pub events: usize,
     /// Accepted integration steps.
     pub steps: u64,
 }
 
 /// The names of the state columns (q, then q̇) of a model.
-pub fn state_names(model: &Model) -> Vec<String> {
+pub fn state_names(model: &mech::Model) -> Vec<String> {
     let mut v: Vec<String> = model
         .coordinates
         .iter()
@@ -179,37 +90,37 @@ impl Sink for Extremes {
     }
 }
 
-/// A fresh model and its derivation, for a worker to compile runs from.
-pub type Build<'a> = dyn Fn() -> Result<(Model, Derivation), String> + Sync + 'a;
+/// The first name of `grid` that a run of `compiled` cannot assign (neither a
+/// free parameter nor a coordinate or rate), with the message to show.
+///
+/// ```
+/// let mut f = pipeline::read("m.lag", "parameter k = 4\ncoordinate x = 1\nparticle p mass 1 at (x, 0)\nspring stiffness k on x").unwrap();
+/// let grid = sweep::Grid::new(vec![sweep::Axis::parse("kk=1,2").unwrap()]).unwrap();
+/// let built = pipeline::system(&mut f, &Default::default()).unwrap();
+/// let e = sweep::unknown_name(built.system.compiled(), &grid).unwrap();
+/// assert!(e.contains("`kk` is neither a parameter"), "{e}");
+/// ```
+pub fn unknown_name(compiled: &CompiledSystem, grid: &dyn Runs) -> Option<String> {
+    grid.names()
+        .into_iter()
+        .find(|n| !compiled.assignable(n))
+        .map(|n| format!("`{n}` is neither a parameter nor a coordinate or rate of the model"))
+}
 
-/// Nodes a worker's context may grow by (every run's compilation adds its
-/// substituted expressions) before the worker builds a fresh model.
-const REBUILD_AFTER_NODES: usize = 2_000_000;
-
-/// One run on a worker's model.
-fn run_one(
-    model: &mut Model,
-    d: &Derivation,
-    assignments: &[(String, f64)],
+/// One run of the shared compiled system.
+pub fn run_one(
+    compiled: &Arc<CompiledSystem>,
+    assignments: Vec<(String, f64)>,
     opts: &Options,
 ) -> Outcome {
-    let n = model.coordinates.len();
-    let names = state_names(model);
-    let mut settings = Settings::default();
-    for (name, v) in assignments {
-        if names.contains(name) {
-            settings.initial.push((name.clone(), *v));
-        } else {
-            settings.parameters.push((name.clone(), *v));
-        }
-    }
+    let n = compiled.n();
     let mut outcome = Outcome {
-        assignments: assignments.to_vec(),
+        assignments,
         final_state: vec![f64::NAN; 2 * n],
         maxima: vec![0.0; 2 * n],
         ..Default::default()
     };
-    let mut sys = match sim::System::compile(model, d, &settings) {
+    let mut sys = match sim::System::from_compiled(compiled.clone(), &outcome.assignments) {
         Ok(s) => s,
         Err(e) => {
             outcome.error = Some(e.to_string());
@@ -242,98 +153,126 @@ fn run_one(
     outcome
 }
 
-/// Simulates every run in parallel and returns their outcomes in the runs'
-/// order; `progress` is called with the number of runs finished so far. Fails
-/// only when `build` does (then nothing could run).
+/// Simulates every run of `grid` (a [`Grid`], or a list of assignments) in
+/// parallel on `compiled` and returns their outcomes in order; `progress` is
+/// called with the number of runs finished so far.
 pub fn run(
-    build: &Build,
-    runs: &[Vec<(String, f64)>],
+    compiled: &Arc<CompiledSystem>,
+    grid: &dyn Runs,
     opts: &Options,
     progress: &(dyn Fn(usize) + Sync),
-) -> Result<Vec<Outcome>, String> {
-    // every worker checks the model once up front, so that a bad model is one error
-    let (model, _) = build()?;
-    let known = state_names(&model);
-    let params: Vec<String> = model
-        .parameters
-        .iter()
-        .map(|p| model.cx.symbol(p.symbol).name.clone())
-        .collect();
-    for r in runs {
-        for (name, _) in r {
-            if !known.contains(name) && !params.contains(name) {
-                return Err(format!(
-                    "`{name}` is neither a parameter nor a coordinate or rate of the model"
-                ));
-            }
-        }
-    }
-    drop(model);
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let outcomes = runs
-        .par_iter()
-        .map_init(
-            || build().map(|(m, d)| (m.cx.node_count(), m, d)),
-            |worker, r| {
-                let outcome = match worker {
-                    Ok((base, model, d)) => {
-                        if model.cx.node_count() > *base + REBUILD_AFTER_NODES {
-                            if let Ok(fresh) = build() {
-                                *base = fresh.0.cx.node_count();
-                                (*model, *d) = (fresh.0, fresh.1);
-                            }
-                        }
-                        run_one(model, d, r, opts)
-                    }
-                    Err(e) => Outcome {
-                        assignments: r.clone(),
-                        error: Some(e.clone()),
-                        ..Default::default()
-                    },
-                };
-                let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                progress(k);
-                outcome
-            },
-        )
-        .collect();
-    Ok(outcomes)
+) -> Vec<Outcome> {
+    let mut outcomes = Vec::with_capacity(grid.len());
+    stream(compiled, grid, opts, progress, &mut |o| {
+        outcomes.push(o);
+        Ok(())
+    })
+    .unwrap_or_else(|e: std::convert::Infallible| match e {});
+    outcomes
 }
 
-/// The outcomes as CSV: the assignments' columns, then `status` (`ok` or the
-/// error in quotes), `t_reached`, `final_<state>` and `max_<state>` for every
-/// state component, `energy_error`, `events`, `steps`.
-pub fn to_csv(outcomes: &[Outcome], assigned: &[String], states: &[String]) -> String {
-    let mut s = String::new();
+/// Like [`run`], handing each outcome to `each` in the grid's order as soon as
+/// it and every run before it are done (so that rows can be written as the sweep
+/// goes, and an interrupted sweep keeps what it finished). The first error of
+/// `each` stops the sweep.
+pub fn stream<E: Send>(
+    compiled: &Arc<CompiledSystem>,
+    grid: &dyn Runs,
+    opts: &Options,
+    progress: &(dyn Fn(usize) + Sync),
+    each: &mut dyn FnMut(Outcome) -> Result<(), E>,
+) -> Result<(), E> {
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, Outcome)>();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let total = grid.len();
+    std::thread::scope(|scope| {
+        let done = &done;
+        let stop = &stop;
+        scope.spawn(move || {
+            (0..total).into_par_iter().for_each_with(tx, |tx, k| {
+                if stop.load(std::sync::atomic::Ordering::Relaxed)
+                    || opts
+                        .interrupt
+                        .as_ref()
+                        .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+                {
+                    return;
+                }
+                let outcome = run_one(compiled, grid.assignments(k), opts);
+                let _ = tx.send((k, outcome));
+                let finished = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(finished);
+            });
+        });
+        // the outcomes in order: a run that finishes early waits for those before it
+        let mut pending = std::collections::BTreeMap::new();
+        let mut next = 0usize;
+        for (k, o) in rx {
+            pending.insert(k, o);
+            while let Some(o) = pending.remove(&next) {
+                next += 1;
+                if let Err(e) = each(o) {
+                    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                    return Err(e);
+                }
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The CSV header of a sweep's outcomes: the assignments' columns, then
+/// `status`, `t_reached`, `final_<state>` and `max_<state>` for every state
+/// component, `energy_error`, `events`, `steps`.
+pub fn csv_header(assigned: &[String], states: &[String]) -> String {
     let mut header: Vec<String> = assigned.to_vec();
     header.extend(["status".into(), "t_reached".into()]);
     header.extend(states.iter().map(|x| format!("final_{x}")));
     header.extend(states.iter().map(|x| format!("max_{x}")));
     header.extend(["energy_error".into(), "events".into(), "steps".into()]);
-    s.push_str(&header.join(","));
+    let mut s = header.join(",");
     s.push('\n');
+    s
+}
+
+/// One outcome as a CSV row: `status` is `ok` or the error in quotes.
+pub fn csv_row(o: &Outcome, assigned: &[String]) -> String {
+    let mut row: Vec<String> = assigned
+        .iter()
+        .map(|a| {
+            o.assignments
+                .iter()
+                .find(|(n, _)| n == a)
+                .map_or(String::new(), |(_, v)| format!("{v:?}"))
+        })
+        .collect();
+    row.push(match &o.error {
+        None => "ok".into(),
+        Some(e) => format!("\"{}\"", e.replace('"', "\"\"").replace('\n', " ")),
+    });
+    row.push(format!("{:?}", o.t_reached));
+    row.extend(o.final_state.iter().map(|v| format!("{v:?}")));
+    row.extend(o.maxima.iter().map(|v| format!("{v:?}")));
+    row.push(format!("{:?}", o.energy_error));
+    row.push(o.events.to_string());
+    row.push(o.steps.to_string());
+    let mut s = row.join(",");
+    s.push('\n');
+    s
+}
+
+/// The outcomes as CSV ([`csv_header`] and a [`csv_row`] each).
+pub fn to_csv(outcomes: &[Outcome], assigned: &[String], states: &[String]) -> String {
+    let mut s = csv_header(assigned, states);
     for o in outcomes {
-        let mut row: Vec<String> = assigned
-            .iter()
-            .map(|a| {
-                o.assignments
-                    .iter()
-                    .find(|(n, _)| n == a)
-                    .map_or(String::new(), |(_, v)| format!("{v:?}"))
-            })
-            .collect();
-        row.push(match &o.error {
-            None => "ok".into(),
-            Some(e) => format!("\"{}\"", e.replace('"', "\"\"").replace('\n', " ")),
-        });
-        row.push(format!("{:?}", o.t_reached));
-        row.extend(o.final_state.iter().map(|v| format!("{v:?}")));
-        row.extend(o.maxima.iter().map(|v| format!("{v:?}")));
-        row.push(format!("{:?}", o.energy_error));
-        row.push(o.events.to_string());
-        row.push(o.steps.to_string());
-        s.push_str(&row.join(","));
-        s.push('\n');
+        s.push_str(&csv_row(o, assigned));
     }
     s
+}
+
+/// The worker threads a sweep runs on (rayon's pool: `RAYON_NUM_THREADS` if
+/// set, else every core).
+pub fn threads() -> usize {
+    rayon::current_num_threads()
 }

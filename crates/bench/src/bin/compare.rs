@@ -105,7 +105,7 @@ fn timed_rhs(sys: &mut System, y0: &[f64]) -> f64 {
     per_call(
         || {
             sys.accelerations(0.3, y0).expect("evaluates");
-            std::hint::black_box(&sys.qdd);
+            std::hint::black_box(sys.qdd());
         },
         0.2,
         5,
@@ -155,6 +155,7 @@ fn ours(n: usize) -> Ours {
     // the recursive right-hand side, straight from the model
     let mut f = model::read_model("chain.lag", &text).expect("reads");
     let mut rec = sim::Recursive::from_model(&mut f.model, &[]).expect("the chain is a tree");
+    let mut scratch = rec.scratch();
     o.recursive_ops = rec.program().operation_count();
     let dof = n + 1;
     let mut inputs = vec![0.3];
@@ -162,20 +163,23 @@ fn ours(n: usize) -> Ours {
     let mut qdd = vec![0.0; dof];
     o.recursive_us = per_call(
         || {
-            rec.accelerations(&inputs, &mut qdd).expect("evaluates");
+            rec.accelerations(&mut scratch, &inputs, &mut qdd)
+                .expect("evaluates");
             std::hint::black_box(&qdd);
         },
         0.2,
         5,
     ) * 1e6;
-    rec.accelerations(&inputs, &mut qdd).expect("evaluates");
+    rec.accelerations(&mut scratch, &inputs, &mut qdd)
+        .expect("evaluates");
     o.qdd_at_y0 = qdd.clone();
     if let Ok((_, took)) = rec.use_native() {
         o.recursive_cc_s = Some(took.as_secs_f64());
         o.recursive_native_us = Some(
             per_call(
                 || {
-                    rec.accelerations(&inputs, &mut qdd).expect("evaluates");
+                    rec.accelerations(&mut scratch, &inputs, &mut qdd)
+                        .expect("evaluates");
                     std::hint::black_box(&qdd);
                 },
                 0.2,
@@ -208,13 +212,13 @@ fn ours(n: usize) -> Ours {
     let mut dense = System::compile(&mut f.model, &d, &dense_settings).expect("compiles");
     o.compile_s = Some(t0.elapsed().as_secs_f64());
     o.dense_ops = Some(dense.operation_count());
-    let mut y0 = dense.initial.clone();
+    let mut y0 = dense.initial().to_vec();
     y0.push(0.0);
     o.dense_us = Some(timed_rhs(&mut dense, &y0));
     dense.accelerations(0.3, &y0).expect("evaluates");
     o.dense_vs_recursive = Some(
         dense
-            .qdd
+            .qdd()
             .iter()
             .zip(&o.qdd_at_y0)
             .map(|(a, b)| (a - b).abs())
@@ -240,22 +244,16 @@ fn ours(n: usize) -> Ours {
 /// its derivation with the right-hand side chosen by cost.
 fn simulate_as_simulate_does(text: &str, o: &mut Ours) {
     let opts = simulate_opts();
+    // through the pipeline, as `lagrange simulate` goes
     let compile = || {
-        let mut f = model::read_model("chain.lag", text).expect("reads");
-        let settings = Settings::default();
-        // as `simulate` does (crates/cli/src/simulate.rs, `compile_as_simulate`)
-        if System::prefers_tree(&f.model, settings.rhs) {
-            let d = mech::derive_energies(&mut f.model).expect("derives");
-            if let Ok(sys) = System::compile_tree(&mut f.model, &d, &settings) {
-                return sys;
-            }
-        }
-        let d = mech::derive(&mut f.model).expect("derives");
-        System::compile(&mut f.model, &d, &settings).expect("compiles")
+        let mut f = pipeline::read("chain.lag", text).expect("reads");
+        pipeline::system(&mut f, &Default::default())
+            .expect("builds")
+            .system
     };
     for _ in 0..if o.n <= 20 { 3 } else { 1 } {
         let mut sys = compile();
-        o.auto_kind = Some(sys.rhs_kind());
+        o.auto_kind = Some(sys.rhs_kind().name());
         let mut sink = VecSink::default();
         let t0 = Instant::now();
         let s = sim::simulate(&mut sys, &opts, &mut sink).expect("simulates");
@@ -264,7 +262,9 @@ fn simulate_as_simulate_does(text: &str, o: &mut Ours) {
         o.sim_steps = Some(s.stats.steps);
     }
     let mut sys = compile();
-    if (sys.rhs_kind() == "recursive" || o.n <= DENSE_NATIVE_MAX) && sys.use_native().is_ok() {
+    if (sys.rhs_kind() == sim::RhsKind::Recursive || o.n <= DENSE_NATIVE_MAX)
+        && sys.use_native().is_ok()
+    {
         let mut sink = VecSink::default();
         let t0 = Instant::now();
         sim::simulate(&mut sys, &opts, &mut sink).expect("simulates");
@@ -291,7 +291,7 @@ fn hand_comparison() -> (f64, f64, Option<f64>) {
     let mut interp = System::compile(&mut f.model, &d, &Settings::default()).expect("compiles");
     let mut native = System::compile(&mut f.model, &d, &Settings::default()).expect("compiles");
     let has_native = native.use_native().is_ok();
-    let mut y0 = interp.initial.clone();
+    let mut y0 = interp.initial().to_vec();
     y0.push(0.0);
     let y = [y0[0], y0[1], y0[2], y0[3]];
     let mut acc = [0.0; 2];
@@ -308,7 +308,7 @@ fn hand_comparison() -> (f64, f64, Option<f64>) {
         let a = per_call(
             || {
                 interp.accelerations(0.3, &y0).expect("evaluates");
-                std::hint::black_box(&interp.qdd);
+                std::hint::black_box(interp.qdd());
             },
             0.05,
             3,
@@ -319,7 +319,7 @@ fn hand_comparison() -> (f64, f64, Option<f64>) {
             let b = per_call(
                 || {
                     native.accelerations(0.3, &y0).expect("evaluates");
-                    std::hint::black_box(&native.qdd);
+                    std::hint::black_box(native.qdd());
                 },
                 0.05,
                 3,

@@ -68,14 +68,14 @@ struct Kinematics {
     w: [f64; 3],
 }
 
-/// The compiled recursive right-hand side.
+/// The compiled recursive right-hand side: what every thread shares.
 pub struct Recursive {
     program: Program,
     /// The outputs that change with the state (most of a chain's are constants).
     varying: Vec<(u32, u32)>,
     native: Option<crate::native::MachineCode>,
-    regs: Vec<f64>,
-    out: Vec<f64>,
+    /// The program's outputs with its constants in place (a scratch starts from it).
+    constant_out: Vec<f64>,
     nodes: Vec<NodeLayout>,
     /// The body of each node (an index into the model's bodies).
     bodies: Vec<usize>,
@@ -83,6 +83,13 @@ pub struct Recursive {
     moments: Vec<(usize, usize)>,
     generalized: Vec<(usize, usize)>,
     planar: bool,
+    n: usize,
+}
+
+/// One thread's numbers of the sweeps.
+pub struct SweepScratch {
+    regs: Vec<f64>,
+    out: Vec<f64>,
     kin: Vec<Kinematics>,
     tau: Vec<f64>,
     /// Per-node scratch of the sweeps, for whichever dimension runs.
@@ -153,14 +160,15 @@ impl Recursive {
     /// ```
     /// let text = model::generate::chain(3);
     /// let mut f = model::read_model("chain3.lag", &text).unwrap();
-    /// let mut rhs = sim::Recursive::from_model(&mut f.model, &[]).unwrap();
+    /// let rhs = sim::Recursive::from_model(&mut f.model, &[]).unwrap();
+    /// let mut scratch = rhs.scratch();
     /// // at rest, hanging straight down, nothing moves
     /// let (mut inputs, mut qdd) = (vec![0.0; 9], vec![1.0; 4]);
-    /// rhs.accelerations(&inputs, &mut qdd).unwrap();
+    /// rhs.accelerations(&mut scratch, &inputs, &mut qdd).unwrap();
     /// assert!(qdd.iter().all(|a| a.abs() < 1e-12));
     /// // the cart pushed sideways by the spring: it accelerates back
     /// inputs[1] = 0.1;
-    /// rhs.accelerations(&inputs, &mut qdd).unwrap();
+    /// rhs.accelerations(&mut scratch, &inputs, &mut qdd).unwrap();
     /// assert!(qdd[0] < 0.0);
     /// ```
     pub fn from_model(
@@ -260,17 +268,18 @@ impl Recursive {
             })
             .collect();
         debug_assert_eq!(base, program.output_count());
-        let count = nodes.len();
-        let own: Vec<usize> = nodes.iter().map(|l| l.own.len()).collect();
         // the constant outputs, once (the inputs do not matter to them)
         let mut regs = program.registers();
-        let mut out = vec![0.0; program.output_count()];
-        program.eval(&vec![0.0; program.input_count()], &mut regs, &mut out);
+        let mut constant_out = vec![0.0; program.output_count()];
+        program.eval(
+            &vec![0.0; program.input_count()],
+            &mut regs,
+            &mut constant_out,
+        );
         Recursive {
             native: None,
             varying: program.varying_outputs(),
-            regs,
-            out,
+            constant_out,
             program,
             nodes,
             bodies: tree.nodes.iter().map(|node| node.body).collect(),
@@ -278,10 +287,20 @@ impl Recursive {
             moments,
             generalized,
             planar: tree.planar,
-            kin: vec![Kinematics::default(); count],
-            tau: vec![0.0; n],
-            sweep3: Sweep::new(if tree.planar { &own } else { &[] }),
-            sweep6: Sweep::new(if tree.planar { &[] } else { &own }),
+            n,
+        }
+    }
+
+    /// Scratch for one thread's evaluations.
+    pub fn scratch(&self) -> SweepScratch {
+        let own: Vec<usize> = self.nodes.iter().map(|l| l.own.len()).collect();
+        SweepScratch {
+            regs: self.program.registers(),
+            out: self.constant_out.clone(),
+            kin: vec![Kinematics::default(); self.nodes.len()],
+            tau: vec![0.0; self.n],
+            sweep3: Sweep::new(if self.planar { &own } else { &[] }),
+            sweep6: Sweep::new(if self.planar { &[] } else { &own }),
         }
     }
 
@@ -297,6 +316,7 @@ impl Recursive {
 
     /// Runs the local laws as machine code from the system C compiler.
     pub fn use_native(&mut self) -> Result<(String, std::time::Duration), String> {
+        // the constants sit in `constant_out`; machine code writes every output
         let native = crate::native::NativeProgram::build(&self.program)?;
         let built = (native.compiler.clone(), native.compile_time);
         self.native = Some(crate::native::MachineCode::C(native));
@@ -318,23 +338,25 @@ impl Recursive {
 
     /// q̈ at `inputs` = `[t, q…, q̇…]`. Allocates nothing.
     pub fn accelerations(
-        &mut self,
+        &self,
+        s: &mut SweepScratch,
         inputs: &[f64],
         qdd: &mut [f64],
     ) -> Result<(), NotPositiveDefinite> {
-        self.evaluate(inputs, qdd, false)
+        self.evaluate(s, inputs, qdd, false)
     }
 
     /// The kinetic energy Σ ½ (m v·v + ω·I ω) at `inputs` (and q̈ into `qdd`).
     pub fn kinetic_energy(
-        &mut self,
+        &self,
+        s: &mut SweepScratch,
         inputs: &[f64],
         qdd: &mut [f64],
     ) -> Result<f64, NotPositiveDefinite> {
-        self.evaluate(inputs, qdd, false)?;
+        self.evaluate(s, inputs, qdd, false)?;
         let mut t = 0.0;
-        for (layout, k) in self.nodes.iter().zip(&self.kin) {
-            let o = &self.out[layout.base..];
+        for (layout, k) in self.nodes.iter().zip(&s.kin) {
+            let o = &s.out[layout.base..];
             let mass = o[Block::MASS];
             let inertia = mat3(o, Block::INERTIA);
             let w_body = mat_vec(&transpose(&k.rot), k.w);
@@ -350,16 +372,17 @@ impl Recursive {
     /// joint — Σ over the body's subtree of m a minus the applied forces — at
     /// `inputs`, into `out[body]` (after which `qdd` holds q̈).
     pub fn joint_forces(
-        &mut self,
+        &self,
+        s: &mut SweepScratch,
         inputs: &[f64],
         qdd: &mut [f64],
         out: &mut [[f64; 3]],
     ) -> Result<(), NotPositiveDefinite> {
-        self.evaluate(inputs, qdd, true)?;
+        self.evaluate(s, inputs, qdd, true)?;
         let forces = if self.planar {
-            &self.sweep3.force
+            &s.sweep3.force
         } else {
-            &self.sweep6.force
+            &s.sweep6.force
         };
         for (&b, f) in self.bodies.iter().zip(forces) {
             out[b] = *f;
@@ -368,34 +391,35 @@ impl Recursive {
     }
 
     fn evaluate(
-        &mut self,
+        &self,
+        s: &mut SweepScratch,
         inputs: &[f64],
         qdd: &mut [f64],
         with_forces: bool,
     ) -> Result<(), NotPositiveDefinite> {
         match &self.native {
-            Some(native) => native.eval_all(inputs, &mut self.out),
+            Some(native) => native.eval_all(inputs, &mut s.out),
             None => self
                 .program
-                .eval_varying(inputs, &mut self.regs, &mut self.out, &self.varying),
+                .eval_varying(inputs, &mut s.regs, &mut s.out, &self.varying),
         }
-        for v in self.tau.iter_mut() {
+        for v in s.tau.iter_mut() {
             *v = 0.0;
         }
         for &(k, slot) in &self.generalized {
-            self.tau[k] += self.out[slot];
+            s.tau[k] += s.out[slot];
         }
         let shared = Shared {
-            out: &self.out,
+            out: &s.out,
             nodes: &self.nodes,
             forces: &self.forces,
             moments: &self.moments,
-            tau: &self.tau,
+            tau: &s.tau,
         };
         if self.planar {
-            shared.sweep(&mut self.kin, &mut self.sweep3, qdd, with_forces)
+            shared.sweep(&mut s.kin, &mut s.sweep3, qdd, with_forces)
         } else {
-            shared.sweep(&mut self.kin, &mut self.sweep6, qdd, with_forces)
+            shared.sweep(&mut s.kin, &mut s.sweep6, qdd, with_forces)
         }
     }
 }
@@ -578,11 +602,22 @@ impl Shared<'_> {
         qdd: &mut [f64],
         with_forces: bool,
     ) -> Result<(), NotPositiveDefinite> {
-        let o = self.out;
         for a in sw.applied.iter_mut() {
             *a = [0.0; 3];
         }
-        // outward: kinematics, X, S, c, and each body's own inertia and bias force
+        self.outward(kin, sw);
+        self.loads(kin, sw);
+        self.inward(sw)?;
+        self.accelerations(sw, qdd);
+        if with_forces {
+            self.joint_forces(sw);
+        }
+        Ok(())
+    }
+
+    /// Outward: kinematics, X, S, c, and each body's own inertia and bias force.
+    fn outward<const D: usize>(&self, kin: &mut [Kinematics], sw: &mut Sweep<D>) {
+        let o = self.out;
         for (i, layout) in self.nodes.iter().enumerate() {
             let k = layout.own.len();
             let block = Block { k };
@@ -595,78 +630,13 @@ impl Shared<'_> {
                 planar_node(o, &block, layout.relative, &parent, &mut kin[i], sw, i);
                 continue;
             }
-            // spatial from here on
-            let [va, vb, vw] = [0, 1, 2].map(|w| block.vector(w));
-            let (a, a_rate, a_bias) = (vec3(o, va), vec3(o, va + 3), vec3(o, va + 6));
-            let (b, b_rate, b_bias) = (vec3(o, vb), vec3(o, vb + 3), vec3(o, vb + 6));
-            let (w_local, w_bias) = (vec3(o, vw), vec3(o, vw + 3));
-            let m = mat3(o, block.matrix());
-            let pr = &parent.rot;
-            let (rot, w, c_w) = if layout.relative {
-                let wl = mat_vec(pr, w_local);
-                (
-                    mat_mul(pr, &m),
-                    add(parent.w, wl),
-                    add(cross(parent.w, wl), mat_vec(pr, w_bias)),
-                )
-            } else {
-                (m, w_local, w_bias)
-            };
-            let e1 = mat_vec(pr, a);
-            let e2 = mat_vec(&rot, b);
-            let a_dot = mat_vec(pr, a_rate);
-            let b_dot = mat_vec(&rot, b_rate);
-            let v = add(
-                add(parent.v, cross(parent.w, e1)),
-                add(a_dot, add(cross(w, e2), b_dot)),
-            );
-            kin[i] = Kinematics {
-                r: add(parent.r, add(e1, e2)),
-                rot,
-                v,
-                w,
-            };
-            let c_v = add(
-                add(
-                    cross(parent.w, cross(parent.w, e1)),
-                    add(scale(2.0, cross(parent.w, a_dot)), mat_vec(pr, a_bias)),
-                ),
-                add(
-                    add(cross(c_w, e2), cross(w, cross(w, e2))),
-                    add(scale(2.0, cross(w, b_dot)), mat_vec(&rot, b_bias)),
-                ),
-            );
-            sw.c[i] = project(c_v, c_w);
-            // X: a = a_p + α_p × E, α = κ α_p
-            let kappa = if layout.relative { 1.0 } else { 0.0 };
-            sw.x[i] = Transfer {
-                e: add(e1, scale(kappa, e2)),
-                kappa,
-            };
-            // S, column by column
-            for col in 0..k {
-                let ja = vec3(o, va + 9 + 3 * col);
-                let jb = vec3(o, vb + 9 + 3 * col);
-                let jw = vec3(o, vw + 9 + 3 * col);
-                let j = if layout.relative { mat_vec(pr, jw) } else { jw };
-                let lin = add(add(mat_vec(pr, ja), mat_vec(&rot, jb)), cross(j, e2));
-                sw.s[sw.cols[i] + col] = project(lin, j);
-            }
-            // the body's inertia at its mass centre, ground axes
-            let mass = o[Block::MASS];
-            let ia = &mut sw.ia[i];
-            *ia = [[0.0; D]; D];
-            let inertia = mat3(o, Block::INERTIA);
-            let ig = mat_mul(&mat_mul(&rot, &inertia), &transpose(&rot));
-            for r in 0..3 {
-                ia[r][r] = mass;
-                for c in 0..3 {
-                    ia[3 + r][3 + c] = ig[r][c];
-                }
-            }
-            sw.pa[i] = project([0.0; 3], cross(w, mat_vec(&ig, w)));
+            spatial_node(o, &block, layout, &parent, &mut kin[i], sw, i);
         }
-        // the applied loads, against the bias forces
+    }
+
+    /// The applied loads, against the bias forces.
+    fn loads<const D: usize>(&self, kin: &[Kinematics], sw: &mut Sweep<D>) {
+        let o = self.out;
         for f in self.forces {
             let force = vec3(o, f.force);
             let moment = match f.arm {
@@ -687,7 +657,10 @@ impl Shared<'_> {
                 sw.pa[node][j] -= load[j];
             }
         }
-        // inward: articulated inertias
+    }
+
+    /// Inward: articulated inertias.
+    fn inward<const D: usize>(&self, sw: &mut Sweep<D>) -> Result<(), NotPositiveDefinite> {
         for i in (0..self.nodes.len()).rev() {
             let layout = &self.nodes[i];
             let k = layout.own.len();
@@ -774,7 +747,11 @@ impl Shared<'_> {
                 sw.pa[p][a] += xp[a];
             }
         }
-        // outward: accelerations
+        Ok(())
+    }
+
+    /// Outward again: the accelerations.
+    fn accelerations<const D: usize>(&self, sw: &mut Sweep<D>, qdd: &mut [f64]) {
         for (i, layout) in self.nodes.iter().enumerate() {
             let k = layout.own.len();
             let (c0, q0) = (sw.cols[i], sw.squares[i]);
@@ -810,29 +787,112 @@ impl Shared<'_> {
             }
             sw.acc[i] = acc;
         }
-        if with_forces {
-            // inward: Σ over each subtree of m a − F_applied
-            for f in sw.force.iter_mut() {
-                *f = [0.0; 3];
-            }
-            for i in (0..self.nodes.len()).rev() {
-                let layout = &self.nodes[i];
-                let mass = o[layout.base + Block::MASS];
-                let a = sw.acc[i];
-                let lin = if D == 3 {
-                    [a[0], a[1], 0.0]
-                } else {
-                    [a[0], a[1], a[2]]
-                };
-                let own = add(scale(mass, lin), sw.applied[i]);
-                sw.force[i] = add(sw.force[i], own);
-                if let Some(p) = layout.parent {
-                    sw.force[p] = add(sw.force[p], sw.force[i]);
-                }
+    }
+
+    /// Inward: Σ over each subtree of m a − F_applied, the force through each joint.
+    fn joint_forces<const D: usize>(&self, sw: &mut Sweep<D>) {
+        let o = self.out;
+        for f in sw.force.iter_mut() {
+            *f = [0.0; 3];
+        }
+        for i in (0..self.nodes.len()).rev() {
+            let layout = &self.nodes[i];
+            let mass = o[layout.base + Block::MASS];
+            let a = sw.acc[i];
+            let lin = if D == 3 {
+                [a[0], a[1], 0.0]
+            } else {
+                [a[0], a[1], a[2]]
+            };
+            let own = add(scale(mass, lin), sw.applied[i]);
+            sw.force[i] = add(sw.force[i], own);
+            if let Some(p) = layout.parent {
+                sw.force[p] = add(sw.force[p], sw.force[i]);
             }
         }
-        Ok(())
     }
+}
+
+/// The outward pass of one node of a spatial model.
+fn spatial_node<const D: usize>(
+    o: &[f64],
+    block: &Block,
+    layout: &NodeLayout,
+    parent: &Kinematics,
+    kin: &mut Kinematics,
+    sw: &mut Sweep<D>,
+    i: usize,
+) {
+    let k = layout.own.len();
+    let [va, vb, vw] = [0, 1, 2].map(|w| block.vector(w));
+    let (a, a_rate, a_bias) = (vec3(o, va), vec3(o, va + 3), vec3(o, va + 6));
+    let (b, b_rate, b_bias) = (vec3(o, vb), vec3(o, vb + 3), vec3(o, vb + 6));
+    let (w_local, w_bias) = (vec3(o, vw), vec3(o, vw + 3));
+    let m = mat3(o, block.matrix());
+    let pr = &parent.rot;
+    let (rot, w, c_w) = if layout.relative {
+        let wl = mat_vec(pr, w_local);
+        (
+            mat_mul(pr, &m),
+            add(parent.w, wl),
+            add(cross(parent.w, wl), mat_vec(pr, w_bias)),
+        )
+    } else {
+        (m, w_local, w_bias)
+    };
+    let e1 = mat_vec(pr, a);
+    let e2 = mat_vec(&rot, b);
+    let a_dot = mat_vec(pr, a_rate);
+    let b_dot = mat_vec(&rot, b_rate);
+    let v = add(
+        add(parent.v, cross(parent.w, e1)),
+        add(a_dot, add(cross(w, e2), b_dot)),
+    );
+    *kin = Kinematics {
+        r: add(parent.r, add(e1, e2)),
+        rot,
+        v,
+        w,
+    };
+    let c_v = add(
+        add(
+            cross(parent.w, cross(parent.w, e1)),
+            add(scale(2.0, cross(parent.w, a_dot)), mat_vec(pr, a_bias)),
+        ),
+        add(
+            add(cross(c_w, e2), cross(w, cross(w, e2))),
+            add(scale(2.0, cross(w, b_dot)), mat_vec(&rot, b_bias)),
+        ),
+    );
+    sw.c[i] = project(c_v, c_w);
+    // X: a = a_p + α_p × E, α = κ α_p
+    let kappa = if layout.relative { 1.0 } else { 0.0 };
+    sw.x[i] = Transfer {
+        e: add(e1, scale(kappa, e2)),
+        kappa,
+    };
+    // S, column by column
+    for col in 0..k {
+        let ja = vec3(o, va + 9 + 3 * col);
+        let jb = vec3(o, vb + 9 + 3 * col);
+        let jw = vec3(o, vw + 9 + 3 * col);
+        let j = if layout.relative { mat_vec(pr, jw) } else { jw };
+        let lin = add(add(mat_vec(pr, ja), mat_vec(&rot, jb)), cross(j, e2));
+        sw.s[sw.cols[i] + col] = project(lin, j);
+    }
+    // the body's inertia at its mass centre, ground axes
+    let mass = o[Block::MASS];
+    let ia = &mut sw.ia[i];
+    *ia = [[0.0; D]; D];
+    let inertia = mat3(o, Block::INERTIA);
+    let ig = mat_mul(&mat_mul(&rot, &inertia), &transpose(&rot));
+    for r in 0..3 {
+        ia[r][r] = mass;
+        for c in 0..3 {
+            ia[3 + r][3 + c] = ig[r][c];
+        }
+    }
+    sw.pa[i] = project([0.0; 3], cross(w, mat_vec(&ig, w)));
 }
 
 /// The outward pass of one node of a planar model, in two dimensions: the same

@@ -1,0 +1,408 @@
+//! What one thread's evaluations of a [`CompiledSystem`] write: the program
+//! inputs and registers, the factorizations' scratch, q̈, λ, the friction modes,
+//! the counters (Pinocchio's `Data`). A run owns one; a sweep has one per thread
+//! and run over a single shared compiled system.
+
+use crate::compiled::CompiledSystem;
+use crate::constraints::ConstraintScratch;
+use crate::dynamics::augmented::{self, AugmentedScratch, Locks};
+use crate::dynamics::dense::DenseScratch;
+use crate::dynamics::recursive::SweepScratch;
+use crate::dynamics::Dynamics;
+use crate::error::{SetupError, SimError};
+use crate::friction::{FrictionState, Mode};
+use crate::linalg::Singular;
+use crate::outputs::OutputScratch;
+use crate::slots::Slots;
+
+/// One thread's numbers for a compiled system.
+pub struct Workspace {
+    /// The program inputs, laid out by [`Slots`].
+    pub(crate) inputs: Vec<f64>,
+    dense: Option<DenseScratch>,
+    sweeps: Option<SweepScratch>,
+    augmented: AugmentedScratch,
+    pub(crate) constraints: Option<ConstraintScratch>,
+    pub(crate) friction: FrictionState,
+    outputs: OutputScratch,
+    /// q̈ of the last evaluation.
+    pub(crate) qdd: Vec<f64>,
+    /// The run's initial state (q, q̇), consistent with the constraints.
+    pub(crate) initial: Vec<f64>,
+    /// Right-hand-side evaluations so far.
+    pub(crate) evaluations: u64,
+}
+
+impl Workspace {
+    /// A workspace for a run of `c` with `assignments`: values of the free
+    /// parameters and initial values of coordinates or rates (`theta`,
+    /// `theta_dot`), each in its declared unit. The initial state is made
+    /// consistent with the constraints; the run's values are held to the model's
+    /// value rules.
+    pub fn new(c: &CompiledSystem, assignments: &[(String, f64)]) -> Result<Workspace, SetupError> {
+        let slots = c.slots;
+        let mut inputs = vec![0.0; slots.len()];
+        let mut given_state = Vec::new();
+        let free = &c.names;
+        for (p, default) in free.free_defaults.iter().enumerate() {
+            inputs[slots.parameter(p)] = *default;
+        }
+        for (name, v) in assignments {
+            if !v.is_finite() {
+                return Err(SetupError::NotFinite {
+                    what: format!("the value given for `{name}` ({v})"),
+                });
+            }
+            if let Some(p) = free.free.iter().position(|f| f == name) {
+                inputs[slots.parameter(p)] = v * free.free_to_si[p];
+            } else if let Some(i) = c.prologue.state_names().iter().position(|s| s == name) {
+                given_state.push((i, v * free.coordinate_to_si[i % slots.coordinates]));
+            } else if free.parameters.contains(name) {
+                return Err(SetupError::UnknownName {
+                    name: name.clone(),
+                    what: "a free parameter",
+                    hint: "; it was folded into the compiled system: compile with it free to vary it per run".into(),
+                });
+            } else {
+                let mut known = free.free.clone();
+                known.extend(c.prologue.state_names().iter().cloned());
+                return Err(crate::bind::unknown(
+                    name,
+                    "a parameter, coordinate or rate",
+                    &known,
+                ));
+            }
+        }
+        for (p, name) in free.free.iter().enumerate() {
+            if inputs[slots.parameter(p)].is_nan() {
+                return Err(SetupError::MissingValue { name: name.clone() });
+            }
+        }
+        let start = c.prologue.start(&inputs)?;
+        let mut initial = start.initial;
+        let mut given = c.prologue.given.clone();
+        for (i, v) in given_state {
+            initial[i] = v;
+            given[i] = true;
+        }
+        let n = slots.coordinates;
+        let mut w = Workspace {
+            dense: c.dynamics.dense().map(|d| {
+                let mut s = d.scratch();
+                d.prime(&mut s, &inputs);
+                s
+            }),
+            sweeps: match &c.dynamics {
+                Dynamics::Recursive { sweeps, .. } => Some(sweeps.scratch()),
+                Dynamics::Dense(_) => None,
+            },
+            augmented: AugmentedScratch::new(n, slots.multipliers, slots.frictions),
+            constraints: c.constraints.as_ref().map(|s| s.scratch()),
+            friction: c
+                .friction
+                .as_ref()
+                .map_or_else(FrictionState::none, |f| f.state(&start.capacities)),
+            outputs: c.outputs.scratch(),
+            qdd: vec![0.0; n],
+            initial: Vec::new(),
+            evaluations: 0,
+            inputs,
+        };
+        if let (Some(set), Some(cs)) = (&c.constraints, &mut w.constraints) {
+            if !c.unconstrained_start {
+                crate::constraints::make_consistent(set, cs, &mut w.inputs, &given, &mut initial)?;
+            }
+        }
+        w.initial = initial;
+        Ok(w)
+    }
+
+    /// The run's initial state (q, q̇).
+    pub fn initial(&self) -> &[f64] {
+        &self.initial
+    }
+
+    /// q̈ of the last evaluation.
+    pub fn qdd(&self) -> &[f64] {
+        &self.qdd
+    }
+
+    /// Right-hand-side evaluations so far.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
+    /// Writes t and the state (q, q̇) into the program inputs.
+    pub(crate) fn load_state(&mut self, c: &CompiledSystem, t: f64, y: &[f64]) {
+        self.inputs[Slots::TIME] = t;
+        self.inputs[c.slots.state()].copy_from_slice(&y[..2 * c.n()]);
+    }
+
+    /// The error for a singular or indefinite M at (t, y).
+    fn singular(&self, c: &CompiledSystem, t: f64, y: &[f64], negative: bool) -> SimError {
+        let state = describe_state(c, y);
+        if negative {
+            SimError::NotPositiveDefinite { t, state }
+        } else {
+            SimError::SingularMassMatrix { t, state }
+        }
+    }
+
+    /// Solves for q̈ (and the holding efforts of stuck joints, and λ) at (t, y)
+    /// with the current modes and sign assumptions.
+    fn solve_accelerations(
+        &mut self,
+        c: &CompiledSystem,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), SimError> {
+        let n = c.n();
+        if let (Dynamics::Recursive { sweeps, .. }, Some(s)) = (&c.dynamics, &mut self.sweeps) {
+            self.inputs[Slots::TIME] = t;
+            self.inputs[c.slots.state()].copy_from_slice(&y[..2 * n]);
+            return sweeps
+                .accelerations(s, &self.inputs, &mut self.qdd)
+                .map_err(|e| self.singular(c, t, y, e.negative));
+        }
+        let (Some(dense), Some(ds)) = (c.dynamics.dense(), &mut self.dense) else {
+            unreachable!("a system without sweeps has dense equations")
+        };
+        let k = self.friction.len();
+        if k == 0 {
+            dense.evaluate_state(ds, &mut self.inputs, t, y);
+        } else {
+            self.load_friction_slots(c);
+            let ds = self.dense.as_mut().unwrap_or_else(|| unreachable!());
+            dense.evaluate(ds, &self.inputs);
+        }
+        let stuck = self.friction.modes.contains(&Mode::Stick);
+        if !stuck && self.constraints.is_none() {
+            let ds = self.dense.as_mut().unwrap_or_else(|| unreachable!());
+            return dense
+                .solve(ds, &mut self.qdd, k > 0)
+                .map_err(|e| self.singular(c, t, y, e.negative));
+        }
+        if stuck {
+            self.eval_locks(c);
+        }
+        if let (Some(set), Some(cs)) = (&c.constraints, &mut self.constraints) {
+            self.inputs[Slots::TIME] = t;
+            self.inputs[c.slots.state()].copy_from_slice(&y[..2 * n]);
+            set.eval(cs, &self.inputs);
+        }
+        let ds = self.dense.as_ref().unwrap_or_else(|| unreachable!());
+        let locks = Locks {
+            lock_out: &self.friction.lock_out,
+            modes: &self.friction.modes,
+        };
+        let solved = augmented::solve(
+            &mut self.augmented,
+            n,
+            &ds.mf,
+            self.constraints.as_mut(),
+            &locks,
+            &mut self.qdd,
+            &mut self.friction.holding,
+        );
+        solved.map_err(|_: Singular| self.singular(c, t, y, false))?;
+        if let Some(cs) = &self.constraints {
+            // the normal forces, reactions and power that involve them read λ here
+            self.inputs[c.slots.multipliers()].copy_from_slice(&cs.lambda);
+        }
+        Ok(())
+    }
+
+    /// Solves the dynamics at (t, y): q̈ consistent with the friction modes (the
+    /// sign of N for the lecture's model, |R| for the journal bearing).
+    pub fn accelerations(&mut self, c: &CompiledSystem, t: f64, y: &[f64]) -> Result<(), SimError> {
+        self.evaluations += 1;
+        if self.friction.len() == 0 {
+            return self.solve_accelerations(c, t, y);
+        }
+        self.load_state(c, t, y);
+        // the joint whose normal force (or its sign) was still changing
+        let mut unsettled = 0;
+        for _ in 0..60 {
+            self.solve_accelerations(c, t, y)?;
+            self.eval_normals(c);
+            match self.settle_normals(c) {
+                None => return Ok(()),
+                Some(j) => unsettled = j,
+            }
+        }
+        let joint = c
+            .friction
+            .as_ref()
+            .map_or_else(String::new, |f| f.joints[unsettled].clone());
+        Err(SimError::InconsistentFriction { joint, t })
+    }
+
+    /// The ODE right-hand side: y = [q, q̇, W_nc], ẏ = [q̇, q̈, P_nc].
+    pub fn rhs(
+        &mut self,
+        c: &CompiledSystem,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+    ) -> Result<(), SimError> {
+        let n = c.n();
+        self.accelerations(c, t, y)?;
+        dy[..n].copy_from_slice(&y[n..2 * n]);
+        dy[n..2 * n].copy_from_slice(&self.qdd);
+        dy[2 * n] = self.power(c);
+        if let Some(cs) = &self.constraints {
+            dy[2 * n] += cs.power(&y[n..2 * n]);
+        }
+        if let Some(bad) = dy.iter().position(|v| !v.is_finite()) {
+            let what = if bad < n {
+                format!("the rate of `{}`", c.names.coordinates[bad])
+            } else if bad < 2 * n {
+                format!("the acceleration of `{}`", c.names.coordinates[bad - n])
+            } else {
+                "the power of the nonconservative forces".to_string()
+            };
+            return Err(SimError::NotFinite {
+                what,
+                t,
+                state: describe_state(c, y),
+            });
+        }
+        Ok(())
+    }
+
+    /// The power of the nonconservative forces at the state and q̈ just solved:
+    /// the dense program's second stage where it has one, else its own program.
+    fn power(&mut self, c: &CompiledSystem) -> f64 {
+        if let (Dynamics::Dense(dense), Some(ds)) = (&c.dynamics, &mut self.dense) {
+            if dense.power_in_main {
+                return dense.power(ds);
+            }
+        }
+        let mut p = [0.0];
+        if self.friction.len() > 0 {
+            self.inputs[c.slots.accelerations()].copy_from_slice(&self.qdd);
+        }
+        c.outputs
+            .power
+            .eval(&self.inputs, &mut self.outputs.power, &mut p);
+        p[0]
+    }
+
+    /// T and V at (t, y).
+    pub fn energies(&mut self, c: &CompiledSystem, t: f64, y: &[f64]) -> (f64, f64) {
+        self.load_state(c, t, y);
+        let mut out = [0.0; 2];
+        c.outputs
+            .energy
+            .eval(&self.inputs, &mut self.outputs.energy, &mut out);
+        if c.outputs.tree_only {
+            if let (Dynamics::Recursive { sweeps, .. }, Some(s)) = (&c.dynamics, &mut self.sweeps) {
+                out[0] = sweeps
+                    .kinetic_energy(s, &self.inputs, &mut self.qdd)
+                    .unwrap_or(f64::NAN);
+            }
+        }
+        (out[0], out[1])
+    }
+
+    /// Joint reactions (`reaction_components` per joint) for the last solved q̈
+    /// at (t, y).
+    pub fn reaction_forces(&mut self, c: &CompiledSystem, t: f64, y: &[f64], out: &mut [f64]) {
+        self.load_state(c, t, y);
+        if c.outputs.tree_only {
+            let comps = c.outputs.reaction_components;
+            if let (Dynamics::Recursive { sweeps, .. }, Some(s)) = (&c.dynamics, &mut self.sweeps) {
+                let forces = &mut self.outputs.body_forces;
+                let ok = sweeps
+                    .joint_forces(s, &self.inputs, &mut self.qdd, forces)
+                    .is_ok();
+                for (j, &body) in c.outputs.joint_children.iter().enumerate() {
+                    let f = if ok { forces[body] } else { [f64::NAN; 3] };
+                    out[j * comps..(j + 1) * comps].copy_from_slice(&f[..comps]);
+                }
+            }
+            return;
+        }
+        self.inputs[c.slots.accelerations()].copy_from_slice(&self.qdd);
+        c.outputs
+            .reactions
+            .eval(&self.inputs, &mut self.outputs.reactions, out);
+    }
+
+    /// x, y and z of every body's mass centre at configuration `q`, time `t`.
+    pub fn body_positions(&mut self, c: &CompiledSystem, t: f64, q: &[f64], out: &mut [f64]) {
+        let n = c.n();
+        self.inputs[Slots::TIME] = t;
+        self.inputs[1..1 + n].copy_from_slice(&q[..n]);
+        c.outputs
+            .positions
+            .eval(&self.inputs, &mut self.outputs.positions, out);
+    }
+
+    /// M at configuration `q` and time `t` (row-major into `out`, n² values),
+    /// with every friction joint sliding forward; `false` when the system has no
+    /// dense equations (a tree simulated without the Lagrange derivation).
+    pub fn mass_matrix(&mut self, c: &CompiledSystem, t: f64, q: &[f64], out: &mut [f64]) -> bool {
+        let n = c.n();
+        let (Some(dense), Some(ds)) = (c.dynamics.dense(), &mut self.dense) else {
+            return false;
+        };
+        let keep = c.slots.parameters().start;
+        self.inputs[..keep].iter_mut().for_each(|v| *v = 0.0);
+        self.inputs[Slots::TIME] = t;
+        self.inputs[1..1 + n].copy_from_slice(&q[..n]);
+        for j in 0..c.slots.frictions {
+            self.inputs[c.slots.direction(j)] = 1.0;
+        }
+        dense.mass_matrix(ds, &self.inputs, out);
+        true
+    }
+
+    /// λ of the last evaluation and the residuals at (t, y), per constraint:
+    /// `out` gets λ₁, g₁, λ₂, g₂, …
+    pub fn constraint_values(&mut self, c: &CompiledSystem, t: f64, y: &[f64], out: &mut Vec<f64>) {
+        if let (Some(set), Some(cs)) = (&c.constraints, &mut self.constraints) {
+            self.inputs[Slots::TIME] = t;
+            self.inputs[c.slots.state()].copy_from_slice(&y[..2 * c.n()]);
+            set.eval(cs, &self.inputs);
+            for k in 0..cs.len() {
+                out.push(cs.lambda[k]);
+                out.push(cs.residual(k));
+            }
+        }
+    }
+
+    /// Projects (t, y) back onto the constraints when it has drifted; returns
+    /// whether it moved the state.
+    pub fn project(&mut self, c: &CompiledSystem, t: f64, y: &mut [f64]) -> bool {
+        match (&c.constraints, &mut self.constraints) {
+            (Some(set), Some(cs)) => crate::constraints::project(set, cs, &mut self.inputs, t, y),
+            _ => false,
+        }
+    }
+
+    /// The signs (−1, 0, 1) of the arguments of the sign(…) and abs(…) terms at (t, y).
+    pub fn switch_signs(&mut self, c: &CompiledSystem, t: f64, y: &[f64], out: &mut [f64]) {
+        self.load_state(c, t, y);
+        c.outputs
+            .switches
+            .eval(&self.inputs, &mut self.outputs.switches, out);
+        for v in out.iter_mut() {
+            *v = sym::sign(*v);
+        }
+    }
+}
+
+/// The state as `name = value` pairs, for error messages.
+pub(crate) fn describe_state(c: &CompiledSystem, y: &[f64]) -> String {
+    let n = c.n();
+    let names = &c.names.coordinates;
+    let mut parts = Vec::with_capacity(2 * n);
+    for (q, v) in names.iter().zip(&y[..n]) {
+        parts.push(format!("{q} = {v}"));
+    }
+    for (q, v) in names.iter().zip(&y[n..2 * n]) {
+        parts.push(format!("{q}_dot = {v}"));
+    }
+    parts.join(", ")
+}
