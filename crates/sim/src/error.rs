@@ -65,7 +65,7 @@ fn advice(stiff_solver: bool) -> &'static str {
     if stiff_solver {
         "the equations may be singular or discontinuous here"
     } else {
-        "the problem may be stiff (try --method ros2) or singular"
+        "the problem may be stiff (try --method radau5) or singular"
     }
 }
 

@@ -52,7 +52,7 @@ pub use dynamics::{Choice, NotPositiveDefinite, Recursive, RhsChoice, RhsKind, T
 pub use error::{SetupError, SimError};
 pub use events::{Event, EventKind, Hybrid};
 pub use friction::Mode;
-pub use integrate::{Method, OdeRhs, Stats, Stepper};
+pub use integrate::{Method, OdeRhs, Stats, Stepper, StopReason};
 pub use jit::JitProgram;
 pub use linalg::{cholesky_solve, lu_solve, Singular};
 pub use native::NativeProgram;

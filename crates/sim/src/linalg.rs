@@ -166,6 +166,165 @@ pub fn lu_solve(
     Ok(())
 }
 
+/// Factors A = P L U in place by partial pivoting, for solving with the same
+/// matrix many times ([`lu_apply`]); `perm` receives the row order.
+pub fn lu_factor(a: &mut [f64], n: usize, perm: &mut [usize]) -> Result<(), Singular> {
+    let scale = a.iter().take(n * n).fold(0.0f64, |m, v| m.max(v.abs()));
+    for (i, p) in perm.iter_mut().enumerate().take(n) {
+        *p = i;
+    }
+    for k in 0..n {
+        let mut p = k;
+        let mut best = a[k * n + k].abs();
+        for i in (k + 1)..n {
+            let v = a[i * n + k].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best.is_nan() || best <= 1e-14 * scale {
+            return Err(Singular {
+                row: k,
+                negative: false,
+            });
+        }
+        if p != k {
+            for j in 0..n {
+                a.swap(k * n + j, p * n + j);
+            }
+            perm.swap(k, p);
+        }
+        let pivot = a[k * n + k];
+        for i in (k + 1)..n {
+            let f = a[i * n + k] / pivot;
+            a[i * n + k] = f;
+            for j in (k + 1)..n {
+                a[i * n + j] -= f * a[k * n + j];
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Solves A x = b in place (b becomes x) with the factors of [`lu_factor`];
+/// `work` is scratch of n.
+pub fn lu_apply(a: &[f64], n: usize, perm: &[usize], b: &mut [f64], work: &mut [f64]) {
+    for i in 0..n {
+        work[i] = b[perm[i]];
+    }
+    for i in 0..n {
+        let mut s = work[i];
+        for j in 0..i {
+            s -= a[i * n + j] * work[j];
+        }
+        work[i] = s;
+    }
+    for i in (0..n).rev() {
+        let mut s = work[i];
+        for j in (i + 1)..n {
+            s -= a[i * n + j] * work[j];
+        }
+        work[i] = s / a[i * n + i];
+    }
+    b[..n].copy_from_slice(&work[..n]);
+}
+
+/// [`lu_factor`] for a complex matrix held as its real and imaginary parts.
+pub fn lu_factor_complex(
+    re: &mut [f64],
+    im: &mut [f64],
+    n: usize,
+    perm: &mut [usize],
+) -> Result<(), Singular> {
+    let scale = re
+        .iter()
+        .zip(im.iter())
+        .take(n * n)
+        .fold(0.0f64, |m, (a, b)| m.max(a.hypot(*b)));
+    for (i, p) in perm.iter_mut().enumerate().take(n) {
+        *p = i;
+    }
+    for k in 0..n {
+        let mut p = k;
+        let mut best = re[k * n + k].hypot(im[k * n + k]);
+        for i in (k + 1)..n {
+            let v = re[i * n + k].hypot(im[i * n + k]);
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best.is_nan() || best <= 1e-14 * scale {
+            return Err(Singular {
+                row: k,
+                negative: false,
+            });
+        }
+        if p != k {
+            for j in 0..n {
+                re.swap(k * n + j, p * n + j);
+                im.swap(k * n + j, p * n + j);
+            }
+            perm.swap(k, p);
+        }
+        let (pr, pi) = (re[k * n + k], im[k * n + k]);
+        let d = pr * pr + pi * pi;
+        for i in (k + 1)..n {
+            // f = a_ik / pivot
+            let (ar, ai) = (re[i * n + k], im[i * n + k]);
+            let (fr, fi) = ((ar * pr + ai * pi) / d, (ai * pr - ar * pi) / d);
+            re[i * n + k] = fr;
+            im[i * n + k] = fi;
+            for j in (k + 1)..n {
+                let (br, bi) = (re[k * n + j], im[k * n + j]);
+                re[i * n + j] -= fr * br - fi * bi;
+                im[i * n + j] -= fr * bi + fi * br;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// [`lu_apply`] for the factors of [`lu_factor_complex`]: b = br + i bi.
+pub fn lu_apply_complex(
+    re: &[f64],
+    im: &[f64],
+    n: usize,
+    perm: &[usize],
+    (br, bi): (&mut [f64], &mut [f64]),
+    (wr, wi): (&mut [f64], &mut [f64]),
+) {
+    for i in 0..n {
+        wr[i] = br[perm[i]];
+        wi[i] = bi[perm[i]];
+    }
+    for i in 0..n {
+        let (mut sr, mut si) = (wr[i], wi[i]);
+        for j in 0..i {
+            let (lr, li) = (re[i * n + j], im[i * n + j]);
+            sr -= lr * wr[j] - li * wi[j];
+            si -= lr * wi[j] + li * wr[j];
+        }
+        wr[i] = sr;
+        wi[i] = si;
+    }
+    for i in (0..n).rev() {
+        let (mut sr, mut si) = (wr[i], wi[i]);
+        for j in (i + 1)..n {
+            let (ur, ui) = (re[i * n + j], im[i * n + j]);
+            sr -= ur * wr[j] - ui * wi[j];
+            si -= ur * wi[j] + ui * wr[j];
+        }
+        let (dr, di) = (re[i * n + i], im[i * n + i]);
+        let d = dr * dr + di * di;
+        wr[i] = (sr * dr + si * di) / d;
+        wi[i] = (si * dr - sr * di) / d;
+    }
+    br[..n].copy_from_slice(&wr[..n]);
+    bi[..n].copy_from_slice(&wi[..n]);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -207,6 +366,52 @@ mod tests {
                     let r: f64 = (0..n).map(|j| a0[i * n + j] * x[j]).sum::<f64>() - b[i];
                     assert!(r.abs() < 1e-12, "n={n} chol={chol} residual {r}");
                 }
+            }
+        }
+    }
+
+    /// Factor once, solve many: the residuals of real and complex systems at
+    /// several sizes (complex residuals by complex arithmetic written out).
+    #[test]
+    fn factored_solves_have_small_residuals() {
+        let mut seed = 99u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in [1, 2, 3, 7, 13] {
+            let a0: Vec<f64> = (0..n * n)
+                .map(|k| rnd() + if k % (n + 1) == 0 { 1.0 } else { 0.0 })
+                .collect();
+            let ai0: Vec<f64> = (0..n * n).map(|_| rnd()).collect();
+            let (mut a, mut perm, mut work) = (a0.clone(), vec![0; n], vec![0.0; n]);
+            lu_factor(&mut a, n, &mut perm).unwrap();
+            for _ in 0..3 {
+                let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
+                let mut x = b.clone();
+                lu_apply(&a, n, &perm, &mut x, &mut work);
+                for i in 0..n {
+                    let r: f64 = (0..n).map(|j| a0[i * n + j] * x[j]).sum::<f64>() - b[i];
+                    assert!(r.abs() < 1e-12, "real n={n}: {r}");
+                }
+            }
+            let (mut re, mut im) = (a0.clone(), ai0.clone());
+            lu_factor_complex(&mut re, &mut im, n, &mut perm).unwrap();
+            let (mut wr, mut wi) = (vec![0.0; n], vec![0.0; n]);
+            let br: Vec<f64> = (0..n).map(|_| rnd()).collect();
+            let bi: Vec<f64> = (0..n).map(|_| rnd()).collect();
+            let (mut xr, mut xi) = (br.clone(), bi.clone());
+            lu_apply_complex(&re, &im, n, &perm, (&mut xr, &mut xi), (&mut wr, &mut wi));
+            for i in 0..n {
+                let (mut rr, mut ri) = (-br[i], -bi[i]);
+                for j in 0..n {
+                    let (p, q) = (a0[i * n + j], ai0[i * n + j]);
+                    rr += p * xr[j] - q * xi[j];
+                    ri += p * xi[j] + q * xr[j];
+                }
+                assert!(rr.hypot(ri) < 1e-12, "complex n={n}: {rr} {ri}");
             }
         }
     }

@@ -5,7 +5,7 @@
 
 use crate::error::SimError;
 use crate::events::{chattering, locate, Event, Hybrid};
-use crate::integrate::{Method, OdeRhs, Stats, Stepper};
+use crate::integrate::{Method, OdeRhs, Stats, Stepper, StopReason};
 use crate::system::System;
 use std::time::{Duration, Instant};
 
@@ -43,7 +43,7 @@ impl Default for Options {
             dt_out: 0.01,
             rtol: 1e-8,
             atol: 1e-10,
-            method: Method::Dopri5,
+            method: Method::DOPRI5,
             h_min: 1e-13,
             max_events: 100_000,
             max_steps: None,
@@ -234,12 +234,9 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
         return Ok(());
     }
     let dim = 2 * n + 1;
-    let mut stepper = Stepper::new(opts.method, dim, opts.rtol, opts.atol);
+    let mut stepper = Stepper::new(opts.method, dim, opts.rtol, opts.atol, opts.h_min);
     let span = opts.t_end - t;
-    let mut h = {
-        let mut f = Rhs { sys: run.sys };
-        stepper.initial_step(&mut f, t, y, span)?
-    };
+    stepper.start(&mut Rhs { sys: run.sys }, t, y, span)?;
     let mut k_out = 1u64;
     let next_out = |k: u64| opts.t_start + k as f64 * opts.dt_out;
     let mut ye = vec![0.0; dim];
@@ -250,25 +247,14 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
         if remaining <= 1e-14 * t.abs().max(1.0) {
             break;
         }
-        h = h.min(remaining).min(run.sys.step_bound(t, y)?);
-        if h < opts.h_min * t.abs().max(1.0) {
-            return Err(SimError::StepSizeTooSmall {
-                t,
-                h,
-                state: run.sys.describe_state(y),
-                stiff_solver: opts.method == Method::Ros2,
-            });
-        }
-        let Some(err) = attempt(run, &mut stepper, opts, t, y, &mut h)? else {
-            continue;
+        let limit = remaining.min(run.sys.step_bound(t, y)?);
+        let h = match stepper.step(&mut Rhs { sys: run.sys }, t, y, limit) {
+            Ok(h) => h,
+            Err(stop) => return Err(stopped(run.sys, stop, opts, y)),
         };
-        {
-            let mut f = Rhs { sys: run.sys };
-            stepper.accept(&mut f, t, y, h)?;
-        }
         let t1 = t + h;
         let first = first_event(run.sys, &mut stepper, &mut g_start, (t, y), t1)?;
-        stall.accepted(run.sys, t1, &stepper.y_new, opts)?;
+        stall.accepted(run.sys, t1, stepper.y_new(), opts)?;
         if opts.max_steps.is_some_and(|m| stepper.stats.steps >= m) {
             return Err(SimError::TooManySteps {
                 t: t1,
@@ -283,9 +269,13 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
             return Err(SimError::Interrupted { t });
         }
         let t_stop = first.map_or(t1, |(te, _)| te);
-        while next_out(k_out) <= t_stop + 1e-12 * t_stop.abs().max(1.0)
-            && next_out(k_out) <= opts.t_end
-        {
+        let sample_due = |k: u64| {
+            next_out(k) <= t_stop + 1e-12 * t_stop.abs().max(1.0) && next_out(k) <= opts.t_end
+        };
+        if sample_due(k_out) {
+            stepper.prepare_dense(&mut Rhs { sys: run.sys })?;
+        }
+        while sample_due(k_out) {
             let ts = next_out(k_out).min(opts.t_end);
             stepper.interpolate(ts, &mut ye);
             run.sample(ts, &ye)?;
@@ -294,7 +284,7 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
         match first {
             None => {
                 t = t1;
-                y.copy_from_slice(&stepper.y_new);
+                y.copy_from_slice(stepper.y_new());
                 // back onto the constraints: the state moved, so its derivative must
                 // be evaluated afresh
                 if run.sys.project(t, y) {
@@ -312,7 +302,6 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
         run.summary.t_reached = t;
         run.summary.stats = stepper.stats;
         run.summary.stats.evaluations = run.sys.evaluations();
-        h = stepper.next_step(h, err);
     }
     // the end point, when the sample grid did not land on it
     let last_sample = next_out(k_out - 1);
@@ -325,50 +314,26 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
     Ok(())
 }
 
-/// Attempts a step of size `h` from (t, y): the error norm when accepted, `None`
-/// when rejected (with `h` reduced for the next attempt).
-fn attempt(
-    run: &mut Run,
-    stepper: &mut Stepper,
-    opts: &Options,
-    t: f64,
-    y: &[f64],
-    h: &mut f64,
-) -> Result<Option<f64>, SimError> {
-    let err = {
-        let mut f = Rhs { sys: run.sys };
-        stepper.attempt(&mut f, t, y, *h)
-    };
-    let err = match err {
-        Ok(e) if e.is_finite() => e,
-        // a failed evaluation inside a trial step: retry smaller; a genuine
-        // failure persists down to the step-size floor and is reported there
-        Ok(_) | Err(SimError::NotFinite { .. }) | Err(SimError::SingularMassMatrix { .. })
-            if *h > 1e3 * opts.h_min * t.abs().max(1.0) =>
-        {
-            stepper.stats.rejected += 1;
-            *h *= 0.25;
-            return Ok(None);
-        }
-        Ok(_) => {
-            return Err(SimError::NotFinite {
-                what: "the error estimate".into(),
-                t,
-                state: run.sys.describe_state(y),
-            })
-        }
-        Err(e) => return Err(e),
-    };
-    if err > 1.0 {
-        stepper.stats.rejected += 1;
-        *h = stepper.next_step(*h, err);
-        return Ok(None);
+/// A step that could not be taken, as the run's error at (t, y).
+fn stopped(sys: &System, stop: StopReason, opts: &Options, y: &[f64]) -> SimError {
+    match stop {
+        StopReason::StepSizeTooSmall { t, h } => SimError::StepSizeTooSmall {
+            t,
+            h,
+            state: sys.describe_state(y),
+            stiff_solver: opts.method.is_stiff(),
+        },
+        StopReason::ErrorNotFinite { t } => SimError::NotFinite {
+            what: "the error estimate".into(),
+            t,
+            state: sys.describe_state(y),
+        },
+        StopReason::Failed(e) => e,
     }
-    Ok(Some(err))
 }
 
 /// The earliest guard that changes sign inside (t, t1] of the step just accepted
-/// (whose end is `stepper.y_new`), located: its time and index.
+/// (whose end is [`Stepper::y_new`]), located: its time and index.
 fn first_event(
     sys: &mut System,
     stepper: &mut Stepper,
@@ -380,10 +345,11 @@ fn first_event(
         *g = sys.guard(t, y, j)?;
     }
     let mut first: Option<(f64, usize)> = None;
-    let dim = stepper.y_new.len();
+    let dim = stepper.y_new().len();
     for (j, &g0) in g_start.iter().enumerate() {
-        let g1 = sys.guard(t1, &stepper.y_new, j)?;
+        let g1 = sys.guard(t1, stepper.y_new(), j)?;
         if g1 < 0.0 {
+            stepper.prepare_dense(&mut Rhs { sys })?;
             let sys = &mut *sys;
             let stepper = &mut *stepper;
             let te = {
@@ -494,7 +460,7 @@ impl StallWatch {
                 steps: self.steps,
                 advance,
                 switch,
-                stiff_solver: opts.method == Method::Ros2,
+                stiff_solver: opts.method.is_stiff(),
             });
         }
         self.armed = stalled;

@@ -22,7 +22,7 @@ fn simulate(text: &str, t_end: f64, dt_out: f64) -> (VecSink, sim::Summary) {
         dt_out,
         rtol: 1e-12,
         atol: 1e-13,
-        method: Method::Dop853,
+        method: Method::DOP853,
         ..Options::default()
     };
     let mut sink = VecSink::default();

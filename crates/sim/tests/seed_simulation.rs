@@ -186,7 +186,7 @@ fn simulate(file: &str, set: &[(&str, f64)], t_end: f64, rtol: f64) -> (VecSink,
         dt_out: 0.01,
         rtol,
         atol: rtol * 1e-2,
-        method: Method::Dopri5,
+        method: Method::DOPRI5,
         ..Options::default()
     };
     let summary = sim::simulate(&mut sys, &opts, &mut sink).expect("simulates");

@@ -24,7 +24,7 @@ fn run(example: &str, settings: &Settings, t_end: f64, dt_out: f64) -> VecSink {
         dt_out,
         rtol: 1e-13,
         atol: 1e-13,
-        method: Method::Dop853,
+        method: Method::DOP853,
         ..Options::default()
     };
     let mut sink = VecSink::default();

@@ -193,6 +193,10 @@ impl Grid {
 pub trait Runs: Sync {
     /// Number of runs.
     fn len(&self) -> usize;
+    /// No runs at all.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
     /// The assignments of run `k`.
     fn assignments(&self, k: usize) -> Vec<(String, f64)>;
     /// Every name some run assigns, each once.

@@ -118,7 +118,7 @@ fn simulate_opts() -> Options {
         dt_out: 10.0,
         rtol: 1e-8,
         atol: 1e-10,
-        method: Method::Dopri5,
+        method: Method::DOPRI5,
         ..Options::default()
     }
 }
