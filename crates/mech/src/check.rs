@@ -8,6 +8,7 @@
 use crate::derivation::Derivation;
 use crate::model::Model;
 use crate::newton_euler::newton_euler_equations;
+pub use crate::newton_euler::{CheckOptions, Perturbation};
 use sym::Id;
 
 /// The comparison of one equation.
@@ -38,41 +39,6 @@ impl CheckReport {
     pub fn passed(&self) -> bool {
         self.equations.iter().all(|e| e.agrees) && self.symmetric.unwrap_or(true)
     }
-}
-
-/// A change made to the Newton–Euler side only, so that a test can see the
-/// checker catch a wrong model.
-#[derive(Clone, Copy, Debug)]
-pub enum Perturbation {
-    /// Replace a body's I_zz.
-    Inertia {
-        /// Index into the model's bodies.
-        body: usize,
-        /// The replacement.
-        izz: Id,
-    },
-    /// Scale the force of one constraint (index into the derivation's
-    /// constraints) as Newton–Euler applies it.
-    Constraint {
-        /// Index into the derivation's constraints.
-        index: usize,
-        /// The factor.
-        factor: Id,
-    },
-    /// Scale one element's loads (or, for a potential, its energy).
-    Element {
-        /// Index into the model's elements.
-        index: usize,
-        /// The factor.
-        factor: Id,
-    },
-}
-
-/// Options of [`check`].
-#[derive(Clone, Debug, Default)]
-pub struct CheckOptions {
-    /// A perturbation of the Newton–Euler side, to test the checker itself.
-    pub perturbation: Option<Perturbation>,
 }
 
 /// Compares `derivation` with an independent Newton–Euler derivation of `model`.

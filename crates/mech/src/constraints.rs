@@ -7,115 +7,16 @@
 //! equations of motion read M q̈ + Aᵀ λ = f. Each λ is the force (or moment) the
 //! constraint exerts per unit of its measure: write g as a length and λ is a force.
 
-use crate::element::Load;
+use crate::derivation::Derivation;
 use crate::error::{settled, DeriveError};
 use crate::geometry::{vector, Vec3};
-use crate::kinematics::BodyKinematics;
-use crate::model::{Attachment, Model, Origin};
+use crate::model::Model;
+use crate::motion::BodyKinematics;
+use crate::parts::{Attachment, JointKind};
 use sym::{Id, SymId};
 
-/// What a constraint holds to zero.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ConstraintKind {
-    /// g(q, t) = 0.
-    Holonomic,
-    /// a(q, t)·q̇ + b(q, t) = 0, linear in the rates.
-    Rate,
-}
-
-/// A constraint of the model.
-#[derive(Clone, Debug)]
-pub struct Constraint {
-    /// Its name (the CSV columns are `lambda_NAME` and `g_NAME`).
-    pub name: String,
-    /// Holonomic or on the rates.
-    pub kind: ConstraintKind,
-    /// g(q, t), or the rate expression a·q̇ + b.
-    pub expression: Id,
-    /// The multiplier's symbol λ.
-    pub multiplier: SymId,
-    /// Where its force acts, when it acts at points (a rolling contact, a joint
-    /// closing a loop); empty for a constraint between coordinates, whose force
-    /// acts through them only.
-    pub forces: Vec<ConstraintForce>,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// A constraint force at a point: −λ·`direction` on `body` at `point`, so that
-/// its generalized force is −λ·direction·∂v/∂q̇, matching −Aᵀλ when
-/// direction·v is the constraint's velocity form.
-#[derive(Clone, Copy, Debug)]
-pub struct ConstraintForce {
-    /// The body it acts on.
-    pub body: Attachment,
-    /// Where, in the ground frame.
-    pub point: Vec3,
-    /// The unit direction whose component of the point's velocity is constrained.
-    pub direction: Vec3,
-}
-
-/// A wheel that rolls without slipping on a fixed plane: the velocity of its
-/// contact point is zero. The contact point is the point of the rim nearest the
-/// plane; a disk whose axis is `axis` (body frame) and whose centre is its mass
-/// centre.
-#[derive(Clone, Debug)]
-pub struct Rolling {
-    /// Its name (its constraints are `NAME_1`, `NAME_2`).
-    pub name: String,
-    /// The rolling body.
-    pub body: usize,
-    /// The rim's radius.
-    pub radius: Id,
-    /// The disk's axis in body axes.
-    pub axis: Vec3,
-    /// The plane's unit normal (pointing away from the ground).
-    pub normal: Vec3,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// A constraint in the forms the equations and the simulator use.
-#[derive(Clone, Debug)]
-pub struct ConstraintForm {
-    /// The constraint's name.
-    pub name: String,
-    /// Holonomic or on the rates.
-    pub kind: ConstraintKind,
-    /// g(q, t) for a holonomic constraint; the rate expression otherwise.
-    pub expression: Id,
-    /// A q̇ + b: the constraint at the velocity level.
-    pub velocity: Id,
-    /// A's row: the coefficients of the rates in [`ConstraintForm::velocity`].
-    pub jacobian: Vec<Id>,
-    /// b: the rest of the velocity level.
-    pub velocity_rest: Id,
-    /// c in A q̈ + c = 0: the rest of the acceleration level.
-    pub acceleration_rest: Id,
-    /// λ.
-    pub multiplier: SymId,
-    /// Where its force acts (see [`Constraint::forces`]).
-    pub forces: Vec<ConstraintForce>,
-    /// The statement it came from.
-    pub origin: Option<Origin>,
-}
-
-impl ConstraintForm {
-    /// The loads its force applies, with the multiplier as the unknown: −λ·u on
-    /// each body it acts on.
-    pub fn loads(&self, cx: &mut sym::Context) -> Vec<Load> {
-        let lambda = cx.sym(self.multiplier);
-        let minus = cx.neg(lambda);
-        self.forces
-            .iter()
-            .map(|f| Load::Force {
-                body: Some(f.body),
-                point: f.point,
-                force: vector::scale(cx, minus, f.direction),
-            })
-            .collect()
-    }
-}
+pub use crate::derivation::{ConstraintForm, MinimalForm};
+pub use crate::parts::{Constraint, ConstraintForce, ConstraintKind, Rolling};
 
 /// A constraint's multiplier λ_NAME.
 fn multiplier(model: &mut Model, name: &str) -> SymId {
@@ -259,12 +160,12 @@ fn closure_constraints(
             continue;
         };
         match joint.kind {
-            crate::model::JointKind::Ball => {}
-            crate::model::JointKind::Pin { .. } if planar => {}
+            JointKind::Ball => {}
+            JointKind::Pin { .. } if planar => {}
             _ => {
                 return Err(DeriveError::LoopJoint {
                     joint: joint.name.clone(),
-                    detail: if matches!(joint.kind, crate::model::JointKind::Slider { .. }) {
+                    detail: if matches!(joint.kind, JointKind::Slider { .. }) {
                         "a slider cannot close a loop yet: write its constraints with `constraint`"
                             .into()
                     } else {
@@ -435,26 +336,6 @@ pub fn closure_reactions(model: &mut Model, forms: &[ConstraintForm]) -> Vec<(us
         out.push((j, r));
     }
     out
-}
-
-/// The equations of motion in as many coordinates as are independent: with the
-/// dependent coordinates' rates and accelerations eliminated through the
-/// constraints (A_w q̇_w = −A_u q̇_u − b, A_w q̈_w = −A_u q̈_u − c) and the equations
-/// projected on the admissible motions (the columns of B = [I; −A_w⁻¹ A_u]), the
-/// multipliers drop out: M_u q̈_u = f_u. Dependent coordinates themselves stay
-/// in the result (they follow from the constraints).
-#[derive(Clone, Debug)]
-pub struct MinimalForm {
-    /// The independent coordinates, by index.
-    pub independent: Vec<usize>,
-    /// The dependent rates in terms of the independent ones.
-    pub dependent_rates: Vec<(SymId, Id)>,
-    /// The minimal equations Eᵤ = 0 (d'Alembert's principle on admissible motions).
-    pub equations: Vec<Id>,
-    /// M_u.
-    pub mass_matrix: Vec<Vec<Id>>,
-    /// f_u.
-    pub forcing: Vec<Id>,
 }
 
 /// Eliminates the dependent coordinates (all but `independent`), for systems
@@ -656,7 +537,7 @@ pub fn choose_independent(model: &mut Model, forms: &[ConstraintForm]) -> Vec<us
 /// ```
 pub fn eliminate_dependent(
     model: &mut Model,
-    d: &mut crate::derivation::Derivation,
+    d: &mut Derivation,
     independent: Option<&[usize]>,
 ) -> Result<(), DeriveError> {
     if d.constraints.is_empty() {

@@ -1,7 +1,10 @@
-//! What a derivation produces, in the order a textbook shows it.
+//! What a derivation produces, in the order a textbook shows it: data only (the
+//! algorithms that fill it are in `derive`, `constraints`, `friction`, …).
 
-use crate::geometry::Vec3;
-use crate::kinematics::BodyKinematics;
+use crate::element::Load;
+use crate::geometry::{vector, Vec3};
+use crate::motion::BodyKinematics;
+use crate::parts::{ConstraintForce, ConstraintKind, Origin};
 use sym::{Id, SymId};
 
 /// The three Lagrange terms of one coordinate.
@@ -97,8 +100,70 @@ pub struct Derivation {
     pub symmetric: bool,
     /// The constraints with their velocity and acceleration forms; the equations
     /// of motion are then M q̈ + Aᵀ λ = f.
-    pub constraints: Vec<crate::constraints::ConstraintForm>,
+    pub constraints: Vec<ConstraintForm>,
     /// The equations in independent coordinates, the multipliers eliminated,
     /// when asked for ([`crate::constraints::eliminate_dependent`]).
-    pub minimal: Option<crate::constraints::MinimalForm>,
+    pub minimal: Option<MinimalForm>,
+}
+
+/// A constraint in the forms the equations and the simulator use.
+#[derive(Clone, Debug)]
+pub struct ConstraintForm {
+    /// The constraint's name.
+    pub name: String,
+    /// Holonomic or on the rates.
+    pub kind: ConstraintKind,
+    /// g(q, t) for a holonomic constraint; the rate expression otherwise.
+    pub expression: Id,
+    /// A q̇ + b: the constraint at the velocity level.
+    pub velocity: Id,
+    /// A's row: the coefficients of the rates in [`ConstraintForm::velocity`].
+    pub jacobian: Vec<Id>,
+    /// b: the rest of the velocity level.
+    pub velocity_rest: Id,
+    /// c in A q̈ + c = 0: the rest of the acceleration level.
+    pub acceleration_rest: Id,
+    /// λ.
+    pub multiplier: SymId,
+    /// Where its force acts (see [`Constraint::forces`](crate::Constraint::forces)).
+    pub forces: Vec<ConstraintForce>,
+    /// The statement it came from.
+    pub origin: Option<Origin>,
+}
+
+impl ConstraintForm {
+    /// The loads its force applies, with the multiplier as the unknown: −λ·u on
+    /// each body it acts on.
+    pub fn loads(&self, cx: &mut sym::Context) -> Vec<Load> {
+        let lambda = cx.sym(self.multiplier);
+        let minus = cx.neg(lambda);
+        self.forces
+            .iter()
+            .map(|f| Load::Force {
+                body: Some(f.body),
+                point: f.point,
+                force: vector::scale(cx, minus, f.direction),
+            })
+            .collect()
+    }
+}
+
+/// The equations of motion in as many coordinates as are independent: with the
+/// dependent coordinates' rates and accelerations eliminated through the
+/// constraints (A_w q̇_w = −A_u q̇_u − b, A_w q̈_w = −A_u q̈_u − c) and the equations
+/// projected on the admissible motions (the columns of B = [I; −A_w⁻¹ A_u]), the
+/// multipliers drop out: M_u q̈_u = f_u. Dependent coordinates themselves stay
+/// in the result (they follow from the constraints).
+#[derive(Clone, Debug)]
+pub struct MinimalForm {
+    /// The independent coordinates, by index.
+    pub independent: Vec<usize>,
+    /// The dependent rates in terms of the independent ones.
+    pub dependent_rates: Vec<(SymId, Id)>,
+    /// The minimal equations Eᵤ = 0 (d'Alembert's principle on admissible motions).
+    pub equations: Vec<Id>,
+    /// M_u.
+    pub mass_matrix: Vec<Vec<Id>>,
+    /// f_u.
+    pub forcing: Vec<Id>,
 }

@@ -10,9 +10,9 @@
 //! reactions take the forces.
 
 use crate::geometry::Vec3;
-use crate::kinematics::BodyKinematics;
-use crate::model::{Attachment, Body, Joint, Origin};
-use sym::{Context, Id};
+use crate::motion::Scene;
+use crate::parts::{Attachment, Origin};
+use sym::Id;
 
 /// A load an element applies.
 #[derive(Clone, Copy, Debug)]
@@ -44,19 +44,6 @@ pub enum Load {
         /// W.
         value: Id,
     },
-}
-
-/// What an element may read: the expressions, the bodies with their kinematics,
-/// the joints.
-pub struct Scene<'a> {
-    /// The expressions' arena.
-    pub cx: &'a mut Context,
-    /// The model's bodies.
-    pub bodies: &'a [Body],
-    /// Their kinematics (positions, velocities, angular velocities), in body order.
-    pub kinematics: &'a [BodyKinematics],
-    /// The model's joints.
-    pub joints: &'a [Joint],
 }
 
 /// An element of a model.

@@ -1,7 +1,6 @@
 //! Errors of the derivation.
 
-use crate::model::Origin;
-use crate::validate::JointProblem;
+use crate::parts::Origin;
 use sym::StopReason;
 
 /// Why a model could not be derived.
@@ -175,6 +174,28 @@ impl DeriveError {
             _ => None,
         }
     }
+}
+
+/// Why the joints do not form a tree (a forest of trees hanging from the ground).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointProblem {
+    /// The joint's parent and child are one body.
+    SelfJoint {
+        /// The joint.
+        joint: usize,
+    },
+    /// A body is the child of two joints.
+    TwoParents {
+        /// The second joint naming it as child.
+        joint: usize,
+        /// The first one.
+        first: usize,
+    },
+    /// Following parents from this joint's child comes back to it.
+    Cycle {
+        /// A joint on the cycle.
+        joint: usize,
+    },
 }
 
 fn describe_joint_problem(p: &JointProblem) -> &'static str {

@@ -11,12 +11,13 @@
 //! |τ| ≤ μ_s e |N|.
 
 use crate::derivation::{FrictionMode, Holding};
-use crate::element::Scene;
 use crate::geometry::{vector, Vec3};
-use crate::kinematics::BodyKinematics;
 use crate::linsolve;
 use crate::mass_matrix::mass_matrix_form;
-use crate::model::{Model, NormalForce};
+use crate::model::Model;
+use crate::motion::BodyKinematics;
+use crate::motion::Scene;
+use crate::parts::NormalForce;
 use sym::{Id, SymId};
 
 /// The friction joints of `model`, with N taken from `reactions`.

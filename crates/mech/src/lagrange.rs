@@ -2,11 +2,12 @@
 //! generalized forces of the loads by virtual work.
 
 use crate::derivation::LagrangeTerms;
-use crate::element::{Load, Scene};
+use crate::element::Load;
 use crate::error::{settled, DeriveError};
 use crate::geometry::vector;
-use crate::kinematics::{angular_velocity, BodyKinematics};
 use crate::model::Model;
+use crate::motion::Scene;
+use crate::motion::{angular_velocity, BodyKinematics};
 use sym::{Context, Id, SymId};
 
 /// Kinetic energy of each body: ½ m v_G·v_G + ½ ω·I_G ω (ω in body axes).

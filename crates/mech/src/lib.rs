@@ -26,9 +26,21 @@
 //! assert!(report.passed());
 //! ```
 //!
-//! Layers, each using only those above it: `geometry` (vectors, rotations) and
-//! `model`; `kinematics` and `joints`; `element` and `elements`; `lagrange`,
-//! `reactions`, `friction`, `mass_matrix`, `newton_euler`; `derive`, `check`.
+//! Layers, each file using only the layers below it (`.ci/import_layers.py`
+//! fails CI on an import circle):
+//!
+//! 1. `geometry` (vectors, rotations), `linsolve`;
+//! 2. `parts` (what a model is made of, as data), `rules` (the bounds values keep);
+//! 3. `motion` (the bodies' kinematics as data, and the [`Scene`] elements read);
+//! 4. `joints` (one file per kind: axis, relative rate, the law placing the child);
+//! 5. `element` (the one load interface) and `elements` (one file per kind);
+//! 6. `model` (the lists and builders);
+//! 7. `error`, `derivation` (what a derivation produces: data only);
+//! 8. the algorithms: `kinematics`, `validate`, `constraints`, `lagrange`,
+//!    `reactions`, `mass_matrix`, `friction`, `newton_euler` (with its options),
+//!    `dimensions`;
+//! 9. `tree` (the tree the joints make, for the recursive right-hand side);
+//! 10. the pipelines: `derive`, `check`, `verify`.
 
 mod check;
 pub mod constraints;
@@ -46,7 +58,9 @@ mod lagrange;
 pub mod linsolve;
 mod mass_matrix;
 mod model;
+mod motion;
 mod newton_euler;
+mod parts;
 mod reactions;
 mod rules;
 mod tree;
@@ -59,15 +73,17 @@ pub use constraints::{
 };
 pub use derivation::{Derivation, FrictionMode, Holding, LagrangeTerms, Reaction};
 pub use derive::{derive, derive_energies, eliminate_accelerations};
-pub use element::{Anchor, Element, Load, Scene};
+pub use element::{Anchor, Element, Load};
 pub use error::DeriveError;
 pub use geometry::{Mat3, Rotation, Vec3};
 pub use kinematics::{body_kinematics, BodyKinematics};
-pub use model::{
-    Attachment, Body, Closure, Coordinate, Definition, Friction, Inertia, Input, Joint, JointKind,
-    Model, NormalForce, Origin, Parameter, Point,
-};
+pub use model::Model;
+pub use motion::Scene;
 pub use newton_euler::newton_euler_equations;
+pub use parts::{
+    Attachment, Body, Closure, Coordinate, Definition, Friction, Inertia, Input, Joint, JointKind,
+    JointMotion, NormalForce, Origin, Parameter, Placement, Point,
+};
 pub use rules::{Bound, BrokenRule, ValueRule};
 pub use tree::{
     tree_form, LocalTurn, LocalVector, NodeForce, NodeMoment, NotATree, TreeForm, TreeNode,

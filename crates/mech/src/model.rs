@@ -1,4 +1,6 @@
-//! The mechanical model: what a system is made of, as symbolic expressions.
+//! The mechanical model: the lists of what a system is made of (the parts are in
+//! [`parts`](crate::parts)), as symbolic expressions, and the builders and
+//! look-ups over them.
 //!
 //! A [`Model`] owns the expression [`Context`] in which every position, mass and
 //! load is written. It is built by the model-file reader or directly from Rust.
@@ -6,276 +8,13 @@
 //! plane); a planar model is one whose bodies move in z = 0 and turn about z.
 
 use crate::element::Element;
-use crate::geometry::{vector, Mat3, Rotation, Vec3};
+use crate::geometry::{vector, Rotation};
+use crate::parts::{Attachment, Constraint, Rolling};
+use crate::parts::{
+    Body, Coordinate, Definition, Friction, Inertia, Input, Joint, Parameter, Point,
+};
+use crate::rules::ValueRule;
 use sym::{Context, Id, SymId};
-
-/// Where a part of a model was declared: the index of its statement in the model
-/// file, which the model crate maps back to file, line and column. Parts built
-/// from Rust have none.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Origin(pub u32);
-
-/// A parameter: a constant of the model, with an optional numeric value.
-#[derive(Clone, Debug)]
-pub struct Parameter {
-    /// Its symbol.
-    pub symbol: SymId,
-    /// Its value, when given (an exact expression of other parameters' values).
-    pub value: Option<Id>,
-    /// Its unit as written (`kg`, `N/m`), for reports.
-    pub unit: Option<String>,
-    /// The unit's dimension (`None` without a unit: unknown).
-    pub dimension: Option<sym::Dimension>,
-    /// The factor from its unit to SI: the value is stored in SI, and a number
-    /// given for it at run time (`--set m=500` with `unit g`) is multiplied by it.
-    pub to_si: sym::Scale,
-}
-
-/// A derived quantity `let w = m*g`: kept as a symbol in the derivation, replaced by
-/// its definition for numbers and comparisons.
-#[derive(Clone, Debug)]
-pub struct Definition {
-    /// The defined symbol.
-    pub symbol: SymId,
-    /// What it stands for.
-    pub value: Id,
-}
-
-/// A generalized coordinate with its velocity and acceleration symbols.
-#[derive(Clone, Debug)]
-pub struct Coordinate {
-    /// q
-    pub symbol: SymId,
-    /// q̇
-    pub velocity: SymId,
-    /// q̈
-    pub acceleration: SymId,
-    /// Initial value q(0), if given.
-    pub initial: Option<Id>,
-    /// Initial rate q̇(0), if given.
-    pub initial_rate: Option<Id>,
-    /// Where to start solving for q(0) when the constraints determine it.
-    pub guess: Option<Id>,
-    /// The dimension of q (`None`: unknown).
-    pub dimension: Option<sym::Dimension>,
-    /// Its unit as written (`deg`, `mm`), for reports.
-    pub unit: Option<String>,
-    /// The factor from its unit to SI, for q and q̇ alike (values are SI inside;
-    /// a number given at run time, `--init th=30` with `unit deg`, is multiplied by it).
-    pub to_si: sym::Scale,
-}
-
-/// A named input f(t), with an optional default definition in terms of `t`.
-#[derive(Clone, Debug)]
-pub struct Input {
-    /// Its symbol.
-    pub symbol: SymId,
-    /// Default definition (used by the simulator unless overridden).
-    pub definition: Option<Id>,
-    /// Its dimension (`None`: unknown).
-    pub dimension: Option<sym::Dimension>,
-    /// Its unit as written (`kN`), for reports.
-    pub unit: Option<String>,
-    /// The factor from its unit to SI (a definition given in `kN` is taken times 1000).
-    pub to_si: sym::Scale,
-}
-
-/// The inertia tensor of a body about its mass centre, in body axes.
-#[derive(Clone, Copy, Debug)]
-pub struct Inertia {
-    /// I_xx, I_yy, I_zz.
-    pub moments: Vec3,
-    /// I_xy, I_xz, I_yz (the tensor's off-diagonal entries; 0 for principal axes).
-    pub products: Vec3,
-}
-
-impl Inertia {
-    /// The inertia of a planar body turning about z: only I_zz matters.
-    pub fn planar(cx: &mut Context, izz: Id) -> Inertia {
-        let z = cx.zero();
-        Inertia {
-            moments: [z, z, izz],
-            products: [z, z, z],
-        }
-    }
-
-    /// Principal moments about the body axes.
-    pub fn principal(cx: &mut Context, moments: Vec3) -> Inertia {
-        Inertia {
-            moments,
-            products: vector::zero(cx),
-        }
-    }
-
-    /// The tensor as a matrix.
-    pub fn matrix(&self) -> Mat3 {
-        let [a, b, c] = self.moments;
-        let [xy, xz, yz] = self.products;
-        [[a, xy, xz], [xy, b, yz], [xz, yz, c]]
-    }
-
-    /// I ω.
-    pub fn apply(&self, cx: &mut Context, w: Vec3) -> Vec3 {
-        vector::apply(cx, &self.matrix(), w)
-    }
-
-    /// I_zz, the moment of inertia of planar motion.
-    pub fn izz(&self) -> Id {
-        self.moments[2]
-    }
-}
-
-/// A particle or a rigid body.
-#[derive(Clone, Debug)]
-pub struct Body {
-    /// Name, unique among bodies.
-    pub name: String,
-    /// Mass.
-    pub mass: Id,
-    /// Inertia about the mass centre in body axes (zero for a particle).
-    pub inertia: Inertia,
-    /// Mass-centre position.
-    pub position: Vec3,
-    /// Orientation; `None` for a particle.
-    pub rotation: Option<Rotation>,
-    /// For a particle placed by a joint with a rotation, the joint's frame: it
-    /// turns no inertia, but the joints placed from the particle are placed in it.
-    pub frame: Option<Rotation>,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-impl Body {
-    /// A particle has no orientation and no rotational inertia.
-    pub fn is_particle(&self) -> bool {
-        self.rotation.is_none()
-    }
-
-    /// The frame the body's points and children are placed in: its orientation,
-    /// or a particle's placing frame.
-    pub fn placing_frame(&self) -> Option<&Rotation> {
-        self.rotation.as_ref().or(self.frame.as_ref())
-    }
-
-    /// The angle about z of a body that turns in the plane.
-    pub fn planar_angle(&self) -> Option<Id> {
-        self.rotation.as_ref().and_then(Rotation::planar_angle)
-    }
-}
-
-/// Where something is attached: a body or the ground.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Attachment {
-    /// The fixed ground frame.
-    Ground,
-    /// A body, by index into [`Model::bodies`].
-    Body(usize),
-}
-
-/// A named point fixed on a body (or on the ground).
-#[derive(Clone, Debug)]
-pub struct Point {
-    /// Name, unique among points.
-    pub name: String,
-    /// The body it moves with.
-    pub body: Attachment,
-    /// Its position in the ground frame.
-    pub position: Vec3,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// Kind of a joint.
-#[derive(Clone, Debug)]
-pub enum JointKind {
-    /// A revolute pin turning about an axis fixed in the parent (z for planar models).
-    Pin {
-        /// The axis in the parent's frame.
-        axis: Vec3,
-    },
-    /// A prismatic slider along a direction fixed in the parent.
-    Slider {
-        /// Direction of sliding in the parent's frame (need not be unit length).
-        axis: Vec3,
-    },
-    /// A ball joint: the child turns freely about the joint point.
-    Ball,
-}
-
-/// A joint between a parent (towards the ground) and a child body. The reaction
-/// at a joint is the force the parent exerts on the child.
-#[derive(Clone, Debug)]
-pub struct Joint {
-    /// Name, unique among joints.
-    pub name: String,
-    /// Pin, slider or ball.
-    pub kind: JointKind,
-    /// The side towards the ground.
-    pub parent: Attachment,
-    /// The side away from the ground: the reaction is computed on the subtree
-    /// hanging from this body.
-    pub child: usize,
-    /// Location of the joint in the ground frame (for a joint closing a loop,
-    /// the parent's point of it).
-    pub position: Vec3,
-    /// For a joint that closes a loop (its child already hangs from another
-    /// joint): the joint's point in each body's frame. The joint then holds the
-    /// two points together by constraints, and its reaction is minus their
-    /// multipliers.
-    pub closure: Option<Closure>,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// The two body-fixed points that a loop-closing joint holds together.
-#[derive(Clone, Copy, Debug)]
-pub struct Closure {
-    /// The point in the parent's frame, from its mass centre (for the ground,
-    /// in ground coordinates).
-    pub from: Vec3,
-    /// The point in the child's frame, from its mass centre.
-    pub to: Vec3,
-}
-
-/// How the normal force of joint friction is taken from the joint reaction.
-#[derive(Clone, Debug)]
-pub enum NormalForce {
-    /// N = R · u, the reaction's component along a direction (the lecture's model
-    /// for a pin: along the rod, from its mass centre to the pivot; for a slider
-    /// in the plane, perpendicular to the sliding direction).
-    Along(Vec3),
-    /// N = |R⊥|, the reaction's part perpendicular to the joint's axis (a journal
-    /// bearing, or a slider in space).
-    Resultant,
-}
-
-/// Coulomb friction in a joint: for a pin, a moment of magnitude μ e |N| opposing
-/// the relative rotation; for a slider, a force of magnitude μ |N| opposing the
-/// relative sliding; N from the joint reaction.
-#[derive(Clone, Debug)]
-pub struct Friction {
-    /// Index into [`Model::joints`].
-    pub joint: usize,
-    /// Kinetic friction coefficient μ (μ_k).
-    pub coefficient: Id,
-    /// Static coefficient μ_s ≥ μ_k, when it differs from μ.
-    pub static_coefficient: Option<Id>,
-    /// Pin radius e (pins only).
-    pub radius: Option<Id>,
-    /// How N is found.
-    pub normal: NormalForce,
-    /// Symbol standing for the sliding direction in the sliding-mode equations.
-    pub direction: SymId,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-impl Friction {
-    /// The lever of the friction effort: e for a pin, 1 for a slider.
-    pub fn lever(&self, cx: &mut Context) -> Id {
-        self.radius.unwrap_or_else(|| cx.one())
-    }
-}
 
 /// A mechanical system.
 ///
@@ -320,12 +59,12 @@ pub struct Model {
     /// them rather than as an element).
     pub frictions: Vec<Friction>,
     /// Constraints between the coordinates, with multipliers.
-    pub constraints: Vec<crate::constraints::Constraint>,
+    pub constraints: Vec<Constraint>,
     /// Wheels rolling without slipping (each generates constraints).
-    pub rolling: Vec<crate::constraints::Rolling>,
+    pub rolling: Vec<Rolling>,
     /// What the parameter values must satisfy (masses positive, stiffnesses not
     /// negative, …), checked wherever values are given.
-    pub value_rules: Vec<crate::rules::ValueRule>,
+    pub value_rules: Vec<ValueRule>,
 }
 
 impl Model {
@@ -680,5 +419,52 @@ impl Model {
         }
         out.sort();
         out
+    }
+}
+
+impl Model {
+    /// The first rule of [`Model::value_rules`] that the parameter values
+    /// `values` (SI, as [`Model::parameter_values`] gives them) break. A
+    /// quantity that also depends on something without a value (a coordinate,
+    /// time, a parameter left unset) is not judged here.
+    ///
+    /// ```
+    /// use mech::{Bound, ValueRule};
+    /// let mut f = mech::Model::new("m");
+    /// let m = f.parameter("m", None);
+    /// f.value_rules.push(ValueRule { quantity: m, bound: Bound::Positive, what: "the mass of `p`".into(), origin: None });
+    /// let m = f.cx.as_symbol(m).unwrap();
+    /// let fine = f.parameter_values(&[(m, 2.0)]);
+    /// assert!(f.broken_rule(&fine).is_none());
+    /// let bad = f.parameter_values(&[(m, -1.0)]);
+    /// let broken = f.broken_rule(&bad).unwrap();
+    /// assert_eq!(broken.to_string(), "the mass of `p` would be -1 with the values given: it must be positive");
+    /// // a quantity with no value is not judged
+    /// assert!(f.broken_rule(&Default::default()).is_none());
+    /// ```
+    pub fn broken_rule(
+        &mut self,
+        values: &std::collections::HashMap<SymId, f64>,
+    ) -> Option<crate::rules::BrokenRule> {
+        for (index, rule) in self.value_rules.clone().into_iter().enumerate() {
+            let q = self.expand_definitions(rule.quantity);
+            let judged = self.cx.free_symbols(q).into_iter().all(|s| {
+                values.contains_key(&s)
+                    || matches!(self.cx.symbol(s).kind, sym::SymbolKind::Constant(_))
+            });
+            if !judged {
+                continue;
+            }
+            let value = self.cx.eval(q, &|s| values.get(&s).copied());
+            if !rule.bound.holds(value) {
+                return Some(crate::rules::BrokenRule {
+                    index,
+                    what: rule.what,
+                    bound: rule.bound,
+                    value,
+                });
+            }
+        }
+        None
     }
 }

@@ -9,13 +9,50 @@
 //! measure — and projected on partial velocities: no energy function, no ∂/∂q.
 //! Only potentials written by the user (which have no force form) enter as −∂V/∂qᵢ.
 
-use crate::check::{CheckOptions, Perturbation};
 use crate::derivation::Derivation;
-use crate::element::{Load, Scene};
+use crate::element::Load;
 use crate::geometry::vector;
-use crate::kinematics::{angular_velocity, body_kinematics, material_velocity, BodyKinematics};
-use crate::model::{Inertia, Model};
+use crate::kinematics::body_kinematics;
+use crate::model::Model;
+use crate::motion::Scene;
+use crate::motion::{angular_velocity, material_velocity, BodyKinematics};
+use crate::parts::Inertia;
 use sym::{Context, Id};
+
+/// A change made to the Newton–Euler side only, so that a test can see the
+/// checker catch a wrong model.
+#[derive(Clone, Copy, Debug)]
+pub enum Perturbation {
+    /// Replace a body's I_zz.
+    Inertia {
+        /// Index into the model's bodies.
+        body: usize,
+        /// The replacement.
+        izz: Id,
+    },
+    /// Scale the force of one constraint (index into the derivation's
+    /// constraints) as Newton–Euler applies it.
+    Constraint {
+        /// Index into the derivation's constraints.
+        index: usize,
+        /// The factor.
+        factor: Id,
+    },
+    /// Scale one element's loads (or, for a potential, its energy).
+    Element {
+        /// Index into the model's elements.
+        index: usize,
+        /// The factor.
+        factor: Id,
+    },
+}
+
+/// Options of [`check`].
+#[derive(Clone, Debug, Default)]
+pub struct CheckOptions {
+    /// A perturbation of the Newton–Euler side, to test the checker itself.
+    pub perturbation: Option<Perturbation>,
+}
 
 /// The loads of every element as Newton–Euler applies them, with the
 /// perturbation of the options (if any) made: every load with its value, and the

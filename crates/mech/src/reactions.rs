@@ -8,8 +8,9 @@
 
 use crate::element::Load;
 use crate::geometry::{vector, Vec3};
-use crate::kinematics::BodyKinematics;
-use crate::model::{Attachment, Model};
+use crate::model::Model;
+use crate::motion::BodyKinematics;
+use crate::parts::Attachment;
 
 /// The force the parent exerts on the child at every joint, in (q, q̇, q̈, t),
 /// simplified, in joint order.

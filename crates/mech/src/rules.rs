@@ -5,9 +5,8 @@
 //! other way a value gets in — `--set`, a sweep's grid, Python's `set=`, an
 //! FMU's `fmi2SetReal` — can be held to the same rules.
 
-use crate::model::{Model, Origin};
-use std::collections::HashMap;
-use sym::{Id, SymId, SymbolKind};
+use crate::parts::Origin;
+use sym::Id;
 
 /// The bound a quantity must keep.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -52,7 +51,7 @@ pub struct ValueRule {
 /// A rule that values break.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BrokenRule {
-    /// Its index in [`Model::value_rules`].
+    /// Its index in [`Model::value_rules`](crate::Model::value_rules).
     pub index: usize,
     /// What the quantity is.
     pub what: String,
@@ -71,48 +70,5 @@ impl std::fmt::Display for BrokenRule {
             self.value,
             self.bound.requirement()
         )
-    }
-}
-
-impl Model {
-    /// The first rule of [`Model::value_rules`] that the parameter values
-    /// `values` (SI, as [`Model::parameter_values`] gives them) break. A
-    /// quantity that also depends on something without a value (a coordinate,
-    /// time, a parameter left unset) is not judged here.
-    ///
-    /// ```
-    /// use mech::{Bound, ValueRule};
-    /// let mut f = mech::Model::new("m");
-    /// let m = f.parameter("m", None);
-    /// f.value_rules.push(ValueRule { quantity: m, bound: Bound::Positive, what: "the mass of `p`".into(), origin: None });
-    /// let m = f.cx.as_symbol(m).unwrap();
-    /// let fine = f.parameter_values(&[(m, 2.0)]);
-    /// assert!(f.broken_rule(&fine).is_none());
-    /// let bad = f.parameter_values(&[(m, -1.0)]);
-    /// let broken = f.broken_rule(&bad).unwrap();
-    /// assert_eq!(broken.to_string(), "the mass of `p` would be -1 with the values given: it must be positive");
-    /// // a quantity with no value is not judged
-    /// assert!(f.broken_rule(&Default::default()).is_none());
-    /// ```
-    pub fn broken_rule(&mut self, values: &HashMap<SymId, f64>) -> Option<BrokenRule> {
-        for (index, rule) in self.value_rules.clone().into_iter().enumerate() {
-            let q = self.expand_definitions(rule.quantity);
-            let judged = self.cx.free_symbols(q).into_iter().all(|s| {
-                values.contains_key(&s) || matches!(self.cx.symbol(s).kind, SymbolKind::Constant(_))
-            });
-            if !judged {
-                continue;
-            }
-            let value = self.cx.eval(q, &|s| values.get(&s).copied());
-            if !rule.bound.holds(value) {
-                return Some(BrokenRule {
-                    index,
-                    what: rule.what,
-                    bound: rule.bound,
-                    value,
-                });
-            }
-        }
-        None
     }
 }

@@ -20,11 +20,12 @@
 //! generalized forces of 100 terms each; efforts on measures and user potentials
 //! become sparse generalized forces.
 
-use crate::check::CheckOptions;
 use crate::element::Load;
 use crate::geometry::{vector, Axis, Mat3, Rotation, Vec3};
 use crate::kinematics::body_kinematics;
-use crate::model::{Attachment, Model};
+use crate::model::Model;
+use crate::newton_euler::CheckOptions;
+use crate::parts::Attachment;
 use sym::{Context, Id, SymId, SymbolKind};
 
 /// A vector of the local law (`a` or `b`) with what the recursion needs of it.

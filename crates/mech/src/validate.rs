@@ -3,10 +3,13 @@
 //! check returns indices, so that the model-file reader can point at the
 //! statement and [`derive`](crate::derive) can refuse a model built in Rust.
 
-use crate::element::Scene;
 use crate::error::DeriveError;
-use crate::kinematics::{body_kinematics, BodyKinematics};
-use crate::model::{Attachment, Model};
+pub use crate::error::JointProblem;
+use crate::kinematics::body_kinematics;
+use crate::model::Model;
+use crate::motion::BodyKinematics;
+use crate::motion::Scene;
+use crate::parts::Attachment;
 
 /// Index of the first coordinate that no body's position or orientation depends on.
 pub fn unused_coordinate(model: &Model) -> Option<usize> {
@@ -31,28 +34,6 @@ pub fn massless_body(model: &mut Model) -> Option<usize> {
         let m = model.bodies[b].mass;
         model.cx.is_zero(m)
     })
-}
-
-/// Why the joints do not form a tree (a forest of trees hanging from the ground).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum JointProblem {
-    /// The joint's parent and child are one body.
-    SelfJoint {
-        /// The joint.
-        joint: usize,
-    },
-    /// A body is the child of two joints.
-    TwoParents {
-        /// The second joint naming it as child.
-        joint: usize,
-        /// The first one.
-        first: usize,
-    },
-    /// Following parents from this joint's child comes back to it.
-    Cycle {
-        /// A joint on the cycle.
-        joint: usize,
-    },
 }
 
 /// The first way in which the joints fail to form a tree, if any.

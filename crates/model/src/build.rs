@@ -3,7 +3,6 @@
 //! plays, one method per statement kind.
 
 use crate::clauses::{Expr, NameRef, Vector};
-use crate::placement::JointFrame;
 use crate::scope::{self, Role, Scope};
 use crate::source::{Source, R};
 use crate::statements::{
@@ -22,6 +21,15 @@ use mech::{
 use std::collections::HashMap;
 use std::ops::Range;
 use sym::{suggest, Id, SymId};
+
+/// What a placing joint found: the joint's point on the child and its axis, in
+/// the ground frame, and the law it placed the child by.
+#[derive(Clone, Debug)]
+pub(crate) struct JointFrame {
+    pub point: Vec3,
+    pub axis: Vec3,
+    pub placement: mech::Placement,
+}
 
 /// The name tables of the declarations (index = declaration order).
 #[derive(Clone, Debug, Default)]
@@ -485,6 +493,7 @@ impl Builder<'_> {
             child,
             position,
             closure,
+            placement: frame.map(|f| f.placement.clone()),
             origin,
         });
         Ok(())

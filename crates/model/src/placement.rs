@@ -4,21 +4,14 @@
 //! are resolved in dependency order, wherever the statements are in the file.
 
 use crate::build::Builder;
+use crate::build::JointFrame;
 use crate::clauses::{NameRef, Vector};
 use crate::scope;
 use crate::source::R;
 use crate::statements::{Decl, JointSpec, Kind, Motion, Orientation, RotationKind, RotationSpec};
 use mech::geometry::{vector, Axis, Frame, Rotation};
-use mech::{Attachment, Vec3};
+use mech::{Attachment, JointMotion, Placement, Vec3};
 use std::collections::HashMap;
-
-/// What a placing joint found: the joint's point on the child and its axis, in
-/// the ground frame.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct JointFrame {
-    pub point: Vec3,
-    pub axis: Vec3,
-}
 
 /// A body's pose, once resolved.
 #[derive(Clone, Debug)]
@@ -228,8 +221,9 @@ impl Builder<'_> {
         Ok(())
     }
 
-    /// The child's pose from a placing joint, and the joint's frame; `None` while
-    /// the parent has no pose yet.
+    /// The child's pose from a placing joint, with what placed it; `None` while
+    /// the parent has no pose yet. The law is `mech::joints::place`: the reader
+    /// only reads the joint's points, axis and motion.
     fn joint_pose(&mut self, d: &Decl, poses: &[Option<Pose>]) -> R<Option<(Pose, JointFrame)>> {
         let Kind::Joint {
             spec,
@@ -263,11 +257,27 @@ impl Builder<'_> {
             Some(v) => self.vector_of(v, &scope::POSITION)?,
             None => vector::zero(&mut self.model.cx),
         };
-        let cx_from = rot_p.to_ground(&mut self.model.cx, from);
-        let joint_point = vector::add(&mut self.model.cx, r_p, cx_from);
-        let (rot_c, point_c, axis_parent) = match (spec, &place.motion) {
+        let motion = self.joint_motion(d, spec, &place.motion)?;
+        let placement = Placement { from, to, motion };
+        let placed = mech::joints::place(&mut self.model.cx, r_p, &rot_p, &placement);
+        Ok(Some((
+            Pose {
+                position: placed.position,
+                rotation: Some(placed.rotation),
+            },
+            JointFrame {
+                point: placed.point,
+                axis: placed.axis,
+                placement,
+            },
+        )))
+    }
+
+    /// What a placing joint's coordinates do, as written.
+    fn joint_motion(&mut self, d: &Decl, spec: &JointSpec, motion: &Motion) -> R<JointMotion> {
+        match (spec, motion) {
             (JointSpec::Pin { axis }, Motion::Angle(q)) => {
-                let a = match axis {
+                let axis = match axis {
                     Some(v) => {
                         let a = self.vector_of(v, &scope::DIRECTION)?;
                         self.nonzero(a, v)?;
@@ -278,55 +288,29 @@ impl Builder<'_> {
                         [z, z, o]
                     }
                 };
-                let q = self.expr_of(q, &scope::ANGLE)?;
-                let rel = Rotation::axis_angle(&mut self.model.cx, a, q);
-                (rot_p.then(&mut self.model.cx, &rel), joint_point, a)
+                let angle = self.expr_of(q, &scope::ANGLE)?;
+                Ok(JointMotion::Angle { axis, angle })
             }
             (JointSpec::Slider { along }, Motion::Distance(q)) => {
                 let u = self.vector_of(along, &scope::DIRECTION)?;
                 self.nonzero(u, along)?;
-                let q = self.expr_of(q, &scope::POSITION)?;
-                let n2 = vector::dot(&mut self.model.cx, u, u);
-                let n2 = self.model.cx.simplify(n2);
-                let inv = self.model.cx.pow(n2, sym::Rational::new(-1, 2));
-                let s = self.model.cx.mul2(q, inv);
-                let travel = vector::scale(&mut self.model.cx, s, u);
-                let travel = rot_p.to_ground(&mut self.model.cx, travel);
-                let p = vector::add(&mut self.model.cx, joint_point, travel);
-                (rot_p.clone(), p, u)
+                let distance = self.expr_of(q, &scope::POSITION)?;
+                Ok(JointMotion::Distance { along: u, distance })
             }
-            (JointSpec::Ball, Motion::Rotation(r)) => {
-                let rel = self.rotation(r)?;
-                let z = vector::zero(&mut self.model.cx);
-                (rot_p.then(&mut self.model.cx, &rel), joint_point, z)
-            }
-            (_, m) => {
+            (JointSpec::Ball, Motion::Rotation(r)) => Ok(JointMotion::Turn(self.rotation(r)?)),
+            _ => {
                 let (what, needs) = match spec {
                     JointSpec::Pin { .. } => ("a pin", "`angle`"),
                     JointSpec::Slider { .. } => ("a slider", "`distance`"),
                     JointSpec::Ball => ("a ball joint", "`rotation`"),
                 };
-                let _ = m;
-                return Err(self.src.err(
+                Err(self.src.err(
                     d.span.clone(),
                     format!("{what} places its child with {needs}"),
                     "wrong motion for this joint",
                     None,
-                ));
+                ))
             }
-        };
-        let arm = rot_c.to_ground(&mut self.model.cx, to);
-        let position = vector::sub(&mut self.model.cx, point_c, arm);
-        let position = vector::simplified(&mut self.model.cx, position);
-        let axis = rot_p.to_ground(&mut self.model.cx, axis_parent);
-        let axis = vector::simplified(&mut self.model.cx, axis);
-        let point = vector::simplified(&mut self.model.cx, point_c);
-        Ok(Some((
-            Pose {
-                position,
-                rotation: Some(rot_c),
-            },
-            JointFrame { point, axis },
-        )))
+        }
     }
 }

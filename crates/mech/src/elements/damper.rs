@@ -3,9 +3,10 @@
 //! relative rate w: a moment in a pin, a force in a slider).
 
 use super::{length, pair_forces};
-use crate::element::{Anchor, Element, Load, Scene};
+use crate::element::{Anchor, Element, Load};
 use crate::geometry::vector;
-use crate::model::Origin;
+use crate::motion::Scene;
+use crate::parts::Origin;
 use sym::Id;
 
 /// What a damper resists.

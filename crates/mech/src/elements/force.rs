@@ -1,8 +1,9 @@
 //! An applied force at a point.
 
-use crate::element::{Element, Load, Scene};
+use crate::element::{Element, Load};
 use crate::geometry::Vec3;
-use crate::model::{Attachment, Origin};
+use crate::motion::Scene;
+use crate::parts::{Attachment, Origin};
 
 /// A force applied at a point (it may depend on q, q̇, t and inputs).
 #[derive(Clone, Debug)]

@@ -2,8 +2,9 @@
 //! moment on an angle, a force on a length), for loads that have no body to act
 //! on in the model (a torque on the frame of a point mass, a drive).
 
-use crate::element::{Element, Load, Scene};
-use crate::model::Origin;
+use crate::element::{Element, Load};
+use crate::motion::Scene;
+use crate::parts::Origin;
 use sym::{Id, SymId};
 
 /// Q_q += value.

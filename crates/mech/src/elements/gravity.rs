@@ -1,8 +1,9 @@
 //! Uniform gravity: V = −Σ m g (u · r_G), the forces m g u at the mass centres.
 
-use crate::element::{Element, Load, Scene};
+use crate::element::{Element, Load};
 use crate::geometry::{vector, Vec3};
-use crate::model::{Attachment, Origin};
+use crate::motion::Scene;
+use crate::parts::{Attachment, Origin};
 use sym::Id;
 
 /// Uniform gravity acting on every body.

@@ -31,8 +31,9 @@ pub const KINDS: &[&str] = &[
     "torsion spring",
 ];
 
-use crate::element::{Anchor, Scene};
+use crate::element::Anchor;
 use crate::geometry::{vector, Vec3};
+use crate::motion::Scene;
 use sym::Id;
 
 /// The equal and opposite forces of a tension T (positive pulling the anchors

@@ -1,8 +1,9 @@
 //! An applied moment on a body, optionally with its reaction on another.
 
-use crate::element::{Element, Load, Scene};
+use crate::element::{Element, Load};
 use crate::geometry::{vector, Vec3};
-use crate::model::{Attachment, Origin};
+use crate::motion::Scene;
+use crate::parts::{Attachment, Origin};
 
 /// A moment (torque) applied to a body, in ground-frame components (about z in a
 /// planar model).

@@ -1,8 +1,9 @@
 //! A potential energy written by the user: it has no force form, so both
 //! derivations take it as −∂V/∂q.
 
-use crate::element::{Element, Load, Scene};
-use crate::model::Origin;
+use crate::element::{Element, Load};
+use crate::motion::Scene;
+use crate::parts::Origin;
 use sym::Id;
 
 /// An extra potential energy V(q).

@@ -3,9 +3,10 @@
 //! tension k (|d| − L₀) pulling the points together.
 
 use super::{length, pair_forces};
-use crate::element::{Anchor, Element, Load, Scene};
+use crate::element::{Anchor, Element, Load};
 use crate::geometry::vector;
-use crate::model::Origin;
+use crate::motion::Scene;
+use crate::parts::Origin;
 use sym::Id;
 
 /// What a spring stretches.

@@ -2,8 +2,9 @@
 //! V = k (φ_b − φ_a − φ₀)²/2, the moment −k (φ_b − φ_a − φ₀) on b and its
 //! reaction on a.
 
-use crate::element::{Element, Load, Scene};
-use crate::model::{Attachment, Origin};
+use crate::element::{Element, Load};
+use crate::motion::Scene;
+use crate::parts::{Attachment, Origin};
 use sym::Id;
 
 /// A torsional spring; each body's angle is its rotation about z (0 for the ground).
