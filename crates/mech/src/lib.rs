@@ -86,7 +86,8 @@ pub use parts::{
 };
 pub use rules::{Bound, BrokenRule, ValueRule};
 pub use tree::{
-    tree_form, LocalTurn, LocalVector, NodeForce, NodeMoment, NotATree, TreeForm, TreeNode,
+    tree_form, tree_form_probed, tree_reading, LocalTurn, LocalVector, NodeForce, NodeMoment,
+    NotATree, TreeForm, TreeNode, TreeReading,
 };
 pub use validate::{
     friction_without_motion, joint_problem, massless_body, unused_coordinate, JointProblem,

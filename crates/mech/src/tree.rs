@@ -143,6 +143,79 @@ impl std::fmt::Display for NotATree {
 /// # let _ = theta;
 /// ```
 pub fn tree_form(model: &mut Model) -> Result<TreeForm, NotATree> {
+    read_tree(model, Laws::Joints).map(|r| r.form)
+}
+
+/// The tree form with how each body's local law was found: read from the joint
+/// that places it ([`Joint::placement`](crate::Joint::placement)), taken from the
+/// pose itself for a body hanging from the ground, or — for a pose written out by
+/// hand — recovered by probing at random points.
+///
+/// ```
+/// // a rod placed by a pin from the ground: its law is the joint's, nothing is probed
+/// let text = "coordinate th\nbody rod mass m inertia I\njoint pin1 pin ground rod angle th to (0, l/2)\ngravity g";
+/// # let _ = text;
+/// let mut model = mech::Model::new("rod");
+/// let th = model.coordinate("th");
+/// let (z, o) = (model.cx.zero(), model.cx.one());
+/// let l2 = model.cx.parse("l/2").unwrap();
+/// let p = mech::Placement { from: [z, z, z], to: [z, l2, z], motion: mech::JointMotion::Angle { axis: [z, z, o], angle: th } };
+/// let ground = mech::Rotation::identity(&mut model.cx);
+/// let placed = mech::joints::place(&mut model.cx, [z, z, z], &ground, &p);
+/// let (m, i) = (model.cx.parse("m").unwrap(), model.cx.parse("I").unwrap());
+/// let b = model.add_rigid_body("rod", m, i, [z, z], th);
+/// model.bodies[b].position = placed.position;
+/// model.bodies[b].rotation = Some(placed.rotation);
+/// let reading = mech::tree_reading(&mut model).unwrap();
+/// assert_eq!(reading.form.nodes.len(), 1);
+/// assert!(reading.probed.is_empty());
+/// assert_eq!(reading.probes, 0);
+/// ```
+pub fn tree_reading(model: &mut Model) -> Result<TreeReading, NotATree> {
+    read_tree(model, Laws::Joints)
+}
+
+/// The tree form found by probing every body's pose, as poses written out by
+/// hand are read, even where a joint holds the law: a second way to the same
+/// form, to hold [`tree_form`] against.
+pub fn tree_form_probed(model: &mut Model) -> Result<TreeForm, NotATree> {
+    read_tree(model, Laws::Probe).map(|r| r.form)
+}
+
+/// A tree form and how its local laws were found.
+#[derive(Clone, Debug)]
+pub struct TreeReading {
+    /// The tree form.
+    pub form: TreeForm,
+    /// The bodies whose local law was recovered by probing (poses written out by
+    /// hand below another body), in node order.
+    pub probed: Vec<usize>,
+    /// How many expressions were reduced by probing (local laws and the arms of
+    /// forces at points of bodies).
+    pub probes: usize,
+}
+
+/// Where the local laws come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Laws {
+    /// From the placing joints where there are some, from the pose for a root.
+    Joints,
+    /// By probing every pose.
+    Probe,
+}
+
+/// A body's place in the tree: its node, its parent body and joint.
+struct Shape {
+    /// Bodies, parents before children.
+    order: Vec<usize>,
+    /// The node of each body.
+    node_of: Vec<usize>,
+    /// The parent body of each body with the joint it hangs from.
+    parent: Vec<Option<(usize, usize)>>,
+}
+
+/// The refusals that need no expression, then the tree the joints make.
+fn shape(model: &Model) -> Result<Shape, NotATree> {
     if !model.constraints.is_empty() || !model.rolling.is_empty() {
         return Err(NotATree("the model has constraints".into()));
     }
@@ -152,16 +225,15 @@ pub fn tree_form(model: &mut Model) -> Result<TreeForm, NotATree> {
     if model.joints.iter().any(|j| j.closure.is_some()) {
         return Err(NotATree("a joint closes a loop".into()));
     }
-    let planar = model.is_planar();
     let nb = model.bodies.len();
     // the parent of each body, from the joints (a body without one hangs from the ground)
-    let mut parent_body: Vec<Option<(usize, Vec3)>> = vec![None; nb];
-    for j in &model.joints {
+    let mut parent: Vec<Option<(usize, usize)>> = vec![None; nb];
+    for (k, j) in model.joints.iter().enumerate() {
         if let Attachment::Body(p) = j.parent {
-            if parent_body[j.child].is_some() {
+            if parent[j.child].is_some() {
                 return Err(NotATree(format!("body {} hangs from two joints", j.child)));
             }
-            parent_body[j.child] = Some((p, j.position));
+            parent[j.child] = Some((p, k));
         }
     }
     // parents before children
@@ -170,7 +242,7 @@ pub fn tree_form(model: &mut Model) -> Result<TreeForm, NotATree> {
     while order.len() < nb {
         let before = order.len();
         for b in 0..nb {
-            if !placed[b] && parent_body[b].is_none_or(|(p, _)| placed[p]) {
+            if !placed[b] && parent[b].is_none_or(|(p, _)| placed[p]) {
                 placed[b] = true;
                 order.push(b);
             }
@@ -179,23 +251,21 @@ pub fn tree_form(model: &mut Model) -> Result<TreeForm, NotATree> {
             return Err(NotATree("the joints form a loop".into()));
         }
     }
-    let node_of: Vec<usize> = {
-        let mut v = vec![0; nb];
-        for (i, &b) in order.iter().enumerate() {
-            v[b] = i;
-        }
-        v
-    };
-    let n = model.coordinates.len();
-    let coord_index: rustc_hash::FxHashMap<SymId, usize> = model
-        .coordinates
-        .iter()
-        .enumerate()
-        .map(|(k, c)| (c.symbol, k))
-        .collect();
-    let inputs: Vec<SymId> = model.inputs.iter().map(|i| i.symbol).collect();
+    let mut node_of = vec![0; nb];
+    for (i, &b) in order.iter().enumerate() {
+        node_of[b] = i;
+    }
+    Ok(Shape {
+        order,
+        node_of,
+        parent,
+    })
+}
 
-    // each body's pose with the definitions expanded
+/// Every body's pose with the definitions expanded: positions (simplified) and
+/// placing frames.
+fn expanded_poses(model: &mut Model) -> (Vec<Vec3>, Vec<Option<Mat3>>) {
+    let nb = model.bodies.len();
     let mut positions = Vec::with_capacity(nb);
     let mut rotations: Vec<Option<Mat3>> = Vec::with_capacity(nb);
     for b in 0..nb {
@@ -207,59 +277,168 @@ pub fn tree_form(model: &mut Model) -> Result<TreeForm, NotATree> {
                 .map(|r| r.matrix.map(|row| row.map(|e| model.expand_definitions(e)))),
         );
     }
-    let mut probe = Probe::new(model);
+    (positions, rotations)
+}
 
-    let mut nodes: Vec<TreeNode> = Vec::with_capacity(nb);
-    let mut owner: Vec<Option<usize>> = vec![None; n];
-    let mut ancestry: Vec<Vec<bool>> = Vec::with_capacity(nb); // coordinates above and in each node
-    for (i, &b) in order.iter().enumerate() {
+/// What the reading of the laws works from.
+struct Reader {
+    laws: Laws,
+    shape: Shape,
+    positions: Vec<Vec3>,
+    rotations: Vec<Option<Mat3>>,
+    probe: Probe,
+    probed: Vec<usize>,
+    /// The coordinates above and in each node.
+    ancestry: Vec<Vec<bool>>,
+    /// The node owning each coordinate.
+    owner: Vec<Option<usize>>,
+    /// Each coordinate's index by its symbol.
+    coord_index: rustc_hash::FxHashMap<SymId, usize>,
+    /// The inputs' symbols.
+    inputs: Vec<SymId>,
+}
+
+fn read_tree(model: &mut Model, laws: Laws) -> Result<TreeReading, NotATree> {
+    let shape = shape(model)?;
+    let planar = model.is_planar();
+    let (positions, rotations) = expanded_poses(model);
+    let probe = Probe::new(model);
+    let n = model.coordinates.len();
+    let mut r = Reader {
+        laws,
+        shape,
+        positions,
+        rotations,
+        probe,
+        probed: Vec::new(),
+        ancestry: Vec::new(),
+        owner: vec![None; n],
+        coord_index: model
+            .coordinates
+            .iter()
+            .enumerate()
+            .map(|(k, c)| (c.symbol, k))
+            .collect(),
+        inputs: model.inputs.iter().map(|i| i.symbol).collect(),
+    };
+    let mut nodes: Vec<TreeNode> = Vec::with_capacity(model.bodies.len());
+    for i in 0..r.shape.order.len() {
+        let b = r.shape.order[i];
+        let own = r.own_coordinates(model, i, b)?;
+        let law = r.local_law(model, b, &own)?;
+        nodes.push(tree_node(model, b, &r, own, law));
+    }
+    if let Some(k) = (0..n).find(|&k| r.owner[k].is_none()) {
+        return Err(NotATree(format!(
+            "coordinate {} moves no body",
+            model.cx.symbol(model.coordinates[k].symbol).name
+        )));
+    }
+    let (forces, moments, generalized) = loads(model, &r.shape.node_of, &mut r.probe, &r.ancestry)?;
+    Ok(TreeReading {
+        form: TreeForm {
+            planar,
+            nodes,
+            forces,
+            moments,
+            generalized,
+        },
+        probed: r.probed,
+        probes: r.probe.calls,
+    })
+}
+
+/// A body's local law: `a`, `b`, and its orientation (relative or absolute).
+struct Law {
+    to_joint: Vec3,
+    to_centre: Vec3,
+    relative: bool,
+    rotation: Rotation,
+}
+
+impl Reader {
+    /// The coordinates body `b` (node `i`) moves with that no body above it
+    /// does; refuses inputs in its pose and coordinates shared across branches.
+    fn own_coordinates(
+        &mut self,
+        model: &Model,
+        i: usize,
+        b: usize,
+    ) -> Result<Vec<usize>, NotATree> {
+        let n = model.coordinates.len();
         let cx = &model.cx;
-        let mut pose: Vec<Id> = positions[b].to_vec();
-        if let Some(r) = &rotations[b] {
+        let mut pose: Vec<Id> = self.positions[b].to_vec();
+        if let Some(r) = &self.rotations[b] {
             pose.extend(r.iter().flatten().copied());
         }
         let mut used = vec![false; n];
         for &e in &pose {
             for s in cx.free_symbols(e) {
-                if inputs.contains(&s) {
+                if self.inputs.contains(&s) {
                     return Err(NotATree(format!(
                         "the geometry of {} depends on an input",
                         model.bodies[b].name
                     )));
                 }
-                if let Some(&k) = coord_index.get(&s) {
+                if let Some(&k) = self.coord_index.get(&s) {
                     used[k] = true;
                 }
             }
         }
-        let cx = &mut model.cx;
-        let parent = parent_body[b].map(|(p, at)| (node_of[p], p, at));
-        let above = parent
-            .map(|(pn, _, _)| ancestry[pn].clone())
-            .unwrap_or(vec![false; n]);
+        let above = match self.shape.parent[b] {
+            Some((p, _)) => self.ancestry[self.shape.node_of[p]].clone(),
+            None => vec![false; n],
+        };
         let own: Vec<usize> = (0..n).filter(|&k| used[k] && !above[k]).collect();
         for &k in &own {
-            if let Some(other) = owner[k] {
+            if let Some(other) = self.owner[k] {
                 return Err(NotATree(format!(
                     "coordinate {} moves both {} and {}, which are not one above the other",
                     cx.symbol(model.coordinates[k].symbol).name,
-                    model.bodies[order[other]].name,
+                    model.bodies[self.shape.order[other]].name,
                     model.bodies[b].name
                 )));
             }
-            owner[k] = Some(i);
+            self.owner[k] = Some(i);
         }
         let mut mine = above;
         for &k in &own {
             mine[k] = true;
         }
-        ancestry.push(mine);
+        self.ancestry.push(mine);
+        Ok(own)
+    }
+
+    /// Body `b`'s local law: its pose for a root, its joint's law when a joint
+    /// places it with its own coordinates, else probed from the pose.
+    fn local_law(&mut self, model: &mut Model, b: usize, own: &[usize]) -> Result<Law, NotATree> {
         let own_syms: Vec<SymId> = own.iter().map(|&k| model.coordinates[k].symbol).collect();
+        if self.laws == Laws::Joints {
+            let law = match self.shape.parent[b] {
+                None => Some(root_law(model, b, &self.positions)),
+                Some((p, j)) => joint_law(model, b, p, j, &own_syms),
+            };
+            if let Some(law) = law {
+                return Ok(law);
+            }
+        }
+        self.probed.push(b);
+        self.probed_law(model, b, &own_syms)
+    }
+
+    /// The local law of a pose written out by hand: a = R_pᵀ (r_J − r_p),
+    /// b = Rᵀ (r − r_J), each reduced to the own coordinates by probing.
+    fn probed_law(&mut self, model: &mut Model, b: usize, own: &[SymId]) -> Result<Law, NotATree> {
+        let positions = &self.positions;
+        let rotations = &self.rotations;
+        let cx = &mut model.cx;
         let identity = vector::identity(cx);
         let rot_b = rotations[b].unwrap_or(identity);
+        let parent = self.shape.parent[b];
         let (a, bvec) = match parent {
             None => (positions[b], vector::zero(cx)),
-            Some((_, p, at)) => {
+            Some((p, j)) => {
+                let at = model.joints[j].position;
                 let at = at.map(|e| model.expand_definitions(e));
                 let cx = &mut model.cx;
                 let rot_p = rotations[p].unwrap_or(identity);
@@ -272,68 +451,175 @@ pub fn tree_form(model: &mut Model) -> Result<TreeForm, NotATree> {
         };
         let name = model.bodies[b].name.clone();
         let cx = &mut model.cx;
-        let a = probe.local(cx, &a, &own_syms).ok_or_else(|| {
+        let to_joint = self.probe.local(cx, &a, own).ok_or_else(|| {
             NotATree(format!(
                 "the joint above {name} moves with more than its coordinates"
             ))
         })?;
-        let bvec = probe
-            .local(cx, &bvec, &own_syms)
+        let to_centre = self
+            .probe
+            .local(cx, &bvec, own)
             .ok_or_else(|| NotATree(format!("{name} is not rigidly held by its joint")))?;
         // orientation: absolute (depends on its own coordinates alone) or relative
-        let parent_body = parent.map(|(_, p, _)| p);
+        let parent_body = parent.map(|(p, _)| p);
         let (relative, rotation) =
-            orientation(model, &probe, b, parent_body, &rotations, &own_syms).ok_or_else(|| {
-                NotATree(format!(
-                    "the orientation of {name} depends on more than its coordinates"
-                ))
-            })?;
-        let cx = &mut model.cx;
-        let coordinates = &model.coordinates;
-        let velocities: Vec<SymId> = own.iter().map(|&k| coordinates[k].velocity).collect();
-        let zero_accelerations: Vec<(SymId, Id)> = {
-            let z = cx.zero();
-            coordinates.iter().map(|c| (c.acceleration, z)).collect()
-        };
-        let motion =
-            |cx: &mut Context, v: Vec3| local_vector(cx, v, &velocities, &zero_accelerations);
-        let to_joint = motion(cx, a);
-        let to_centre = motion(cx, bvec);
-        let matrix = rotation.matrix;
-        let rate = rotation.angular_velocity(cx);
-        let w = rate_law(cx, rate, &velocities, &zero_accelerations);
-        let body = &model.bodies[b];
-        nodes.push(TreeNode {
-            body: b,
-            parent: parent.map(|(pn, _, _)| pn),
-            own,
-            mass: body.mass,
-            inertia: body.inertia.matrix(),
+            orientation(model, &mut self.probe, b, parent_body, rotations, own).ok_or_else(
+                || {
+                    NotATree(format!(
+                        "the orientation of {name} depends on more than its coordinates"
+                    ))
+                },
+            )?;
+        Ok(Law {
             to_joint,
             to_centre,
-            turn: LocalTurn {
-                relative,
-                matrix,
-                rate,
-                jacobian: w.jacobian,
-                bias: w.bias,
-            },
-        });
+            relative,
+            rotation,
+        })
     }
-    if let Some(k) = (0..n).find(|&k| owner[k].is_none()) {
-        return Err(NotATree(format!(
-            "coordinate {} moves no body",
-            model.cx.symbol(model.coordinates[k].symbol).name
-        )));
+}
+
+/// The law of a body hanging from the ground: a = r, b = 0, its orientation
+/// absolute — every coordinate of its pose is its own, so nothing is reduced.
+fn root_law(model: &mut Model, b: usize, positions: &[Vec3]) -> Law {
+    let cx = &mut model.cx;
+    let to_joint = vector::simplified(cx, positions[b]);
+    let to_centre = vector::zero(cx);
+    let rotation = absolute_orientation(model, b);
+    Law {
+        to_joint,
+        to_centre,
+        relative: false,
+        rotation,
     }
-    let (forces, moments, generalized) = loads(model, &node_of, &mut probe, &ancestry)?;
-    Ok(TreeForm {
-        planar,
-        nodes,
-        forces,
-        moments,
-        generalized,
+}
+
+/// A body's orientation as it is, simplified: its angle in a planar model, else
+/// its placing frame's matrix (identity for a particle without one).
+fn absolute_orientation(model: &mut Model, b: usize) -> Rotation {
+    let body = &model.bodies[b];
+    let Some(frame) = body.placing_frame().cloned() else {
+        return Rotation::identity(&mut model.cx);
+    };
+    if model.is_planar() {
+        if let Some(theta) = frame.planar_angle() {
+            let theta = model.expand_definitions(theta);
+            let theta = model.cx.simplify(theta);
+            return Rotation::about(&mut model.cx, Axis::Z, theta);
+        }
+    }
+    Rotation::from_matrix(simplified_matrix(model, &frame.matrix))
+}
+
+/// Each entry with the definitions expanded, simplified.
+fn simplified_matrix(model: &mut Model, m: &Mat3) -> Mat3 {
+    m.map(|row| {
+        row.map(|e| {
+            let e = model.expand_definitions(e);
+            model.cx.simplify(e)
+        })
     })
+}
+
+/// The law of body `b` placed by joint `j` from body `p`, read from the joint
+/// ([`joints::local_law`](crate::joints::local_law)); `None` when the joint does
+/// not place it or its law involves more than the body's own coordinates (a
+/// relative angle written with the parent's: it is then probed). The
+/// orientation is absolute where the parent's frame turns with no coordinate.
+fn joint_law(model: &mut Model, b: usize, p: usize, j: usize, own: &[SymId]) -> Option<Law> {
+    let placement = model.joints[j].placement.clone()?;
+    let law = crate::joints::local_law(&mut model.cx, &placement);
+    let expanded = |model: &mut Model, v: Vec3| {
+        let v = v.map(|e| model.expand_definitions(e));
+        vector::simplified(&mut model.cx, v)
+    };
+    let to_joint = expanded(model, law.to_joint);
+    let to_centre = expanded(model, law.to_centre);
+    let turn = simplified_matrix(model, &law.turn.matrix);
+    let coordinates: rustc_hash::FxHashSet<SymId> =
+        model.coordinates.iter().map(|c| c.symbol).collect();
+    let foreign = |cx: &Context, e: Id| {
+        cx.free_symbols(e)
+            .into_iter()
+            .any(|s| coordinates.contains(&s) && !own.contains(&s))
+    };
+    let parts = to_joint
+        .iter()
+        .chain(&to_centre)
+        .chain(turn.iter().flatten());
+    if parts.copied().any(|e| foreign(&model.cx, e)) {
+        return None;
+    }
+    let parent_frame: Vec<Id> = match model.bodies[p].placing_frame() {
+        Some(r) => r.matrix.iter().flatten().copied().collect(),
+        None => Vec::new(),
+    };
+    let turning_parent = parent_frame.into_iter().any(|e| {
+        let e = model.expand_definitions(e);
+        model
+            .cx
+            .free_symbols(e)
+            .iter()
+            .any(|s| coordinates.contains(s))
+    });
+    let (relative, rotation) = if !turning_parent {
+        (false, absolute_orientation(model, b))
+    } else {
+        let angle = match (model.is_planar(), law.turn.planar_angle()) {
+            (true, Some(a)) => Some(a),
+            (true, None) => return None,
+            (false, _) => None,
+        };
+        let rotation = match angle {
+            Some(a) => {
+                let a = model.expand_definitions(a);
+                let a = model.cx.simplify(a);
+                Rotation::about(&mut model.cx, Axis::Z, a)
+            }
+            None => Rotation::from_matrix(turn),
+        };
+        (true, rotation)
+    };
+    Some(Law {
+        to_joint,
+        to_centre,
+        relative,
+        rotation,
+    })
+}
+
+/// The node of body `b` with the rates, Jacobians and biases of its law.
+fn tree_node(model: &mut Model, b: usize, r: &Reader, own: Vec<usize>, law: Law) -> TreeNode {
+    let cx = &mut model.cx;
+    let coordinates = &model.coordinates;
+    let velocities: Vec<SymId> = own.iter().map(|&k| coordinates[k].velocity).collect();
+    let zero_accelerations: Vec<(SymId, Id)> = {
+        let z = cx.zero();
+        coordinates.iter().map(|c| (c.acceleration, z)).collect()
+    };
+    let motion = |cx: &mut Context, v: Vec3| local_vector(cx, v, &velocities, &zero_accelerations);
+    let to_joint = motion(cx, law.to_joint);
+    let to_centre = motion(cx, law.to_centre);
+    let matrix = law.rotation.matrix;
+    let rate = law.rotation.angular_velocity(cx);
+    let w = rate_law(cx, rate, &velocities, &zero_accelerations);
+    let body = &model.bodies[b];
+    TreeNode {
+        body: b,
+        parent: r.shape.parent[b].map(|(p, _)| r.shape.node_of[p]),
+        own,
+        mass: body.mass,
+        inertia: body.inertia.matrix(),
+        to_joint,
+        to_centre,
+        turn: LocalTurn {
+            relative: law.relative,
+            matrix,
+            rate,
+            jacobian: w.jacobian,
+            bias: w.bias,
+        },
+    }
 }
 
 /// The loads of every element, sorted into forces and moments on bodies and
@@ -498,6 +784,8 @@ struct Probe {
     coordinates: Vec<SymId>,
     /// Values of every symbol at each probe point.
     points: Vec<rustc_hash::FxHashMap<SymId, f64>>,
+    /// How many expressions it has reduced.
+    calls: usize,
 }
 
 impl Probe {
@@ -537,6 +825,7 @@ impl Probe {
         Probe {
             coordinates,
             points,
+            calls: 0,
         }
     }
 
@@ -551,21 +840,22 @@ impl Probe {
     /// `v` as a function of `own` alone: the other coordinates set to 0 (or, where
     /// 0 is singular, to 1/2), checked at the probe points; first tried with every
     /// coordinate set (a constant).
-    fn local(&self, cx: &mut Context, v: &Vec3, own: &[SymId]) -> Option<Vec3> {
+    fn local(&mut self, cx: &mut Context, v: &Vec3, own: &[SymId]) -> Option<Vec3> {
         self.reduce(cx, v, own)?.try_into().ok()
     }
 
-    fn local_matrix(&self, cx: &mut Context, m: &Mat3, own: &[SymId]) -> Option<Mat3> {
+    fn local_matrix(&mut self, cx: &mut Context, m: &Mat3, own: &[SymId]) -> Option<Mat3> {
         let flat: Vec<Id> = m.iter().flatten().copied().collect();
         let r = self.reduce(cx, &flat, own)?;
         Some([[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]])
     }
 
-    fn local_scalar(&self, cx: &mut Context, e: Id, own: &[SymId]) -> Option<Id> {
+    fn local_scalar(&mut self, cx: &mut Context, e: Id, own: &[SymId]) -> Option<Id> {
         self.reduce(cx, &[e], own).map(|r| r[0])
     }
 
-    fn reduce(&self, cx: &mut Context, v: &[Id], own: &[SymId]) -> Option<Vec<Id>> {
+    fn reduce(&mut self, cx: &mut Context, v: &[Id], own: &[SymId]) -> Option<Vec<Id>> {
+        self.calls += 1;
         for keep_own in [false, true] {
             for half in [false, true] {
                 let at = if half {
@@ -599,7 +889,7 @@ impl Probe {
 /// coordinates alone, else relative to its parent's; planar rotations stay angles.
 fn orientation(
     model: &mut Model,
-    probe: &Probe,
+    probe: &mut Probe,
     b: usize,
     parent: Option<usize>,
     rotations: &[Option<Mat3>],
