@@ -2,7 +2,7 @@
 //! tension c d|d|/dt along their line), or in a joint (effort −c w on the joint's
 //! relative rate w: a moment in a pin, a force in a slider).
 
-use super::{length, pair_forces};
+use super::pair::{length, pair_forces};
 use crate::element::{Anchor, Element, Load};
 use crate::geometry::vector;
 use crate::motion::Scene;

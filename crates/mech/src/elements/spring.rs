@@ -2,7 +2,7 @@
 //! the effort −k (s − L₀) on s; or between two points, V = k (|d| − L₀)²/2 with the
 //! tension k (|d| − L₀) pulling the points together.
 
-use super::{length, pair_forces};
+use super::pair::{length, pair_forces};
 use crate::element::{Anchor, Element, Load};
 use crate::geometry::vector;
 use crate::motion::Scene;
