@@ -65,6 +65,10 @@ pub struct Model {
     /// What the parameter values must satisfy (masses positive, stiffnesses not
     /// negative, …), checked wherever values are given.
     pub value_rules: Vec<ValueRule>,
+    /// A fingerprint of the bodies' poses and the coordinates for which every
+    /// coordinate was found to move a body (0: none yet), so that the reader's
+    /// check and the derivation's are one walk over the poses.
+    pub(crate) poses_checked: std::sync::atomic::AtomicU64,
 }
 
 impl Model {
@@ -85,6 +89,7 @@ impl Model {
             constraints: Vec::new(),
             rolling: Vec::new(),
             value_rules: Vec::new(),
+            poses_checked: Default::default(),
         }
     }
 

@@ -10,22 +10,74 @@ use crate::model::Model;
 use crate::motion::BodyKinematics;
 use crate::motion::Scene;
 use crate::parts::Attachment;
+use rustc_hash::FxHashSet;
+use sym::SymId;
 
-/// Index of the first coordinate that no body's position or orientation depends on.
+/// Index of the first coordinate that no body's position or orientation depends
+/// on. One walk over the poses' shared expression graph, each node visited once:
+/// linear in the model's size (a chain's poses share their terms), however many
+/// coordinates there are.
+///
+/// ```
+/// let mut m = mech::Model::new("m");
+/// let x = m.coordinate("x");
+/// m.coordinate("unused");
+/// let (one, zero) = (m.cx.one(), m.cx.zero());
+/// m.add_particle("p", one, [x, zero]);
+/// assert_eq!(mech::unused_coordinate(&m), Some(1));
+/// ```
 pub fn unused_coordinate(model: &Model) -> Option<usize> {
-    (0..model.coordinates.len()).find(|&i| {
-        let q = model.coordinates[i].symbol;
-        !model.bodies.iter().any(|b| {
-            let rotation = b
-                .rotation
-                .iter()
-                .flat_map(|r| r.matrix.into_iter().flatten());
-            b.position
-                .into_iter()
-                .chain(rotation)
-                .any(|e| model.cx.depends_on(e, q))
-        })
-    })
+    use std::sync::atomic::Ordering;
+    let key = pose_key(model);
+    if model.poses_checked.load(Ordering::Relaxed) == key {
+        return None;
+    }
+    let roots = model.bodies.iter().flat_map(|b| {
+        let rotation = b
+            .rotation
+            .iter()
+            .flat_map(|r| r.matrix.into_iter().flatten());
+        b.position.into_iter().chain(rotation)
+    });
+    let used = symbols_of(&model.cx, roots);
+    let unused =
+        (0..model.coordinates.len()).find(|&i| !used.contains(&model.coordinates[i].symbol));
+    if unused.is_none() {
+        model.poses_checked.store(key, Ordering::Relaxed);
+    }
+    unused
+}
+
+/// A fingerprint of what [`unused_coordinate`] looks at: the poses' expressions
+/// (equal expressions are one id) and the coordinates; never 0.
+fn pose_key(model: &Model) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = rustc_hash::FxHasher::default();
+    for b in &model.bodies {
+        b.position.hash(&mut h);
+        b.rotation.as_ref().map(|r| r.matrix).hash(&mut h);
+    }
+    for c in &model.coordinates {
+        c.symbol.hash(&mut h);
+    }
+    h.finish() | 1
+}
+
+/// Every symbol the expressions `roots` use, each shared node visited once.
+fn symbols_of(cx: &sym::Context, roots: impl Iterator<Item = sym::Id>) -> FxHashSet<SymId> {
+    let mut seen: FxHashSet<sym::Id> = FxHashSet::default();
+    let mut out = FxHashSet::default();
+    let mut stack: Vec<sym::Id> = roots.collect();
+    while let Some(x) = stack.pop() {
+        if !seen.insert(x) {
+            continue;
+        }
+        if let sym::Node::Sym(s) = cx.node(x) {
+            out.insert(*s);
+        }
+        stack.extend(cx.children(x));
+    }
+    out
 }
 
 /// Index of the first body whose mass is identically zero.
@@ -36,7 +88,9 @@ pub fn massless_body(model: &mut Model) -> Option<usize> {
     })
 }
 
-/// The first way in which the joints fail to form a tree, if any.
+/// The first way in which the joints fail to form a tree, if any (for a cycle,
+/// the first joint on one). Linear in the number of joints: each body's chain of
+/// parents is followed once.
 pub fn joint_problem(model: &Model) -> Option<JointProblem> {
     let mut parent_joint: Vec<Option<usize>> = vec![None; model.bodies.len()];
     for (j, joint) in model.joints.iter().enumerate() {
@@ -51,26 +105,48 @@ pub fn joint_problem(model: &Model) -> Option<JointProblem> {
         }
         parent_joint[joint.child] = Some(j);
     }
-    // walking up from any body must reach the ground within |bodies| steps
-    for (j, joint) in model.joints.iter().enumerate() {
-        if joint.closure.is_some() {
-            continue;
-        }
-        let mut at = joint.parent;
-        for _ in 0..=model.bodies.len() {
-            match at {
-                Attachment::Ground => break,
-                Attachment::Body(b) if b == joint.child => {
-                    return Some(JointProblem::Cycle { joint: j });
+    // each body has at most one parent: the bodies on a cycle are found by
+    // following parents with three colours (unseen, on the current walk, done)
+    #[derive(Clone, Copy, PartialEq)]
+    enum Mark {
+        Unseen,
+        Walking,
+        Done,
+    }
+    let parent_of = |b: usize| match parent_joint[b].map(|pj| model.joints[pj].parent) {
+        Some(Attachment::Body(p)) => Some(p),
+        _ => None,
+    };
+    let mut mark = vec![Mark::Unseen; model.bodies.len()];
+    let mut on_cycle = vec![false; model.bodies.len()];
+    for start in 0..model.bodies.len() {
+        let mut walk = Vec::new();
+        let mut at = Some(start);
+        while let Some(b) = at {
+            match mark[b] {
+                Mark::Done => break,
+                Mark::Walking => {
+                    // the walk came back to b: b and the bodies after it close the cycle
+                    let from = walk.iter().position(|&w| w == b).unwrap_or(0);
+                    for &w in &walk[from..] {
+                        on_cycle[w] = true;
+                    }
+                    break;
                 }
-                Attachment::Body(b) => match parent_joint[b] {
-                    Some(pj) => at = model.joints[pj].parent,
-                    None => break,
-                },
+                Mark::Unseen => {
+                    mark[b] = Mark::Walking;
+                    walk.push(b);
+                    at = parent_of(b);
+                }
             }
         }
+        for w in walk {
+            mark[w] = Mark::Done;
+        }
     }
-    None
+    (0..model.joints.len())
+        .find(|&j| model.joints[j].closure.is_none() && on_cycle[model.joints[j].child])
+        .map(|joint| JointProblem::Cycle { joint })
 }
 
 /// Index (into the frictions) of the first friction in a joint whose relative
