@@ -90,5 +90,6 @@ pub use tree::{
     NotATree, TreeForm, TreeNode, TreeReading,
 };
 pub use validate::{
-    friction_without_motion, joint_problem, massless_body, unused_coordinate, JointProblem,
+    friction_without_motion, joint_problem, massless_body, point_drift, unused_coordinate,
+    JointProblem,
 };

@@ -207,3 +207,97 @@ pub fn validate(model: &mut Model) -> Result<(), DeriveError> {
     }
     Ok(())
 }
+
+/// What a point of body `body` at `position` (ground frame) moves with relative
+/// to the body: the first coordinate, input or `t` that its place in the body's
+/// axes, Rᵀ(r_P − r_G), depends on (R = I for a particle, which does not turn);
+/// `None` for a point fixed in the body. Both derivations take such a point as
+/// a material point of the body — the virtual work through ∂r_P/∂q, Newton–Euler
+/// through v_G + ω × (r_P − r_G) — and the two agree only where it is one.
+/// Symbolic first; a dependence that simplification leaves is confirmed
+/// numerically (the place changed by one symbol at random points).
+///
+/// ```
+/// let mut m = mech::Model::new("disk");
+/// let x = m.coordinate("x");
+/// let th = m.coordinate("th");
+/// let (one, zero) = (m.cx.one(), m.cx.zero());
+/// let r = m.cx.parse("r").unwrap();
+/// let disk = m.add_rigid_body("disk", one, one, [x, r], th);
+/// // the top of the disk, written as where it is now: it does not turn with the disk
+/// let drifts = mech::point_drift(&mut m, disk, [x, zero, zero]);
+/// assert_eq!(drifts, m.cx.as_symbol(th));
+/// // the same place written through the disk's angle is fixed in it
+/// let p = [m.cx.parse("x + r*sin(th)").unwrap(), m.cx.parse("r - r*cos(th)").unwrap(), zero];
+/// assert_eq!(mech::point_drift(&mut m, disk, p), None);
+/// ```
+pub fn point_drift(model: &mut Model, body: usize, position: crate::Vec3) -> Option<SymId> {
+    use crate::geometry::vector;
+    let b = &model.bodies[body];
+    let (centre, rotation) = (b.position, b.rotation.as_ref().map(|r| r.matrix));
+    let position = position.map(|e| model.expand_definitions(e));
+    let centre = centre.map(|e| model.expand_definitions(e));
+    let cx = &mut model.cx;
+    let arm = vector::sub(cx, position, centre);
+    let local = match rotation {
+        Some(r) => {
+            let r = r.map(|row| row.map(|e| model.expand_definitions(e)));
+            vector::apply(&mut model.cx, &vector::transpose(&r), arm)
+        }
+        None => arm,
+    };
+    let local = vector::simplified(&mut model.cx, local);
+    let time = model.cx.time();
+    let moving: Vec<SymId> = model
+        .coordinates
+        .iter()
+        .map(|c| c.symbol)
+        .chain(model.inputs.iter().map(|i| i.symbol))
+        .chain([time])
+        .collect();
+    let candidates: Vec<SymId> = moving
+        .iter()
+        .copied()
+        .filter(|&s| local.iter().any(|&e| model.cx.depends_on(e, s)))
+        .collect();
+    candidates
+        .into_iter()
+        .find(|&s| changes_with(&model.cx, &local, s))
+}
+
+/// Does `v` change when `s` alone changes, at random points? Every other symbol
+/// is drawn once per point (parameters positive, as lengths under roots are).
+fn changes_with(cx: &sym::Context, v: &crate::Vec3, s: SymId) -> bool {
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        // xorshift64*: reproducible points
+        seed ^= seed >> 12;
+        seed ^= seed << 25;
+        seed ^= seed >> 27;
+        (seed.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let symbols = symbols_of(cx, v.iter().copied());
+    (0..3).any(|_| {
+        let mut values: rustc_hash::FxHashMap<SymId, f64> = symbols
+            .iter()
+            .filter(|&&x| !matches!(cx.symbol(x).kind, sym::SymbolKind::Constant(_)))
+            .map(|&x| {
+                let u = next();
+                let value = match cx.symbol(x).kind {
+                    sym::SymbolKind::Parameter => 0.5 + u,
+                    _ => 2.0 * u - 1.0,
+                };
+                (x, value)
+            })
+            .collect();
+        let at = |values: &rustc_hash::FxHashMap<SymId, f64>| {
+            v.map(|e| cx.eval(e, &|x| values.get(&x).copied()))
+        };
+        let before = at(&values);
+        values.insert(s, 2.0 * next() - 1.0);
+        let after = at(&values);
+        before.iter().zip(&after).any(|(a, b)| {
+            a.is_finite() && b.is_finite() && (a - b).abs() > 1e-9 * (1.0 + a.abs().max(b.abs()))
+        })
+    })
+}

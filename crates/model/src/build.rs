@@ -387,6 +387,36 @@ impl Builder<'_> {
         }
     }
 
+    /// Refuses a place `position` (written at `span`) "on" `body` that does not
+    /// move with it: its place in the body's axes must not change with the
+    /// coordinates or time. (The ground's points are not judged here.)
+    fn fixed_in(
+        &mut self,
+        body: Attachment,
+        position: Vec3,
+        span: Range<usize>,
+        what: &str,
+    ) -> R<()> {
+        let Attachment::Body(b) = body else {
+            return Ok(());
+        };
+        let Some(s) = mech::point_drift(self.model, b, position) else {
+            return Ok(());
+        };
+        let body = &self.model.bodies[b].name;
+        let with = &self.model.cx.symbol(s).name;
+        Err(self.src.err(
+            span,
+            format!(
+                "{what} does not move with `{body}`: its place in the body's axes, Rᵀ(r_P − r_G), changes with `{with}`"
+            ),
+            "not fixed in the body",
+            Some(format!(
+                "write the place of a point of `{body}` as it moves with the body (through its angle), or give it in the body's axes with `offset (…)` from its mass centre"
+            )),
+        ))
+    }
+
     fn point(
         &mut self,
         name: String,
@@ -396,7 +426,11 @@ impl Builder<'_> {
     ) -> R<()> {
         let body = self.body_ref(on)?;
         let position = match place {
-            PointPlace::At(v) => self.vector_of(v, &scope::POSITION)?,
+            PointPlace::At(v) => {
+                let p = self.vector_of(v, &scope::POSITION)?;
+                self.fixed_in(body, p, v.span.clone(), &format!("point `{name}`"))?;
+                p
+            }
             PointPlace::Offset(v) => {
                 let offset = self.vector_of(v, &scope::POSITION)?;
                 self.attached_point(body, offset)
@@ -745,6 +779,9 @@ impl Builder<'_> {
             Place::Position { at, on } => {
                 let position = self.vector_of(at, &scope::POSITION)?;
                 let body = on.as_ref().map(|b| self.body_ref(b)).transpose()?;
+                if let Some(b) = body {
+                    self.fixed_in(b, position, at.span.clone(), "the force's point")?;
+                }
                 (body, position)
             }
         };
