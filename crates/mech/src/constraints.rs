@@ -313,7 +313,161 @@ pub fn constraint_forms(
             origin: c.origin,
         });
     }
+    if let Some((k, earlier)) = repeated_constraint(model, &out) {
+        return Err(DeriveError::RepeatedConstraint {
+            constraint: out[k].name.clone(),
+            earlier: earlier.map(|j| out[j].name.clone()),
+        });
+    }
     Ok(out)
+}
+
+/// The first constraint whose row of A (its gradient, or its rates'
+/// coefficients) is a combination of the rows before it, with the earlier one
+/// it is a multiple of when it is one: then its multiplier is not determined
+/// ([M Aᵀ; A 0] is singular) and it constrains nothing the others do not.
+/// A multiple is found exactly (row k − c·row j simplifies to zero, c the ratio
+/// of their first nonzero entries); any other combination by elimination at
+/// three random states, where the row must be dependent at every one: a row
+/// independent anywhere is independent at almost every state (the minors are
+/// analytic), so chance cannot make it look dependent at three; the tolerance,
+/// 1e-9 of the row's size, is far above round-off (1e-16 times the few
+/// operations of a row) and far below what an independent row leaves.
+pub fn repeated_constraint(
+    model: &mut Model,
+    forms: &[ConstraintForm],
+) -> Option<(usize, Option<usize>)> {
+    if forms.len() < 2 {
+        return None;
+    }
+    for k in 1..forms.len() {
+        if let Some(j) =
+            (0..k).find(|&j| is_multiple(&mut model.cx, &forms[k].jacobian, &forms[j].jacobian))
+        {
+            return Some((k, Some(j)));
+        }
+    }
+    let rows: Vec<Vec<Id>> = forms
+        .iter()
+        .map(|f| {
+            f.jacobian
+                .iter()
+                .map(|&x| model.expand_definitions(x))
+                .collect()
+        })
+        .collect();
+    let mut dependent: Option<Vec<bool>> = None;
+    for values in random_states(model, 3) {
+        let a: Vec<Vec<f64>> = rows
+            .iter()
+            .map(|r| {
+                r.iter()
+                    .map(|&x| model.cx.eval(x, &|s| values.get(&s).copied()))
+                    .collect()
+            })
+            .collect();
+        if a.iter().flatten().any(|v| !v.is_finite()) {
+            continue;
+        }
+        let here = dependent_rows(&a);
+        dependent = Some(match dependent {
+            None => here,
+            Some(d) => d.iter().zip(&here).map(|(a, b)| *a && *b).collect(),
+        });
+    }
+    dependent?.iter().position(|&d| d).map(|k| (k, None))
+}
+
+/// Is `row` = c · `other` for an expression c (both nonzero rows)?
+fn is_multiple(cx: &mut sym::Context, row: &[Id], other: &[Id]) -> bool {
+    if row
+        .iter()
+        .zip(other)
+        .any(|(&a, &b)| cx.is_zero(a) != cx.is_zero(b))
+    {
+        return false;
+    }
+    let Some(p) = other.iter().position(|&b| !cx.is_zero(b)) else {
+        return false;
+    };
+    let inv = cx.powi(other[p], -1);
+    let c = cx.mul2(row[p], inv);
+    let c = cx.simplify(c);
+    row.iter().zip(other).all(|(&a, &b)| {
+        let cb = cx.mul2(c, b);
+        let d = cx.sub(a, cb);
+        let d = cx.simplify(d);
+        cx.is_zero(d)
+    })
+}
+
+/// Which rows are combinations of the rows before them, by elimination with
+/// partial pivoting (relative tolerance 1e-9 of each row's size).
+fn dependent_rows(a: &[Vec<f64>]) -> Vec<bool> {
+    let mut basis: Vec<(usize, Vec<f64>)> = Vec::new();
+    a.iter()
+        .map(|row| {
+            let size = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let mut r = row.clone();
+            for (p, b) in &basis {
+                let f = r[*p] / b[*p];
+                for (x, y) in r.iter_mut().zip(b) {
+                    *x -= f * y;
+                }
+            }
+            let (p, big) = r.iter().enumerate().fold((0, 0.0f64), |acc, (i, v)| {
+                if v.abs() > acc.1 {
+                    (i, v.abs())
+                } else {
+                    acc
+                }
+            });
+            if big > 1e-9 * size {
+                basis.push((p, r));
+                false
+            } else {
+                true
+            }
+        })
+        .collect()
+}
+
+/// Values of every symbol at `count` reproducible random states: the
+/// parameters' own values where they have them (else in [0.5, 1.5]), the
+/// coordinates, rates, inputs and t in [−1, 1].
+fn random_states(model: &mut Model, count: usize) -> Vec<std::collections::HashMap<SymId, f64>> {
+    let given = model.parameter_values(&[]);
+    let symbols: Vec<(SymId, bool)> = model
+        .cx
+        .symbols()
+        .filter(|(_, s)| !matches!(s.kind, sym::SymbolKind::Constant(_)))
+        .map(|(id, s)| (id, matches!(s.kind, sym::SymbolKind::Parameter)))
+        .collect();
+    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        // splitmix64
+        seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = seed;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..count)
+        .map(|_| {
+            symbols
+                .iter()
+                .map(|&(s, parameter)| {
+                    let u = next();
+                    let v = match (given.get(&s), parameter) {
+                        (Some(&v), _) => v,
+                        (None, true) => 0.5 + u,
+                        (None, false) => 2.0 * u - 1.0,
+                    };
+                    (s, v)
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// The reaction of every joint that closes a loop: the force its parent exerts

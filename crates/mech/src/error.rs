@@ -63,6 +63,15 @@ pub enum DeriveError {
         /// The constraint.
         constraint: String,
     },
+    /// A constraint whose gradient is a combination of the earlier ones': its
+    /// multiplier is not determined.
+    #[error("the constraint `{constraint}` repeats {}: its gradient is a combination of theirs, so it constrains nothing more and its multiplier is not determined", earlier.as_ref().map_or("the constraints before it".to_string(), |e| format!("`{e}` (it is a multiple of it)")))]
+    RepeatedConstraint {
+        /// The constraint.
+        constraint: String,
+        /// The earlier one it is a multiple of, when it is one.
+        earlier: Option<String>,
+    },
     /// Two constraints with one name (a declared one and one a rolling contact or
     /// a loop-closing joint generates).
     #[error("two constraints are named `{name}` (a rolling contact `R` makes `R_1`, `R_2`; a joint `J` closing a loop makes `J_x`, `J_y`, `J_z`)")]
@@ -167,6 +176,7 @@ impl DeriveError {
             }
             DeriveError::NotLinearInRates { constraint: c, .. }
             | DeriveError::EmptyConstraint { constraint: c }
+            | DeriveError::RepeatedConstraint { constraint: c, .. }
             | DeriveError::DuplicateConstraint { name: c } => constraint(c),
             DeriveError::RollingParticle { name } | DeriveError::RollingHeight { name } => {
                 rolling(name)
