@@ -77,7 +77,7 @@ fn a_combination_of_several_is_found_at_random_states() {
         assert_eq!(code, Some(2), "{args:?}: {out}");
         refused_at(
             &out,
-            "m.lag:9:",
+            "m.lag:10:",
             "the constraint `ac` repeats the constraints before it",
         );
     }
