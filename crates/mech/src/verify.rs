@@ -1202,6 +1202,32 @@ impl Verifier<'_> {
         self.model.cx.is_zero(e)
     }
 
+    /// The factor a written row is the correct one multiplied through by, when
+    /// it is one that may multiply a row: free of sums (and for f, of the motion).
+    fn row_factor(&mut self, given: &[Id], correct: &[Id], is_mass: bool) -> Option<Id> {
+        // a row multiplied through: the same factor across the row (M's
+        // row and f's row are given separately, so only within each)
+        let factor = (0..correct.len())
+            .find(|&k| !self.is_zero(correct[k]))
+            .map(|k| {
+                let q = self.model.cx.div(given[k], correct[k]);
+                let q = self.model.expand_definitions(q);
+                self.model.cx.simplify(q)
+            });
+        // only a factor free of sums (and for f, of the motion) counts as
+        // multiplying the row through: anything divides anything else
+        factor.filter(|&q| {
+            let monomial = !matches!(self.model.cx.node(q), Node::Add(_));
+            let constant = self.model.cx.free_symbols(q).iter().all(|&s| {
+                matches!(
+                    self.model.cx.symbol(s).kind,
+                    sym::SymbolKind::Parameter | sym::SymbolKind::Constant(_)
+                )
+            });
+            monomial && (is_mass || constant)
+        })
+    }
+
     /// M or f in the user's order, from the equations (carried forward where
     /// the user's equations differ), row by row; a row may be multiplied through.
     fn matrix_form(
@@ -1264,25 +1290,7 @@ impl Verifier<'_> {
                 if row_equal {
                     continue;
                 }
-                // a row multiplied through: the same factor across the row (M's
-                // row and f's row are given separately, so only within each)
-                let factor = (0..cols).find(|&k| !self.is_zero(c_[k])).map(|k| {
-                    let q = self.model.cx.div(g[k], c_[k]);
-                    let q = self.model.expand_definitions(q);
-                    self.model.cx.simplify(q)
-                });
-                // only a factor free of sums (and for f, of the motion) counts as
-                // multiplying the row through: anything divides anything else
-                let factor = factor.filter(|&q| {
-                    let monomial = !matches!(self.model.cx.node(q), Node::Add(_));
-                    let constant = self.model.cx.free_symbols(q).iter().all(|&s| {
-                        matches!(
-                            self.model.cx.symbol(s).kind,
-                            sym::SymbolKind::Parameter | sym::SymbolKind::Constant(_)
-                        )
-                    });
-                    monomial && (is_mass || constant)
-                });
+                let factor = self.row_factor(&g, &c_, is_mass);
                 if let Some(q) = factor {
                     let scaled_ok = (0..cols).all(|k| {
                         let s = self.model.cx.mul2(q, c_[k]);
