@@ -811,38 +811,7 @@ impl Verifier<'_> {
                 words,
             ));
         }
-        // terms of the wrong dimension, among those paired and extra
-        let want = crate::dimensions::dimension_in(self.model, reference)
-            .ok()
-            .flatten();
-        let mut wrong = Vec::new();
-        for f in &out {
-            let (Some((tg, span)), Some(tr)) = (&f.given, f.expected) else {
-                continue;
-            };
-            let dg = crate::dimensions::dimension_in(self.model, *tg)
-                .ok()
-                .flatten();
-            let dr = crate::dimensions::dimension_in(self.model, tr)
-                .ok()
-                .flatten();
-            if let (Some(a), Some(b)) = (dg, dr) {
-                if a != b {
-                    wrong.push((*tg, span.clone(), a, b));
-                }
-            }
-        }
-        for &tg in &g {
-            let dg = crate::dimensions::dimension_in(self.model, tg)
-                .ok()
-                .flatten();
-            if let (Some(a), Some(b)) = (dg, want) {
-                if a != b {
-                    let (span, _) = locate(tg, &mut self.model.cx);
-                    wrong.push((tg, span, a, b));
-                }
-            }
-        }
+        let wrong = self.wrong_dimensions(&out, &g, reference, &locate);
         for (tg, span, a, b) in wrong {
             let (_, text) = locate(tg, &mut self.model.cx);
             let words = with_term(
@@ -892,6 +861,50 @@ impl Verifier<'_> {
             ));
         }
         out
+    }
+
+    /// The terms of the wrong dimension among those paired (`out`) and the
+    /// extra ones, each with where it is written, its dimension and the one needed.
+    #[allow(clippy::type_complexity)]
+    fn wrong_dimensions(
+        &mut self,
+        out: &[Finding],
+        extra: &[Id],
+        reference: Id,
+        locate: &dyn Fn(Id, &mut sym::Context) -> (Option<Range<usize>>, Option<String>),
+    ) -> Vec<(Id, Option<Range<usize>>, sym::Dimension, sym::Dimension)> {
+        let want = crate::dimensions::dimension_in(self.model, reference)
+            .ok()
+            .flatten();
+        let mut wrong = Vec::new();
+        for f in out {
+            let (Some((tg, span)), Some(tr)) = (&f.given, f.expected) else {
+                continue;
+            };
+            let dg = crate::dimensions::dimension_in(self.model, *tg)
+                .ok()
+                .flatten();
+            let dr = crate::dimensions::dimension_in(self.model, tr)
+                .ok()
+                .flatten();
+            if let (Some(a), Some(b)) = (dg, dr) {
+                if a != b {
+                    wrong.push((*tg, span.clone(), a, b));
+                }
+            }
+        }
+        for &tg in extra {
+            let dg = crate::dimensions::dimension_in(self.model, tg)
+                .ok()
+                .flatten();
+            if let (Some(a), Some(b)) = (dg, want) {
+                if a != b {
+                    let (span, _) = locate(tg, &mut self.model.cx);
+                    wrong.push((tg, span, a, b));
+                }
+            }
+        }
+        wrong
     }
 
     /// How a term the user wrote relates to one of ours, with a score (lower is a
