@@ -398,28 +398,32 @@ impl Verifier<'_> {
         }
     }
 
+    /// A body's velocity (acceleration) carried from the user's position
+    /// (velocity): its time derivative.
+    fn carry_rate(&mut self, k: &Key, b: usize) -> Option<Carried> {
+        let before = match k {
+            Key::Velocity(_) => Key::Position(b),
+            _ => Key::Velocity(b),
+        };
+        let c = self.carried(&before)?;
+        let parts = c
+            .parts
+            .iter()
+            .map(|&x| {
+                let r = self.model.cx.time_derivative(x);
+                self.model.cx.simplify(r)
+            })
+            .collect();
+        Some(Carried {
+            parts,
+            from: c.from,
+        })
+    }
+
     fn carry(&mut self, k: &Key) -> Option<Carried> {
         let coords = self.model.coordinates.clone();
         match *k {
-            Key::Velocity(b) | Key::Acceleration(b) => {
-                let before = match k {
-                    Key::Velocity(_) => Key::Position(b),
-                    _ => Key::Velocity(b),
-                };
-                let c = self.carried(&before)?;
-                let parts = c
-                    .parts
-                    .iter()
-                    .map(|&x| {
-                        let r = self.model.cx.time_derivative(x);
-                        self.model.cx.simplify(r)
-                    })
-                    .collect();
-                Some(Carried {
-                    parts,
-                    from: c.from,
-                })
-            }
+            Key::Velocity(b) | Key::Acceleration(b) => self.carry_rate(k, b),
             Key::BodyT(b) => {
                 // ½ m |v|² changes with the user's velocity; the rest is ours
                 let c = self.carried(&Key::Velocity(b))?;
