@@ -7,115 +7,16 @@
 //! equations of motion read M q̈ + Aᵀ λ = f. Each λ is the force (or moment) the
 //! constraint exerts per unit of its measure: write g as a length and λ is a force.
 
-use crate::element::Load;
+use crate::derivation::Derivation;
 use crate::error::{settled, DeriveError};
 use crate::geometry::{vector, Vec3};
-use crate::kinematics::BodyKinematics;
-use crate::model::{Attachment, Model, Origin};
+use crate::model::Model;
+use crate::motion::BodyKinematics;
+use crate::parts::{Attachment, JointKind};
 use sym::{Id, SymId};
 
-/// What a constraint holds to zero.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ConstraintKind {
-    /// g(q, t) = 0.
-    Holonomic,
-    /// a(q, t)·q̇ + b(q, t) = 0, linear in the rates.
-    Rate,
-}
-
-/// A constraint of the model.
-#[derive(Clone, Debug)]
-pub struct Constraint {
-    /// Its name (the CSV columns are `lambda_NAME` and `g_NAME`).
-    pub name: String,
-    /// Holonomic or on the rates.
-    pub kind: ConstraintKind,
-    /// g(q, t), or the rate expression a·q̇ + b.
-    pub expression: Id,
-    /// The multiplier's symbol λ.
-    pub multiplier: SymId,
-    /// Where its force acts, when it acts at points (a rolling contact, a joint
-    /// closing a loop); empty for a constraint between coordinates, whose force
-    /// acts through them only.
-    pub forces: Vec<ConstraintForce>,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// A constraint force at a point: −λ·`direction` on `body` at `point`, so that
-/// its generalized force is −λ·direction·∂v/∂q̇, matching −Aᵀλ when
-/// direction·v is the constraint's velocity form.
-#[derive(Clone, Copy, Debug)]
-pub struct ConstraintForce {
-    /// The body it acts on.
-    pub body: Attachment,
-    /// Where, in the ground frame.
-    pub point: Vec3,
-    /// The unit direction whose component of the point's velocity is constrained.
-    pub direction: Vec3,
-}
-
-/// A wheel that rolls without slipping on a fixed plane: the velocity of its
-/// contact point is zero. The contact point is the point of the rim nearest the
-/// plane; a disk whose axis is `axis` (body frame) and whose centre is its mass
-/// centre.
-#[derive(Clone, Debug)]
-pub struct Rolling {
-    /// Its name (its constraints are `NAME_1`, `NAME_2`).
-    pub name: String,
-    /// The rolling body.
-    pub body: usize,
-    /// The rim's radius.
-    pub radius: Id,
-    /// The disk's axis in body axes.
-    pub axis: Vec3,
-    /// The plane's unit normal (pointing away from the ground).
-    pub normal: Vec3,
-    /// Its declaration.
-    pub origin: Option<Origin>,
-}
-
-/// A constraint in the forms the equations and the simulator use.
-#[derive(Clone, Debug)]
-pub struct ConstraintForm {
-    /// The constraint's name.
-    pub name: String,
-    /// Holonomic or on the rates.
-    pub kind: ConstraintKind,
-    /// g(q, t) for a holonomic constraint; the rate expression otherwise.
-    pub expression: Id,
-    /// A q̇ + b: the constraint at the velocity level.
-    pub velocity: Id,
-    /// A's row: the coefficients of the rates in [`ConstraintForm::velocity`].
-    pub jacobian: Vec<Id>,
-    /// b: the rest of the velocity level.
-    pub velocity_rest: Id,
-    /// c in A q̈ + c = 0: the rest of the acceleration level.
-    pub acceleration_rest: Id,
-    /// λ.
-    pub multiplier: SymId,
-    /// Where its force acts (see [`Constraint::forces`]).
-    pub forces: Vec<ConstraintForce>,
-    /// The statement it came from.
-    pub origin: Option<Origin>,
-}
-
-impl ConstraintForm {
-    /// The loads its force applies, with the multiplier as the unknown: −λ·u on
-    /// each body it acts on.
-    pub fn loads(&self, cx: &mut sym::Context) -> Vec<Load> {
-        let lambda = cx.sym(self.multiplier);
-        let minus = cx.neg(lambda);
-        self.forces
-            .iter()
-            .map(|f| Load::Force {
-                body: Some(f.body),
-                point: f.point,
-                force: vector::scale(cx, minus, f.direction),
-            })
-            .collect()
-    }
-}
+pub use crate::derivation::{ConstraintForm, MinimalForm};
+pub use crate::parts::{Constraint, ConstraintForce, ConstraintKind, Rolling};
 
 /// A constraint's multiplier λ_NAME.
 fn multiplier(model: &mut Model, name: &str) -> SymId {
@@ -259,12 +160,12 @@ fn closure_constraints(
             continue;
         };
         match joint.kind {
-            crate::model::JointKind::Ball => {}
-            crate::model::JointKind::Pin { .. } if planar => {}
+            JointKind::Ball => {}
+            JointKind::Pin { .. } if planar => {}
             _ => {
                 return Err(DeriveError::LoopJoint {
                     joint: joint.name.clone(),
-                    detail: if matches!(joint.kind, crate::model::JointKind::Slider { .. }) {
+                    detail: if matches!(joint.kind, JointKind::Slider { .. }) {
                         "a slider cannot close a loop yet: write its constraints with `constraint`"
                             .into()
                     } else {
@@ -412,7 +313,161 @@ pub fn constraint_forms(
             origin: c.origin,
         });
     }
+    if let Some((k, earlier)) = repeated_constraint(model, &out) {
+        return Err(DeriveError::RepeatedConstraint {
+            constraint: out[k].name.clone(),
+            earlier: earlier.map(|j| out[j].name.clone()),
+        });
+    }
     Ok(out)
+}
+
+/// The first constraint whose row of A (its gradient, or its rates'
+/// coefficients) is a combination of the rows before it, with the earlier one
+/// it is a multiple of when it is one: then its multiplier is not determined
+/// ([M Aᵀ; A 0] is singular) and it constrains nothing the others do not.
+/// A multiple is found exactly (row k − c·row j simplifies to zero, c the ratio
+/// of their first nonzero entries); any other combination by elimination at
+/// three random states, where the row must be dependent at every one: a row
+/// independent anywhere is independent at almost every state (the minors are
+/// analytic), so chance cannot make it look dependent at three; the tolerance,
+/// 1e-9 of the row's size, is far above round-off (1e-16 times the few
+/// operations of a row) and far below what an independent row leaves.
+pub fn repeated_constraint(
+    model: &mut Model,
+    forms: &[ConstraintForm],
+) -> Option<(usize, Option<usize>)> {
+    if forms.len() < 2 {
+        return None;
+    }
+    for k in 1..forms.len() {
+        if let Some(j) =
+            (0..k).find(|&j| is_multiple(&mut model.cx, &forms[k].jacobian, &forms[j].jacobian))
+        {
+            return Some((k, Some(j)));
+        }
+    }
+    let rows: Vec<Vec<Id>> = forms
+        .iter()
+        .map(|f| {
+            f.jacobian
+                .iter()
+                .map(|&x| model.expand_definitions(x))
+                .collect()
+        })
+        .collect();
+    let mut dependent: Option<Vec<bool>> = None;
+    for values in random_states(model, 3) {
+        let a: Vec<Vec<f64>> = rows
+            .iter()
+            .map(|r| {
+                r.iter()
+                    .map(|&x| model.cx.eval(x, &|s| values.get(&s).copied()))
+                    .collect()
+            })
+            .collect();
+        if a.iter().flatten().any(|v| !v.is_finite()) {
+            continue;
+        }
+        let here = dependent_rows(&a);
+        dependent = Some(match dependent {
+            None => here,
+            Some(d) => d.iter().zip(&here).map(|(a, b)| *a && *b).collect(),
+        });
+    }
+    dependent?.iter().position(|&d| d).map(|k| (k, None))
+}
+
+/// Is `row` = c · `other` for an expression c (both nonzero rows)?
+fn is_multiple(cx: &mut sym::Context, row: &[Id], other: &[Id]) -> bool {
+    if row
+        .iter()
+        .zip(other)
+        .any(|(&a, &b)| cx.is_zero(a) != cx.is_zero(b))
+    {
+        return false;
+    }
+    let Some(p) = other.iter().position(|&b| !cx.is_zero(b)) else {
+        return false;
+    };
+    let inv = cx.powi(other[p], -1);
+    let c = cx.mul2(row[p], inv);
+    let c = cx.simplify(c);
+    row.iter().zip(other).all(|(&a, &b)| {
+        let cb = cx.mul2(c, b);
+        let d = cx.sub(a, cb);
+        let d = cx.simplify(d);
+        cx.is_zero(d)
+    })
+}
+
+/// Which rows are combinations of the rows before them, by elimination with
+/// partial pivoting (relative tolerance 1e-9 of each row's size).
+fn dependent_rows(a: &[Vec<f64>]) -> Vec<bool> {
+    let mut basis: Vec<(usize, Vec<f64>)> = Vec::new();
+    a.iter()
+        .map(|row| {
+            let size = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let mut r = row.clone();
+            for (p, b) in &basis {
+                let f = r[*p] / b[*p];
+                for (x, y) in r.iter_mut().zip(b) {
+                    *x -= f * y;
+                }
+            }
+            let (p, big) = r.iter().enumerate().fold((0, 0.0f64), |acc, (i, v)| {
+                if v.abs() > acc.1 {
+                    (i, v.abs())
+                } else {
+                    acc
+                }
+            });
+            if big > 1e-9 * size {
+                basis.push((p, r));
+                false
+            } else {
+                true
+            }
+        })
+        .collect()
+}
+
+/// Values of every symbol at `count` reproducible random states: the
+/// parameters' own values where they have them (else in [0.5, 1.5]), the
+/// coordinates, rates, inputs and t in [−1, 1].
+fn random_states(model: &mut Model, count: usize) -> Vec<std::collections::HashMap<SymId, f64>> {
+    let given = model.parameter_values(&[]);
+    let symbols: Vec<(SymId, bool)> = model
+        .cx
+        .symbols()
+        .filter(|(_, s)| !matches!(s.kind, sym::SymbolKind::Constant(_)))
+        .map(|(id, s)| (id, matches!(s.kind, sym::SymbolKind::Parameter)))
+        .collect();
+    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        // splitmix64
+        seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = seed;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..count)
+        .map(|_| {
+            symbols
+                .iter()
+                .map(|&(s, parameter)| {
+                    let u = next();
+                    let v = match (given.get(&s), parameter) {
+                        (Some(&v), _) => v,
+                        (None, true) => 0.5 + u,
+                        (None, false) => 2.0 * u - 1.0,
+                    };
+                    (s, v)
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// The reaction of every joint that closes a loop: the force its parent exerts
@@ -435,26 +490,6 @@ pub fn closure_reactions(model: &mut Model, forms: &[ConstraintForm]) -> Vec<(us
         out.push((j, r));
     }
     out
-}
-
-/// The equations of motion in as many coordinates as are independent: with the
-/// dependent coordinates' rates and accelerations eliminated through the
-/// constraints (A_w q̇_w = −A_u q̇_u − b, A_w q̈_w = −A_u q̈_u − c) and the equations
-/// projected on the admissible motions (the columns of B = [I; −A_w⁻¹ A_u]), the
-/// multipliers drop out: M_u q̈_u = f_u. Dependent coordinates themselves stay
-/// in the result (they follow from the constraints).
-#[derive(Clone, Debug)]
-pub struct MinimalForm {
-    /// The independent coordinates, by index.
-    pub independent: Vec<usize>,
-    /// The dependent rates in terms of the independent ones.
-    pub dependent_rates: Vec<(SymId, Id)>,
-    /// The minimal equations Eᵤ = 0 (d'Alembert's principle on admissible motions).
-    pub equations: Vec<Id>,
-    /// M_u.
-    pub mass_matrix: Vec<Vec<Id>>,
-    /// f_u.
-    pub forcing: Vec<Id>,
 }
 
 /// Eliminates the dependent coordinates (all but `independent`), for systems
@@ -656,7 +691,7 @@ pub fn choose_independent(model: &mut Model, forms: &[ConstraintForm]) -> Vec<us
 /// ```
 pub fn eliminate_dependent(
     model: &mut Model,
-    d: &mut crate::derivation::Derivation,
+    d: &mut Derivation,
     independent: Option<&[usize]>,
 ) -> Result<(), DeriveError> {
     if d.constraints.is_empty() {

@@ -1,7 +1,6 @@
 //! Errors of the derivation.
 
-use crate::model::Origin;
-use crate::validate::JointProblem;
+use crate::parts::Origin;
 use sym::StopReason;
 
 /// Why a model could not be derived.
@@ -63,6 +62,15 @@ pub enum DeriveError {
     EmptyConstraint {
         /// The constraint.
         constraint: String,
+    },
+    /// A constraint whose gradient is a combination of the earlier ones': its
+    /// multiplier is not determined.
+    #[error("the constraint `{constraint}` repeats {}: its gradient is a combination of theirs, so it constrains nothing more and its multiplier is not determined", earlier.as_ref().map_or("the constraints before it".to_string(), |e| format!("`{e}` (it is a multiple of it)")))]
+    RepeatedConstraint {
+        /// The constraint.
+        constraint: String,
+        /// The earlier one it is a multiple of, when it is one.
+        earlier: Option<String>,
     },
     /// Two constraints with one name (a declared one and one a rolling contact or
     /// a loop-closing joint generates).
@@ -168,6 +176,7 @@ impl DeriveError {
             }
             DeriveError::NotLinearInRates { constraint: c, .. }
             | DeriveError::EmptyConstraint { constraint: c }
+            | DeriveError::RepeatedConstraint { constraint: c, .. }
             | DeriveError::DuplicateConstraint { name: c } => constraint(c),
             DeriveError::RollingParticle { name } | DeriveError::RollingHeight { name } => {
                 rolling(name)
@@ -175,6 +184,28 @@ impl DeriveError {
             _ => None,
         }
     }
+}
+
+/// Why the joints do not form a tree (a forest of trees hanging from the ground).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointProblem {
+    /// The joint's parent and child are one body.
+    SelfJoint {
+        /// The joint.
+        joint: usize,
+    },
+    /// A body is the child of two joints.
+    TwoParents {
+        /// The second joint naming it as child.
+        joint: usize,
+        /// The first one.
+        first: usize,
+    },
+    /// Following parents from this joint's child comes back to it.
+    Cycle {
+        /// A joint on the cycle.
+        joint: usize,
+    },
 }
 
 fn describe_joint_problem(p: &JointProblem) -> &'static str {

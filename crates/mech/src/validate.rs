@@ -3,26 +3,81 @@
 //! check returns indices, so that the model-file reader can point at the
 //! statement and [`derive`](crate::derive) can refuse a model built in Rust.
 
-use crate::element::Scene;
 use crate::error::DeriveError;
-use crate::kinematics::{body_kinematics, BodyKinematics};
-use crate::model::{Attachment, Model};
+pub use crate::error::JointProblem;
+use crate::kinematics::body_kinematics;
+use crate::model::Model;
+use crate::motion::BodyKinematics;
+use crate::motion::Scene;
+use crate::parts::Attachment;
+use rustc_hash::FxHashSet;
+use sym::SymId;
 
-/// Index of the first coordinate that no body's position or orientation depends on.
+/// Index of the first coordinate that no body's position or orientation depends
+/// on. One walk over the poses' shared expression graph, each node visited once:
+/// linear in the model's size (a chain's poses share their terms), however many
+/// coordinates there are.
+///
+/// ```
+/// let mut m = mech::Model::new("m");
+/// let x = m.coordinate("x");
+/// m.coordinate("unused");
+/// let (one, zero) = (m.cx.one(), m.cx.zero());
+/// m.add_particle("p", one, [x, zero]);
+/// assert_eq!(mech::unused_coordinate(&m), Some(1));
+/// ```
 pub fn unused_coordinate(model: &Model) -> Option<usize> {
-    (0..model.coordinates.len()).find(|&i| {
-        let q = model.coordinates[i].symbol;
-        !model.bodies.iter().any(|b| {
-            let rotation = b
-                .rotation
-                .iter()
-                .flat_map(|r| r.matrix.into_iter().flatten());
-            b.position
-                .into_iter()
-                .chain(rotation)
-                .any(|e| model.cx.depends_on(e, q))
-        })
-    })
+    use std::sync::atomic::Ordering;
+    let key = pose_key(model);
+    if model.poses_checked.load(Ordering::Relaxed) == key {
+        return None;
+    }
+    let roots = model.bodies.iter().flat_map(|b| {
+        let rotation = b
+            .rotation
+            .iter()
+            .flat_map(|r| r.matrix.into_iter().flatten());
+        b.position.into_iter().chain(rotation)
+    });
+    let used = symbols_of(&model.cx, roots);
+    let unused =
+        (0..model.coordinates.len()).find(|&i| !used.contains(&model.coordinates[i].symbol));
+    if unused.is_none() {
+        model.poses_checked.store(key, Ordering::Relaxed);
+    }
+    unused
+}
+
+/// A fingerprint of what [`unused_coordinate`] looks at: the poses' expressions
+/// (equal expressions are one id) and the coordinates; never 0.
+fn pose_key(model: &Model) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = rustc_hash::FxHasher::default();
+    for b in &model.bodies {
+        b.position.hash(&mut h);
+        b.rotation.as_ref().map(|r| r.matrix).hash(&mut h);
+    }
+    for c in &model.coordinates {
+        c.symbol.hash(&mut h);
+    }
+    h.finish() | 1
+}
+
+/// Every symbol the expressions `roots` use, each shared node visited once.
+fn symbols_of(cx: &sym::Context, roots: impl Iterator<Item = sym::Id>) -> FxHashSet<SymId> {
+    let mut seen: FxHashSet<sym::Id> = FxHashSet::default();
+    let mut out = FxHashSet::default();
+    let mut stack: Vec<sym::Id> = roots.collect();
+    while let Some(x) = stack.pop() {
+        if !seen.insert(x) {
+            continue;
+        }
+        if let sym::Node::Sym(s) = cx.node(x) {
+            out.insert(*s);
+        }
+        stack.extend(cx.children(x));
+    }
+    out
 }
 
 /// Index of the first body whose mass is identically zero.
@@ -33,29 +88,9 @@ pub fn massless_body(model: &mut Model) -> Option<usize> {
     })
 }
 
-/// Why the joints do not form a tree (a forest of trees hanging from the ground).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum JointProblem {
-    /// The joint's parent and child are one body.
-    SelfJoint {
-        /// The joint.
-        joint: usize,
-    },
-    /// A body is the child of two joints.
-    TwoParents {
-        /// The second joint naming it as child.
-        joint: usize,
-        /// The first one.
-        first: usize,
-    },
-    /// Following parents from this joint's child comes back to it.
-    Cycle {
-        /// A joint on the cycle.
-        joint: usize,
-    },
-}
-
-/// The first way in which the joints fail to form a tree, if any.
+/// The first way in which the joints fail to form a tree, if any (for a cycle,
+/// the first joint on one). Linear in the number of joints: each body's chain of
+/// parents is followed once.
 pub fn joint_problem(model: &Model) -> Option<JointProblem> {
     let mut parent_joint: Vec<Option<usize>> = vec![None; model.bodies.len()];
     for (j, joint) in model.joints.iter().enumerate() {
@@ -70,26 +105,48 @@ pub fn joint_problem(model: &Model) -> Option<JointProblem> {
         }
         parent_joint[joint.child] = Some(j);
     }
-    // walking up from any body must reach the ground within |bodies| steps
-    for (j, joint) in model.joints.iter().enumerate() {
-        if joint.closure.is_some() {
-            continue;
-        }
-        let mut at = joint.parent;
-        for _ in 0..=model.bodies.len() {
-            match at {
-                Attachment::Ground => break,
-                Attachment::Body(b) if b == joint.child => {
-                    return Some(JointProblem::Cycle { joint: j });
+    // each body has at most one parent: the bodies on a cycle are found by
+    // following parents with three colours (unseen, on the current walk, done)
+    #[derive(Clone, Copy, PartialEq)]
+    enum Mark {
+        Unseen,
+        Walking,
+        Done,
+    }
+    let parent_of = |b: usize| match parent_joint[b].map(|pj| model.joints[pj].parent) {
+        Some(Attachment::Body(p)) => Some(p),
+        _ => None,
+    };
+    let mut mark = vec![Mark::Unseen; model.bodies.len()];
+    let mut on_cycle = vec![false; model.bodies.len()];
+    for start in 0..model.bodies.len() {
+        let mut walk = Vec::new();
+        let mut at = Some(start);
+        while let Some(b) = at {
+            match mark[b] {
+                Mark::Done => break,
+                Mark::Walking => {
+                    // the walk came back to b: b and the bodies after it close the cycle
+                    let from = walk.iter().position(|&w| w == b).unwrap_or(0);
+                    for &w in &walk[from..] {
+                        on_cycle[w] = true;
+                    }
+                    break;
                 }
-                Attachment::Body(b) => match parent_joint[b] {
-                    Some(pj) => at = model.joints[pj].parent,
-                    None => break,
-                },
+                Mark::Unseen => {
+                    mark[b] = Mark::Walking;
+                    walk.push(b);
+                    at = parent_of(b);
+                }
             }
         }
+        for w in walk {
+            mark[w] = Mark::Done;
+        }
     }
-    None
+    (0..model.joints.len())
+        .find(|&j| model.joints[j].closure.is_none() && on_cycle[model.joints[j].child])
+        .map(|joint| JointProblem::Cycle { joint })
 }
 
 /// Index (into the frictions) of the first friction in a joint whose relative
@@ -149,4 +206,98 @@ pub fn validate(model: &mut Model) -> Result<(), DeriveError> {
         });
     }
     Ok(())
+}
+
+/// What a point of body `body` at `position` (ground frame) moves with relative
+/// to the body: the first coordinate, input or `t` that its place in the body's
+/// axes, Rᵀ(r_P − r_G), depends on (R = I for a particle, which does not turn);
+/// `None` for a point fixed in the body. Both derivations take such a point as
+/// a material point of the body — the virtual work through ∂r_P/∂q, Newton–Euler
+/// through v_G + ω × (r_P − r_G) — and the two agree only where it is one.
+/// Symbolic first; a dependence that simplification leaves is confirmed
+/// numerically (the place changed by one symbol at random points).
+///
+/// ```
+/// let mut m = mech::Model::new("disk");
+/// let x = m.coordinate("x");
+/// let th = m.coordinate("th");
+/// let (one, zero) = (m.cx.one(), m.cx.zero());
+/// let r = m.cx.parse("r").unwrap();
+/// let disk = m.add_rigid_body("disk", one, one, [x, r], th);
+/// // the top of the disk, written as where it is now: it does not turn with the disk
+/// let drifts = mech::point_drift(&mut m, disk, [x, zero, zero]);
+/// assert_eq!(drifts, m.cx.as_symbol(th));
+/// // the same place written through the disk's angle is fixed in it
+/// let p = [m.cx.parse("x + r*sin(th)").unwrap(), m.cx.parse("r - r*cos(th)").unwrap(), zero];
+/// assert_eq!(mech::point_drift(&mut m, disk, p), None);
+/// ```
+pub fn point_drift(model: &mut Model, body: usize, position: crate::Vec3) -> Option<SymId> {
+    use crate::geometry::vector;
+    let b = &model.bodies[body];
+    let (centre, rotation) = (b.position, b.rotation.as_ref().map(|r| r.matrix));
+    let position = position.map(|e| model.expand_definitions(e));
+    let centre = centre.map(|e| model.expand_definitions(e));
+    let cx = &mut model.cx;
+    let arm = vector::sub(cx, position, centre);
+    let local = match rotation {
+        Some(r) => {
+            let r = r.map(|row| row.map(|e| model.expand_definitions(e)));
+            vector::apply(&mut model.cx, &vector::transpose(&r), arm)
+        }
+        None => arm,
+    };
+    let local = vector::simplified(&mut model.cx, local);
+    let time = model.cx.time();
+    let moving: Vec<SymId> = model
+        .coordinates
+        .iter()
+        .map(|c| c.symbol)
+        .chain(model.inputs.iter().map(|i| i.symbol))
+        .chain([time])
+        .collect();
+    let candidates: Vec<SymId> = moving
+        .iter()
+        .copied()
+        .filter(|&s| local.iter().any(|&e| model.cx.depends_on(e, s)))
+        .collect();
+    candidates
+        .into_iter()
+        .find(|&s| changes_with(&model.cx, &local, s))
+}
+
+/// Does `v` change when `s` alone changes, at random points? Every other symbol
+/// is drawn once per point (parameters positive, as lengths under roots are).
+fn changes_with(cx: &sym::Context, v: &crate::Vec3, s: SymId) -> bool {
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        // xorshift64*: reproducible points
+        seed ^= seed >> 12;
+        seed ^= seed << 25;
+        seed ^= seed >> 27;
+        (seed.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let symbols = symbols_of(cx, v.iter().copied());
+    (0..3).any(|_| {
+        let mut values: rustc_hash::FxHashMap<SymId, f64> = symbols
+            .iter()
+            .filter(|&&x| !matches!(cx.symbol(x).kind, sym::SymbolKind::Constant(_)))
+            .map(|&x| {
+                let u = next();
+                let value = match cx.symbol(x).kind {
+                    sym::SymbolKind::Parameter => 0.5 + u,
+                    _ => 2.0 * u - 1.0,
+                };
+                (x, value)
+            })
+            .collect();
+        let at = |values: &rustc_hash::FxHashMap<SymId, f64>| {
+            v.map(|e| cx.eval(e, &|x| values.get(&x).copied()))
+        };
+        let before = at(&values);
+        values.insert(s, 2.0 * next() - 1.0);
+        let after = at(&values);
+        before.iter().zip(&after).any(|(a, b)| {
+            a.is_finite() && b.is_finite() && (a - b).abs() > 1e-9 * (1.0 + a.abs().max(b.abs()))
+        })
+    })
 }

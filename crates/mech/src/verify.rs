@@ -12,7 +12,8 @@ use crate::derivation::Derivation;
 use crate::kinematics::body_kinematics;
 use crate::lagrange::element_contributions;
 use crate::mass_matrix::mass_matrix_form;
-use crate::model::{Model, NormalForce};
+use crate::model::Model;
+use crate::parts::NormalForce;
 use std::collections::HashMap;
 use std::ops::Range;
 use sym::{Func, Id, Node, SymId};
@@ -397,28 +398,32 @@ impl Verifier<'_> {
         }
     }
 
+    /// A body's velocity (acceleration) carried from the user's position
+    /// (velocity): its time derivative.
+    fn carry_rate(&mut self, k: &Key, b: usize) -> Option<Carried> {
+        let before = match k {
+            Key::Velocity(_) => Key::Position(b),
+            _ => Key::Velocity(b),
+        };
+        let c = self.carried(&before)?;
+        let parts = c
+            .parts
+            .iter()
+            .map(|&x| {
+                let r = self.model.cx.time_derivative(x);
+                self.model.cx.simplify(r)
+            })
+            .collect();
+        Some(Carried {
+            parts,
+            from: c.from,
+        })
+    }
+
     fn carry(&mut self, k: &Key) -> Option<Carried> {
         let coords = self.model.coordinates.clone();
         match *k {
-            Key::Velocity(b) | Key::Acceleration(b) => {
-                let before = match k {
-                    Key::Velocity(_) => Key::Position(b),
-                    _ => Key::Velocity(b),
-                };
-                let c = self.carried(&before)?;
-                let parts = c
-                    .parts
-                    .iter()
-                    .map(|&x| {
-                        let r = self.model.cx.time_derivative(x);
-                        self.model.cx.simplify(r)
-                    })
-                    .collect();
-                Some(Carried {
-                    parts,
-                    from: c.from,
-                })
-            }
+            Key::Velocity(b) | Key::Acceleration(b) => self.carry_rate(k, b),
             Key::BodyT(b) => {
                 // ½ m |v|² changes with the user's velocity; the rest is ours
                 let c = self.carried(&Key::Velocity(b))?;
@@ -810,38 +815,7 @@ impl Verifier<'_> {
                 words,
             ));
         }
-        // terms of the wrong dimension, among those paired and extra
-        let want = crate::dimensions::dimension_in(self.model, reference)
-            .ok()
-            .flatten();
-        let mut wrong = Vec::new();
-        for f in &out {
-            let (Some((tg, span)), Some(tr)) = (&f.given, f.expected) else {
-                continue;
-            };
-            let dg = crate::dimensions::dimension_in(self.model, *tg)
-                .ok()
-                .flatten();
-            let dr = crate::dimensions::dimension_in(self.model, tr)
-                .ok()
-                .flatten();
-            if let (Some(a), Some(b)) = (dg, dr) {
-                if a != b {
-                    wrong.push((*tg, span.clone(), a, b));
-                }
-            }
-        }
-        for &tg in &g {
-            let dg = crate::dimensions::dimension_in(self.model, tg)
-                .ok()
-                .flatten();
-            if let (Some(a), Some(b)) = (dg, want) {
-                if a != b {
-                    let (span, _) = locate(tg, &mut self.model.cx);
-                    wrong.push((tg, span, a, b));
-                }
-            }
-        }
+        let wrong = self.wrong_dimensions(&out, &g, reference, &locate);
         for (tg, span, a, b) in wrong {
             let (_, text) = locate(tg, &mut self.model.cx);
             let words = with_term(
@@ -891,6 +865,50 @@ impl Verifier<'_> {
             ));
         }
         out
+    }
+
+    /// The terms of the wrong dimension among those paired (`out`) and the
+    /// extra ones, each with where it is written, its dimension and the one needed.
+    #[allow(clippy::type_complexity)]
+    fn wrong_dimensions(
+        &mut self,
+        out: &[Finding],
+        extra: &[Id],
+        reference: Id,
+        locate: &dyn Fn(Id, &mut sym::Context) -> (Option<Range<usize>>, Option<String>),
+    ) -> Vec<(Id, Option<Range<usize>>, sym::Dimension, sym::Dimension)> {
+        let want = crate::dimensions::dimension_in(self.model, reference)
+            .ok()
+            .flatten();
+        let mut wrong = Vec::new();
+        for f in out {
+            let (Some((tg, span)), Some(tr)) = (&f.given, f.expected) else {
+                continue;
+            };
+            let dg = crate::dimensions::dimension_in(self.model, *tg)
+                .ok()
+                .flatten();
+            let dr = crate::dimensions::dimension_in(self.model, tr)
+                .ok()
+                .flatten();
+            if let (Some(a), Some(b)) = (dg, dr) {
+                if a != b {
+                    wrong.push((*tg, span.clone(), a, b));
+                }
+            }
+        }
+        for &tg in extra {
+            let dg = crate::dimensions::dimension_in(self.model, tg)
+                .ok()
+                .flatten();
+            if let (Some(a), Some(b)) = (dg, want) {
+                if a != b {
+                    let (span, _) = locate(tg, &mut self.model.cx);
+                    wrong.push((tg, span, a, b));
+                }
+            }
+        }
+        wrong
     }
 
     /// How a term the user wrote relates to one of ours, with a score (lower is a
@@ -1201,6 +1219,32 @@ impl Verifier<'_> {
         self.model.cx.is_zero(e)
     }
 
+    /// The factor a written row is the correct one multiplied through by, when
+    /// it is one that may multiply a row: free of sums (and for f, of the motion).
+    fn row_factor(&mut self, given: &[Id], correct: &[Id], is_mass: bool) -> Option<Id> {
+        // a row multiplied through: the same factor across the row (M's
+        // row and f's row are given separately, so only within each)
+        let factor = (0..correct.len())
+            .find(|&k| !self.is_zero(correct[k]))
+            .map(|k| {
+                let q = self.model.cx.div(given[k], correct[k]);
+                let q = self.model.expand_definitions(q);
+                self.model.cx.simplify(q)
+            });
+        // only a factor free of sums (and for f, of the motion) counts as
+        // multiplying the row through: anything divides anything else
+        factor.filter(|&q| {
+            let monomial = !matches!(self.model.cx.node(q), Node::Add(_));
+            let constant = self.model.cx.free_symbols(q).iter().all(|&s| {
+                matches!(
+                    self.model.cx.symbol(s).kind,
+                    sym::SymbolKind::Parameter | sym::SymbolKind::Constant(_)
+                )
+            });
+            monomial && (is_mass || constant)
+        })
+    }
+
     /// M or f in the user's order, from the equations (carried forward where
     /// the user's equations differ), row by row; a row may be multiplied through.
     fn matrix_form(
@@ -1263,25 +1307,7 @@ impl Verifier<'_> {
                 if row_equal {
                     continue;
                 }
-                // a row multiplied through: the same factor across the row (M's
-                // row and f's row are given separately, so only within each)
-                let factor = (0..cols).find(|&k| !self.is_zero(c_[k])).map(|k| {
-                    let q = self.model.cx.div(g[k], c_[k]);
-                    let q = self.model.expand_definitions(q);
-                    self.model.cx.simplify(q)
-                });
-                // only a factor free of sums (and for f, of the motion) counts as
-                // multiplying the row through: anything divides anything else
-                let factor = factor.filter(|&q| {
-                    let monomial = !matches!(self.model.cx.node(q), Node::Add(_));
-                    let constant = self.model.cx.free_symbols(q).iter().all(|&s| {
-                        matches!(
-                            self.model.cx.symbol(s).kind,
-                            sym::SymbolKind::Parameter | sym::SymbolKind::Constant(_)
-                        )
-                    });
-                    monomial && (is_mass || constant)
-                });
+                let factor = self.row_factor(&g, &c_, is_mass);
                 if let Some(q) = factor {
                     let scaled_ok = (0..cols).all(|k| {
                         let s = self.model.cx.mul2(q, c_[k]);

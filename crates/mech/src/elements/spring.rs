@@ -2,10 +2,11 @@
 //! the effort −k (s − L₀) on s; or between two points, V = k (|d| − L₀)²/2 with the
 //! tension k (|d| − L₀) pulling the points together.
 
-use super::{length, pair_forces};
-use crate::element::{Anchor, Element, Load, Scene};
+use super::pair::{length, pair_forces};
+use crate::element::{Anchor, Element, Load};
 use crate::geometry::vector;
-use crate::model::Origin;
+use crate::motion::Scene;
+use crate::parts::Origin;
 use sym::Id;
 
 /// What a spring stretches.
