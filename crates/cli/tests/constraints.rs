@@ -59,7 +59,7 @@ fn initial_values_that_break_a_constraint_are_shown_at_it() {
 #[test]
 fn a_constraint_that_repeats_another_is_named() {
     let text = format!("{PENDULUM}constraint rod2: 2*x^2 + 2*y^2 = 2*l^2\n");
-    assert_spanned(&simulate(&text), 9, "it repeats the constraints before it");
+    assert_spanned(&simulate(&text), 9, "the constraint `rod2` repeats `rod`");
 }
 
 #[test]
