@@ -4,7 +4,9 @@
 //! (symbolic in the parameters where the point is an exact equilibrium) and the
 //! state-space A, B, C, D; [`modes`] the natural frequencies, mode shapes,
 //! eigenvalues with damping ratios and the stability they imply; [`equilibria`]
-//! every rest configuration found from many starting points, each classified.
+//! every rest configuration found from many starting points, each classified;
+//! [`linearization_document`] and [`equilibria_document`] show them in every
+//! format (`report`).
 //!
 //! ```
 //! let text = "parameter m = 1 unit kg\nparameter l = 1 unit m\nparameter g = 9.81 unit m/s^2\n\
@@ -19,12 +21,13 @@
 //! assert!((modes.undamped[0].omega - 9.81f64.sqrt()).abs() < 1e-12);
 //! ```
 
+mod document;
 mod equilibria;
 mod error;
-pub mod json;
 mod linearize;
 mod modes;
 
+pub use document::{equilibria as equilibria_document, linearization as linearization_document};
 pub use equilibria::{equilibria, Equilibrium, Options};
 pub use error::AnalysisError;
 pub use linearize::{linearizable, linearize, Linearization, Matrices, Point};

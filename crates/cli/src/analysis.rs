@@ -4,10 +4,7 @@
 
 use crate::load::{derive, load, write_output, BudgetArgs, Failure};
 use crate::outputs::{check_distinct, plot_format, Role};
-use analysis::{Equilibrium, Linearization, Modes};
-use report::{Document, Item, Label, Section};
 use std::process::ExitCode;
-use sym::Id;
 
 /// Options shared by both commands.
 #[derive(clap::Args, Clone, Debug)]
@@ -67,7 +64,7 @@ pub struct EquilibriaArgs {
     /// Starting points of the search.
     #[arg(long, default_value_t = 256)]
     pub starts: usize,
-    /// Output format: text or json.
+    /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: crate::FormatArg,
     /// Write to this file instead of standard output.
@@ -242,23 +239,8 @@ pub fn linearize(args: LinearizeArgs) -> Result<ExitCode, Failure> {
     let lin = analysis::linearize(&mut file.model, &d, &point, &outputs, &values)
         .map_err(|e| analysis_failure(&file, e))?;
     let modes = analysis::modes(&lin);
-    let text = match args.format {
-        crate::FormatArg::Json => {
-            let v = analysis::json::linearization(&file.model, &lin, &modes);
-            format!(
-                "{}\n",
-                serde_json::to_string_pretty(&v).map_err(|e| Failure::Io(e.to_string()))?
-            )
-        }
-        f => {
-            let doc = linearization_document(&mut file.model, &lin, &modes);
-            match f {
-                crate::FormatArg::Latex => report::render_latex(&mut file.model.cx, &doc),
-                crate::FormatArg::Markdown => report::render_markdown(&mut file.model.cx, &doc),
-                _ => report::render_text(&file.model.cx, &doc),
-            }
-        }
-    };
+    let doc = analysis::linearization_document(&mut file.model, &lin, &modes);
+    let text = report::render_document(&mut file.model.cx, &doc, args.format.into());
     write_output(args.out.as_deref(), &text)?;
     if let (Some(path), Some(format)) = (&args.plot, plot) {
         let names: Vec<String> = lin.states[..lin.numeric.mass.len()].to_vec();
@@ -277,192 +259,6 @@ pub fn linearize(args: LinearizeArgs) -> Result<ExitCode, Failure> {
             .map_err(|e| Failure::Io(format!("cannot draw `{path}`: {e}")))?;
     }
     Ok(ExitCode::SUCCESS)
-}
-
-fn display(cx: &mut sym::Context, m: &[Vec<Id>]) -> Vec<Vec<Id>> {
-    m.iter()
-        .map(|r| r.iter().map(|&e| cx.display_form(e)).collect())
-        .collect()
-}
-
-fn point_items(model: &mut mech::Model, lin: &Linearization) -> Vec<Item> {
-    let mut items = Vec::new();
-    let coords = model.coordinates.clone();
-    for (i, c) in coords.iter().enumerate() {
-        let q = model.cx.sym(c.symbol);
-        items.push(Item::Relation(q, lin.point.q[i]));
-    }
-    for (i, c) in coords.iter().enumerate() {
-        if !model.cx.is_zero(lin.point.qd[i]) {
-            let v = model.cx.sym(c.velocity);
-            items.push(Item::Relation(v, lin.point.qd[i]));
-        }
-    }
-    for (k, i) in model.inputs.clone().iter().enumerate() {
-        let u = model.cx.sym(i.symbol);
-        items.push(Item::Relation(u, lin.point.u[k]));
-    }
-    items
-}
-
-fn mode_notes(lin: &Linearization, modes: &Modes) -> Vec<Item> {
-    let n = lin.numeric.mass.len();
-    let mut items = Vec::new();
-    if modes.undamped.is_empty() {
-        items.push(Item::Note(
-            "No undamped modes: M₀ or K₀ is not symmetric.".into(),
-        ));
-    }
-    for (k, m) in modes.undamped.iter().enumerate() {
-        let shape: Vec<String> = (0..n)
-            .map(|i| format!("{} {}", lin.states[i], report::number(m.shape[i])))
-            .collect();
-        let what = if m.omega_squared >= 0.0 {
-            format!(
-                "Mode {}: ω = {} rad/s ({} Hz); shape {}.",
-                k + 1,
-                report::number(m.omega),
-                report::number(m.hertz()),
-                shape.join(", ")
-            )
-        } else {
-            format!(
-                "Mode {}: ω² = {} < 0, a divergent motion (growth rate {} 1/s); shape {}.",
-                k + 1,
-                report::number(m.omega_squared),
-                report::number((-m.omega_squared).sqrt()),
-                shape.join(", ")
-            )
-        };
-        items.push(Item::Note(what));
-    }
-    let eig: Vec<String> = modes
-        .eigenvalues
-        .iter()
-        .map(|e| {
-            // round-off in a real part beside a frequency is no damping
-            let e = analysis::Eigenvalue {
-                re: if e.re.abs() <= 1e-12 * e.natural() {
-                    0.0
-                } else {
-                    e.re
-                },
-                im: e.im,
-            };
-            let z = if e.im == 0.0 {
-                report::number(e.re)
-            } else {
-                format!(
-                    "{} {} {}i",
-                    report::number(e.re),
-                    if e.im < 0.0 { "−" } else { "+" },
-                    report::number(e.im.abs())
-                )
-            };
-            if e.im > 0.0 && e.natural() > 0.0 {
-                format!(
-                    "{z} (ζ = {}, ωₙ = {} rad/s)",
-                    report::number(e.damping_ratio()),
-                    report::number(e.natural())
-                )
-            } else {
-                z
-            }
-        })
-        .collect();
-    items.push(Item::Note(format!("Eigenvalues of A: {}.", eig.join("; "))));
-    items.push(Item::Note(format!(
-        "The operating point is {}.",
-        modes.stability.describe()
-    )));
-    items
-}
-
-/// The linearization as a report document.
-fn linearization_document(model: &mut mech::Model, lin: &Linearization, modes: &Modes) -> Document {
-    let mut sections = Vec::new();
-    let mut items = vec![Item::Note(if lin.equilibrium {
-        "An equilibrium (q̇ = 0, q̈ = 0):".into()
-    } else {
-        "An operating point that is not an equilibrium (the accelerations there enter K₀):".into()
-    })];
-    items.extend(point_items(model, lin));
-    sections.push(Section {
-        title: "Operating point".into(),
-        items,
-    });
-    let mut items = vec![Item::Note(
-        "M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu, with M₀ = ∂E/∂q̈, C₀ = ∂E/∂q̇, K₀ = ∂E/∂q, B₀ = −∂E/∂u at the point (E = 0 the equations of motion), rows and columns in the order of the coordinates:".into(),
-    )];
-    let label = |t: &str, l: &str| Label::new(t.to_string(), l.to_string());
-    if let Some(s) = &lin.symbolic {
-        let parts = [
-            ("M₀", "M_0", &s.mass),
-            ("C₀", "C_0", &s.damping),
-            ("K₀", "K_0", &s.stiffness),
-            ("B₀", "B_0", &s.input),
-        ];
-        for (t, l, m) in parts {
-            if m.first().is_some_and(|r| !r.is_empty()) {
-                let shown = display(&mut model.cx, m);
-                items.push(Item::Table(label(t, l), shown));
-            }
-        }
-        items.push(Item::Note("With the parameter values:".into()));
-    }
-    for (t, l, m) in [
-        ("M₀", "M_0", &lin.numeric.mass),
-        ("C₀", "C_0", &lin.numeric.damping),
-        ("K₀", "K_0", &lin.numeric.stiffness),
-        ("B₀", "B_0", &lin.numeric.input),
-    ] {
-        if m.first().is_some_and(|r| !r.is_empty()) {
-            items.push(Item::Numbers(label(t, l), m.clone()));
-        }
-    }
-    sections.push(Section {
-        title: "Linearized equations".into(),
-        items,
-    });
-    let mut items = vec![Item::Note(format!(
-        "ẋ = A x + B u, y = C x + D u with x = ({}), u = ({}), y = ({}):",
-        lin.states.join(", "),
-        lin.inputs.join(", "),
-        lin.outputs.join(", ")
-    ))];
-    items.push(Item::Numbers(
-        label("A", "A"),
-        analysis::json::numbers(&lin.a),
-    ));
-    if lin.b.ncols() > 0 {
-        items.push(Item::Numbers(
-            label("B", "B"),
-            analysis::json::numbers(&lin.b),
-        ));
-    }
-    items.push(Item::Numbers(
-        label("C", "C"),
-        analysis::json::numbers(&lin.c),
-    ));
-    if lin.d.ncols() > 0 {
-        items.push(Item::Numbers(
-            label("D", "D"),
-            analysis::json::numbers(&lin.d),
-        ));
-    }
-    sections.push(Section {
-        title: "State space".into(),
-        items,
-    });
-    sections.push(Section {
-        title: "Modes and stability".into(),
-        items: mode_notes(lin, modes),
-    });
-    Document {
-        title: model.name.clone(),
-        subject: "Linearization".into(),
-        sections,
-    }
 }
 
 /// Runs `equilibria`.
@@ -504,64 +300,8 @@ pub fn equilibria(args: EquilibriaArgs) -> Result<ExitCode, Failure> {
     };
     let found = analysis::equilibria(&mut file.model, &d, &point, &values, &options)
         .map_err(|e| analysis_failure(&file, e))?;
-    let text = match args.format {
-        crate::FormatArg::Json => {
-            let v = analysis::json::equilibria(&file.model, &found);
-            format!(
-                "{}\n",
-                serde_json::to_string_pretty(&v).map_err(|e| Failure::Io(e.to_string()))?
-            )
-        }
-        _ => equilibria_text(&file.model, &found),
-    };
+    let doc = analysis::equilibria_document(&mut file.model, &found);
+    let text = report::render_document(&mut file.model.cx, &doc, args.format.into());
     write_output(args.out.as_deref(), &text)?;
     Ok(ExitCode::SUCCESS)
-}
-
-fn equilibria_text(model: &mech::Model, found: &[Equilibrium]) -> String {
-    let mut out = format!(
-        "Equilibria of `{}` (q̇ = 0, q̈ = 0): {} found\n",
-        model.name,
-        found.len()
-    );
-    for (k, e) in found.iter().enumerate() {
-        let at: Vec<String> = model
-            .coordinates
-            .iter()
-            .zip(&e.exact)
-            .map(|(c, &x)| {
-                format!(
-                    "{} = {}",
-                    sym::unicode_name(&model.cx.symbol(c.symbol).name),
-                    model.cx.to_unicode(x)
-                )
-            })
-            .collect();
-        out.push_str(&format!(
-            "  {}. {}: {}",
-            k + 1,
-            at.join(", "),
-            e.stability().describe()
-        ));
-        let w: Vec<String> = e
-            .modes
-            .undamped
-            .iter()
-            .map(|m| {
-                if m.omega_squared >= 0.0 {
-                    format!("{} rad/s", report::number(m.omega))
-                } else {
-                    format!(
-                        "divergent, rate {} 1/s",
-                        report::number((-m.omega_squared).sqrt())
-                    )
-                }
-            })
-            .collect();
-        if !w.is_empty() {
-            out.push_str(&format!(" (modes: {})", w.join(", ")));
-        }
-        out.push('\n');
-    }
-    out
 }

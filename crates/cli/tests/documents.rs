@@ -3,12 +3,17 @@
 //! the lecture's hand derivations, against the snapshots in
 //! `tests/snapshots/documents/` byte for byte.
 //!
-//! The JSON is a contract (`docs/json-schema.md`); the snapshots are the output
-//! of main at 5d9d3ee in every format, to hold the JSON byte for byte and the
-//! other formats' content while every format moves onto one `report::Document`.
-//! Regenerate the non-JSON snapshots after an intended change with
-//! `LAGRANGE_UPDATE_SNAPSHOTS=1`, and diff them before committing; JSON
-//! snapshots are never regenerated that way.
+//! The JSON is a contract (`docs/json-schema.md`): its snapshots are the output
+//! of main at 5d9d3ee, before every format came from one `report::Document`,
+//! and the Document-built JSON was diffed against them and found identical for
+//! every file. Text, LaTeX and Markdown are pinned as they are now; against
+//! 5d9d3ee their content is the same and their layout changed only where the
+//! Document made the formats agree (the headings name the method in every
+//! format; `check`'s Markdown and LaTeX list what its text lists; a finding in
+//! the user's line is said once, in the underlined report; `equilibria` has
+//! real LaTeX and Markdown). Regenerate the non-JSON snapshots after an
+//! intended change with `LAGRANGE_UPDATE_SNAPSHOTS=1`, and diff them before
+//! committing; JSON snapshots are never regenerated that way.
 
 mod common;
 use common::ROOT;

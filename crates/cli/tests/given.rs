@@ -312,16 +312,19 @@ fn the_report_formats_show_the_users_line_marked() {
         String::from_utf8(o.stdout).unwrap()
     };
     let md = run("markdown", "case_d", "cart_pendulum_coulomb");
-    assert!(md.starts_with("# Checking `cart_pendulum_coulomb`"), "{md}");
+    assert!(md.starts_with("# Check of `cart_pendulum_coulomb`"), "{md}");
     assert!(
-        md.contains("| 14 | `N pivot` | DIFFERS: the first step where it leaves ours |"),
+        md.contains("- line 14 `N pivot` DIFFERS: the first step where it leaves ours"),
         "{md}"
     );
-    // the slipped terms in bold in the user's own line, markdown's marks escaped
-    assert!(
-        md.contains("N pivot = **W\\*sin(theta)** + **M\\*l/2\\*theta\\_dot\\^2** - **M\\*X\\_ddot\\*sin(theta)**"),
-        "{md}"
-    );
+    // each slipped term in bold in the user's own line, markdown's marks escaped
+    for marked in [
+        "N pivot = **W\\*sin(theta)** + M\\*l/2\\*theta\\_dot\\^2 - M\\*X\\_ddot\\*sin(theta)",
+        "N pivot = W\\*sin(theta) + **M\\*l/2\\*theta\\_dot\\^2** - M\\*X\\_ddot\\*sin(theta)",
+        "N pivot = W\\*sin(theta) + M\\*l/2\\*theta\\_dot\\^2 - **M\\*X\\_ddot\\*sin(theta)**",
+    ] {
+        assert!(md.contains(marked), "{marked}\n{md}");
+    }
     for (case, model) in [
         ("case_a", "cart_pendulum"),
         ("case_d", "cart_pendulum_coulomb"),

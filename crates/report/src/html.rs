@@ -1,8 +1,9 @@
 //! The web report: one self-contained HTML page with the derivation as MathML,
 //! the simulation's plots as inline SVG and an animation of the mechanism.
-//! Nothing is fetched: the page's own policy forbids every request.
+//! Nothing is fetched: the page's own policy forbids every request. Any
+//! document also renders as an HTML fragment ([`fragment`]) for a page to embed.
 
-use crate::document::{Document, Item, Label};
+use crate::document::{Document, Inline, Item, Label, Mark};
 use crate::drawing::Drawing;
 use crate::tex;
 use crate::units::ColumnUnits;
@@ -62,73 +63,147 @@ fn matrix(cx: &Context, rows: &[Vec<sym::Id>], env: &str) -> String {
     )
 }
 
-/// The derivation's sections as HTML with MathML equations.
-fn derivation(cx: &Context, doc: &Document) -> String {
+fn inline_math(latex: &str) -> String {
+    format!("<math>{}</math>", tex::mathml(&tex::parse(latex)))
+}
+
+/// Words, names and expressions as HTML.
+fn inline(cx: &Context, pieces: &[Inline]) -> String {
+    pieces
+        .iter()
+        .map(|p| match p {
+            Inline::Text(s) => escape(s),
+            Inline::Name(s) | Inline::Code(s) => format!("<code>{}</code>", escape(s)),
+            Inline::Math(e) => inline_math(&cx.to_latex(*e)),
+            Inline::Plain(e) => format!("<code>{}</code>", escape(&cx.to_plain(*e))),
+            Inline::Dimension(d) => inline_math(&d.to_latex()),
+            Inline::Aligned(p, _) => inline(cx, std::slice::from_ref(&**p)),
+        })
+        .collect()
+}
+
+/// The user's statement with the marked span underlined, after what was found.
+fn mark(cx: &Context, m: &Mark) -> String {
+    let src = &m.source;
+    let clamp = |x: usize| x.min(src.len());
+    let (c0, c1) = (clamp(m.context.start), clamp(m.context.end));
+    let (s0, s1) = (
+        clamp(m.span.start).max(c0),
+        clamp(m.span.end).min(c1).max(c0),
+    );
+    let piece = |a: usize, b: usize| escape(src.get(a..b.max(a)).unwrap_or_default());
+    let (line, column) = crate::inline::line_column(src, m.span.start);
+    format!(
+        "<p class=\"mark\">{} (line {line}, column {column}: {})</p>\n<pre><code>{}<u>{}</u>{}</code></pre>\n",
+        inline(cx, &m.message),
+        escape(&m.label),
+        piece(c0, s0),
+        piece(s0, s1),
+        piece(s1.max(s0), c1)
+    )
+}
+
+fn numbers(l: &Label, m: &[Vec<f64>]) -> String {
+    let rows: Vec<String> = m
+        .iter()
+        .map(|r| {
+            r.iter()
+                .map(|&x| crate::render::number(x))
+                .collect::<Vec<_>>()
+                .join(" & ")
+        })
+        .collect();
+    let rhs = format!(
+        "\\begin{{bmatrix}} {} \\end{{bmatrix}}",
+        rows.join(" \\\\ ")
+    );
+    equation(l, &rhs)
+}
+
+fn item(cx: &Context, item: &Item) -> String {
+    match item {
+        Item::Note(n) => format!("<p>{}</p>\n", escape(n)),
+        Item::Scalar(l, e) => equation(l, &cx.to_latex(*e)),
+        Item::Vector(l, v) => {
+            let column: Vec<Vec<sym::Id>> = v.iter().map(|&e| vec![e]).collect();
+            equation(l, &matrix(cx, &column, "pmatrix"))
+        }
+        Item::Matrix(l, m) => {
+            let rows: Vec<Vec<sym::Id>> = m.iter().map(|r| r.to_vec()).collect();
+            equation(l, &matrix(cx, &rows, "pmatrix"))
+        }
+        Item::Table(l, m) => equation(l, &matrix(cx, m, "bmatrix")),
+        Item::Numbers(l, m) => numbers(l, m),
+        Item::Relation(a, b) => math_block(&format!("{} = {}", cx.to_latex(*a), cx.to_latex(*b))),
+        Item::MatrixForm {
+            mass,
+            accelerations,
+            forcing,
+        } => {
+            let qdd: Vec<String> = accelerations
+                .iter()
+                .map(|&s| crate::render::acc_latex(cx, s))
+                .collect();
+            let qdd = format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", qdd.join(" \\\\ "));
+            let f: Vec<Vec<sym::Id>> = forcing.iter().map(|&e| vec![e]).collect();
+            math_block(&format!(
+                "{} {} = {}",
+                matrix(cx, mass, "bmatrix"),
+                qdd,
+                matrix(cx, &f, "bmatrix")
+            ))
+        }
+        Item::Paragraph(p) => format!("<p>{}</p>\n", inline(cx, p)),
+        Item::Fact { level, text } => format!(
+            "<p class=\"fact\" style=\"margin-left: {}em\">{}</p>\n",
+            2 * level,
+            inline(cx, text)
+        ),
+        Item::Mark(m) => mark(cx, m),
+        Item::Verdict { holds, text } => format!(
+            "<p class=\"verdict {}\"><strong>{}</strong></p>\n",
+            if *holds { "holds" } else { "fails" },
+            escape(text)
+        ),
+    }
+}
+
+/// The document's sections as HTML with MathML equations.
+fn sections(cx: &Context, doc: &Document) -> String {
     let mut out = String::new();
     for s in &doc.sections {
-        out.push_str(&format!(
-            "<section class=\"step\"><h3>{}</h3>\n",
-            escape(&s.title)
-        ));
-        for item in &s.items {
-            match item {
-                Item::Note(n) => out.push_str(&format!("<p>{}</p>\n", escape(n))),
-                Item::Scalar(l, e) => out.push_str(&equation(l, &cx.to_latex(*e))),
-                Item::Vector(l, v) => {
-                    let column: Vec<Vec<sym::Id>> = v.iter().map(|&e| vec![e]).collect();
-                    out.push_str(&equation(l, &matrix(cx, &column, "pmatrix")));
-                }
-                Item::Matrix(l, m) => {
-                    let rows: Vec<Vec<sym::Id>> = m.iter().map(|r| r.to_vec()).collect();
-                    out.push_str(&equation(l, &matrix(cx, &rows, "pmatrix")));
-                }
-                Item::Table(l, m) => out.push_str(&equation(l, &matrix(cx, m, "bmatrix"))),
-                Item::Numbers(l, m) => {
-                    let rows: Vec<String> = m
-                        .iter()
-                        .map(|r| {
-                            r.iter()
-                                .map(|&x| crate::render::number(x))
-                                .collect::<Vec<_>>()
-                                .join(" & ")
-                        })
-                        .collect();
-                    let rhs = format!(
-                        "\\begin{{bmatrix}} {} \\end{{bmatrix}}",
-                        rows.join(" \\\\ ")
-                    );
-                    out.push_str(&equation(l, &rhs));
-                }
-                Item::Relation(a, b) => {
-                    out.push_str(&math_block(&format!(
-                        "{} = {}",
-                        cx.to_latex(*a),
-                        cx.to_latex(*b)
-                    )));
-                }
-                Item::MatrixForm {
-                    mass,
-                    accelerations,
-                    forcing,
-                } => {
-                    let qdd: Vec<String> = accelerations
-                        .iter()
-                        .map(|&s| crate::render::acc_latex(cx, s))
-                        .collect();
-                    let qdd = format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", qdd.join(" \\\\ "));
-                    let f: Vec<Vec<sym::Id>> = forcing.iter().map(|&e| vec![e]).collect();
-                    out.push_str(&math_block(&format!(
-                        "{} {} = {}",
-                        matrix(cx, mass, "bmatrix"),
-                        qdd,
-                        matrix(cx, &f, "bmatrix")
-                    )));
-                }
-            }
+        out.push_str("<section class=\"step\">");
+        if !s.title.is_empty() {
+            out.push_str(&format!("<h3>{}</h3>", escape(&s.title)));
+        }
+        out.push('\n');
+        for i in &s.items {
+            out.push_str(&item(cx, i));
         }
         out.push_str("</section>\n");
     }
     out
+}
+
+/// Any document as an HTML fragment (its heading and sections, equations as
+/// MathML) for a page to embed; it needs no script or style of its own.
+///
+/// ```
+/// let mut f = model::read_model("p.lag", "coordinate x\nparticle p mass m at (x, 0)\nparameter m").unwrap();
+/// let d = mech::derive(&mut f.model).unwrap();
+/// let doc = report::document(&mut f.model, &d);
+/// let html = report::html::fragment(&f.model.cx, &doc);
+/// assert!(html.starts_with("<h2>Equations of motion of <code>p</code>"));
+/// assert!(html.contains("<math display=\"block\">"));
+/// ```
+pub fn fragment(cx: &Context, doc: &Document) -> String {
+    format!(
+        "<h2>{} of <code>{}</code>{}</h2>\n{}",
+        escape(&doc.subject),
+        escape(&doc.title),
+        escape(doc.method.as_deref().unwrap_or("")),
+        sections(cx, doc)
+    )
 }
 
 /// Round numbers for axis ticks between `lo` and `hi`: about five of them.
@@ -440,7 +515,7 @@ pub fn html(
         title_h = escape(&title),
         last = sim.rows.len().saturating_sub(1),
         plots = plots(sim, coordinates),
-        derivation = derivation(cx, doc),
+        derivation = sections(cx, doc),
     )
 }
 

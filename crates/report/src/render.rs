@@ -1,6 +1,7 @@
-//! Renders a [`Document`] as terminal text, LaTeX or Markdown.
+//! Renders any [`Document`] as terminal text, LaTeX or Markdown.
 
 use crate::document::{Document, Item};
+use crate::inline::{self, latex_escape_text, latex_prose};
 use crate::tex;
 use sym::{latex_name, unicode_name, Context, SymId};
 
@@ -13,175 +14,92 @@ pub(crate) fn acc_latex(cx: &Context, s: SymId) -> String {
     sym.latex.clone().unwrap_or_else(|| latex_name(&sym.name))
 }
 
+/// The heading: "Equations of motion of `cart_pendulum` by Lagrange's equations".
+fn heading(doc: &Document) -> String {
+    format!(
+        "{} of `{}`{}",
+        doc.subject,
+        doc.title,
+        doc.method.as_deref().unwrap_or("")
+    )
+}
+
+fn text_rows(cx: &Context, out: &mut String, rows: &[Vec<sym::Id>]) {
+    for row in rows {
+        let r: Vec<String> = row.iter().map(|&e| cx.to_unicode(e)).collect();
+        out.push_str(&format!("    [ {} ]\n", r.join(",  ")));
+    }
+}
+
+fn text_item(cx: &Context, item: &Item, out: &mut String) {
+    match item {
+        Item::Note(n) => out.push_str(&format!("{n}\n")),
+        Item::Scalar(l, e) => out.push_str(&format!("  {} = {}\n", l.text, cx.to_unicode(*e))),
+        Item::Vector(l, v) => {
+            let parts: Vec<String> = v.iter().map(|&e| cx.to_unicode(e)).collect();
+            out.push_str(&format!("  {} = ({})\n", l.text, parts.join(", ")))
+        }
+        Item::Matrix(l, m) => {
+            out.push_str(&format!("  {} =\n", l.text));
+            let rows: Vec<Vec<sym::Id>> = m.iter().map(|r| r.to_vec()).collect();
+            text_rows(cx, out, &rows);
+        }
+        Item::Relation(a, b) => out.push_str(&format!(
+            "  {} = {}\n",
+            cx.to_unicode(*a),
+            cx.to_unicode(*b)
+        )),
+        Item::Table(l, m) => {
+            out.push_str(&format!("  {} =\n", l.text));
+            text_rows(cx, out, m);
+        }
+        Item::Numbers(l, m) => {
+            out.push_str(&format!("  {} =\n", l.text));
+            for row in m {
+                let r: Vec<String> = row.iter().map(|&x| format!("{:>12}", number(x))).collect();
+                out.push_str(&format!("    [{} ]\n", r.join(" ")));
+            }
+        }
+        Item::MatrixForm {
+            mass,
+            accelerations,
+            forcing,
+        } => {
+            out.push_str("  M(q) q̈ = f(q, q̇, t) with\n");
+            let qdd: Vec<String> = accelerations.iter().map(|&s| acc_text(cx, s)).collect();
+            out.push_str(&format!("  q̈ = ({})\n", qdd.join(", ")));
+            out.push_str("  M =\n");
+            text_rows(cx, out, mass);
+            out.push_str("  f =\n");
+            for &e in forcing {
+                out.push_str(&format!("    [ {} ]\n", cx.to_unicode(e)));
+            }
+        }
+        Item::Paragraph(p) => out.push_str(&format!("{}\n", inline::text(cx, p))),
+        Item::Fact { level, text } => out.push_str(&format!(
+            "{}{}\n",
+            "  ".repeat(level + 1),
+            inline::text(cx, text)
+        )),
+        Item::Mark(m) => out.push_str(&format!("{}\n", inline::diagnostic(cx, m))),
+        Item::Verdict { text, .. } => out.push_str(&format!("{text}\n")),
+    }
+}
+
 /// Unicode text for a terminal.
 pub fn text(cx: &Context, doc: &Document) -> String {
-    let mut out = String::new();
-    let by = if doc.subject == "Equations of motion" {
-        " by Lagrange's equations"
-    } else {
-        ""
-    };
-    out.push_str(&format!("{} of `{}`{by}\n", doc.subject, doc.title));
+    let mut out = format!("{}\n", heading(doc));
     for s in &doc.sections {
-        out.push('\n');
-        out.push_str(&s.title);
-        out.push('\n');
-        out.push_str(&"─".repeat(s.title.chars().count()));
-        out.push('\n');
+        if !s.title.is_empty() {
+            out.push('\n');
+            out.push_str(&s.title);
+            out.push('\n');
+            out.push_str(&"─".repeat(s.title.chars().count()));
+            out.push('\n');
+        }
         for item in &s.items {
-            match item {
-                Item::Note(n) => out.push_str(&format!("{n}\n")),
-                Item::Scalar(l, e) => {
-                    out.push_str(&format!("  {} = {}\n", l.text, cx.to_unicode(*e)))
-                }
-                Item::Vector(l, v) => {
-                    let parts: Vec<String> = v.iter().map(|&e| cx.to_unicode(e)).collect();
-                    out.push_str(&format!("  {} = ({})\n", l.text, parts.join(", ")))
-                }
-                Item::Matrix(l, m) => {
-                    out.push_str(&format!("  {} =\n", l.text));
-                    for row in m {
-                        let r: Vec<String> = row.iter().map(|&e| cx.to_unicode(e)).collect();
-                        out.push_str(&format!("    [ {} ]\n", r.join(",  ")));
-                    }
-                }
-                Item::Relation(a, b) => out.push_str(&format!(
-                    "  {} = {}\n",
-                    cx.to_unicode(*a),
-                    cx.to_unicode(*b)
-                )),
-                Item::Table(l, m) => {
-                    out.push_str(&format!("  {} =\n", l.text));
-                    for row in m {
-                        let r: Vec<String> = row.iter().map(|&e| cx.to_unicode(e)).collect();
-                        out.push_str(&format!("    [ {} ]\n", r.join(",  ")));
-                    }
-                }
-                Item::Numbers(l, m) => {
-                    out.push_str(&format!("  {} =\n", l.text));
-                    for row in m {
-                        let r: Vec<String> =
-                            row.iter().map(|&x| format!("{:>12}", number(x))).collect();
-                        out.push_str(&format!("    [{} ]\n", r.join(" ")));
-                    }
-                }
-                Item::MatrixForm {
-                    mass,
-                    accelerations,
-                    forcing,
-                } => {
-                    out.push_str("  M(q) q̈ = f(q, q̇, t) with\n");
-                    let qdd: Vec<String> = accelerations.iter().map(|&s| acc_text(cx, s)).collect();
-                    out.push_str(&format!("  q̈ = ({})\n", qdd.join(", ")));
-                    out.push_str("  M =\n");
-                    for row in mass {
-                        let r: Vec<String> = row.iter().map(|&e| cx.to_unicode(e)).collect();
-                        out.push_str(&format!("    [ {} ]\n", r.join(",  ")));
-                    }
-                    out.push_str("  f =\n");
-                    for &e in forcing {
-                        out.push_str(&format!("    [ {} ]\n", cx.to_unicode(e)));
-                    }
-                }
-            }
+            text_item(cx, item, &mut out);
         }
-    }
-    out
-}
-
-fn latex_escape_text(s: &str) -> String {
-    let mut out = String::new();
-    for c in s.chars() {
-        match c {
-            '_' => out.push_str("\\_"),
-            '&' => out.push_str("\\&"),
-            '%' => out.push_str("\\%"),
-            '#' => out.push_str("\\#"),
-            '$' => out.push_str("\\$"),
-            '{' => out.push_str("\\{"),
-            '}' => out.push_str("\\}"),
-            '^' => out.push_str("\\^{}"),
-            '~' => out.push_str("\\~{}"),
-            '\\' => out.push_str("\\textbackslash{}"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
-
-/// Prose in LaTeX: the Unicode mathematics of the notes (names such as `θ₁`,
-/// `ẋ`, and symbols such as `Σ`, `∂`, `≤`) set as math.
-fn latex_prose(s: &str) -> String {
-    let escaped = latex_escape_text(s);
-    let chars: Vec<char> = escaped.chars().collect();
-    let mut out = String::new();
-    let mut i = 0;
-    while i < chars.len() {
-        let c = chars[i];
-        i += 1;
-        // a letter with the dots and subscript digits that follow it
-        let (c, mut dots) = match c {
-            'Ṙ' => ('R', 1),
-            'ẋ' => ('x', 1),
-            'ẏ' => ('y', 1),
-            c => (c, 0),
-        };
-        let mut tilde = false;
-        let mut transposed = false;
-        let mut sub = String::new();
-        while let Some(&m) = chars.get(i) {
-            match m {
-                '\u{307}' => dots = 1,
-                '\u{308}' => dots = 2,
-                '\u{303}' => tilde = true,
-                'ᵀ' => transposed = true,
-                '₀'..='₉' => sub.push(char::from(b'0' + (m as u32 - '₀' as u32) as u8)),
-                'ᵢ' => sub.push('i'),
-                _ => break,
-            }
-            i += 1;
-        }
-        let base = match c {
-            'Σ' => Some("\\Sigma".to_string()),
-            '∂' => Some("\\partial".into()),
-            '½' => Some("\\frac12".into()),
-            '²' => Some("^2".into()),
-            '≤' => Some("\\le".into()),
-            '·' => Some("\\cdot".into()),
-            '|' => Some("|".into()),
-            '×' => Some("\\times".into()),
-            '→' => Some("\\to".into()),
-            _ => sym::latex_of_greek(c).map(str::to_string),
-        };
-        let base = match base {
-            Some(b) => b,
-            None if dots > 0 || tilde || transposed || !sub.is_empty() => c.to_string(),
-            None => {
-                match c {
-                    '−' => out.push('-'),
-                    '–' => out.push_str("--"),
-                    '—' => out.push_str("---"),
-                    c if c.is_ascii() => out.push(c),
-                    _ => out.push('?'),
-                }
-                continue;
-            }
-        };
-        let mut math = if dots > 0 {
-            sym::latex_derivative(&base, dots)
-        } else {
-            base
-        };
-        if tilde {
-            math = format!("\\tilde{{{math}}}");
-        }
-        if !sub.is_empty() {
-            math.push_str(&format!("_{{{sub}}}"));
-        }
-        if transposed {
-            math.push_str("^{\\mathsf{T}}");
-        }
-        out.push_str(&format!("${math}$"));
     }
     out
 }
@@ -459,38 +377,261 @@ fn item_label_width(item: &Item, cx: &Context) -> f64 {
         | Item::Table(l, _)
         | Item::Numbers(l, _) => tex_width(&l.latex),
         Item::Relation(a, _) => tex_width(&cx.to_latex(*a)).min(WIDEST_LABEL_EM),
-        Item::Note(_) | Item::MatrixForm { .. } => 0.0,
+        _ => 0.0,
     }
 }
 
-fn latex_lines(cx: &mut Context, items: &[Item], out: &mut String, markdown: bool) {
-    let mut in_align = false;
-    let open = |out: &mut String, in_align: &mut bool| {
-        if !*in_align {
-            out.push_str(if markdown {
+/// Items that are not one line of an aligned display: they end a run of
+/// equations that share a column.
+fn ends_run(item: &Item) -> bool {
+    !matches!(
+        item,
+        Item::Scalar(..)
+            | Item::Vector(..)
+            | Item::Matrix(..)
+            | Item::Table(..)
+            | Item::Numbers(..)
+            | Item::Relation(..)
+    )
+}
+
+/// Where LaTeX or Markdown output is: inside an aligned display, inside a
+/// Markdown list.
+struct Flow<'a> {
+    out: &'a mut String,
+    markdown: bool,
+    in_align: bool,
+    in_list: bool,
+}
+
+impl Flow<'_> {
+    fn open(&mut self) {
+        self.end_list();
+        if !self.in_align {
+            self.out.push_str(if self.markdown {
                 "$$\n\\begin{aligned}\n"
             } else {
                 "\\begin{align*}\n"
             });
-            *in_align = true;
+            self.in_align = true;
         }
-    };
-    let close = |out: &mut String, in_align: &mut bool| {
-        if *in_align {
-            out.push_str(if markdown {
+    }
+
+    fn close(&mut self) {
+        if self.in_align {
+            self.out.push_str(if self.markdown {
                 "\\end{aligned}\n$$\n\n"
             } else {
                 "\\end{align*}\n"
             });
-            *in_align = false;
+            self.in_align = false;
         }
+    }
+
+    /// A Markdown list ends with a blank line.
+    fn end_list(&mut self) {
+        if self.in_list {
+            self.out.push('\n');
+            self.in_list = false;
+        }
+    }
+
+    /// A sentence of prose: Markdown as it is, LaTeX with its mathematics set.
+    fn prose(&mut self, s: &str) {
+        self.close();
+        self.end_list();
+        if self.markdown {
+            self.out.push_str(&format!("{s}\n\n"));
+        } else {
+            self.out.push_str(&format!("{}\n\n", latex_prose(s)));
+        }
+    }
+}
+
+/// A sentence in the verdict's style: "All checks passed."
+fn sentence(s: &str) -> String {
+    let mut c = s.chars();
+    match c.next() {
+        Some(first) => format!("{}{}.", first.to_uppercase(), c.as_str()),
+        None => String::new(),
+    }
+}
+
+/// The items that are prose rather than displayed mathematics.
+fn prose_item(cx: &Context, item: &Item, flow: &mut Flow) {
+    flow.close();
+    let md = flow.markdown;
+    match item {
+        Item::Note(n) => flow.prose(n),
+        Item::Paragraph(p) => {
+            flow.end_list();
+            let s = if md {
+                inline::markdown(cx, p)
+            } else {
+                inline::latex(cx, p)
+            };
+            flow.out.push_str(&format!("{s}\n\n"));
+        }
+        Item::Fact { level, text } if md => {
+            flow.out.push_str(&format!(
+                "{}- {}\n",
+                "  ".repeat(*level),
+                inline::markdown(cx, text)
+            ));
+            flow.in_list = true;
+        }
+        Item::Fact { level, text } => {
+            let indent = if *level > 0 {
+                format!("\\hspace*{{{}em}}", 2 * level)
+            } else {
+                String::new()
+            };
+            flow.out.push_str(&format!(
+                "\\noindent{indent} {}\n\n",
+                inline::latex(cx, text)
+            ));
+        }
+        Item::Mark(m) => {
+            flow.end_list();
+            flow.out.push_str(&if md {
+                inline::markdown_mark(cx, m)
+            } else {
+                inline::latex_mark(cx, m)
+            });
+        }
+        Item::Verdict { text, .. } => {
+            flow.end_list();
+            flow.out.push_str(&if md {
+                format!("**{}**\n\n", sentence(text))
+            } else {
+                format!("\\textbf{{{}}}\n\n", latex_prose(&sentence(text)))
+            });
+        }
+        _ => {}
+    }
+}
+
+/// `M q̈ = f` on one line when it fits, else M, q̈ and f entry by entry.
+fn latex_matrix_form(
+    cx: &mut Context,
+    flow: &mut Flow,
+    mass: &[Vec<sym::Id>],
+    accelerations: &[SymId],
+    forcing: &[sym::Id],
+) {
+    flow.close();
+    flow.end_list();
+    let rows = latex_rows(cx, mass);
+    let qdd: Vec<String> = accelerations.iter().map(|&s| acc_latex(cx, s)).collect();
+    let f: Vec<String> = forcing.iter().map(|&e| cx.to_latex(e)).collect();
+    let body = format!(
+        "\\begin{{bmatrix}} {} \\end{{bmatrix}}\n\\begin{{bmatrix}} {} \\end{{bmatrix}}\n=\n\\begin{{bmatrix}} {} \\end{{bmatrix}}\n",
+        rows,
+        qdd.join(" \\\\ "),
+        f.join(" \\\\ ")
+    );
+    if tex_width(&body) <= LINE_EM {
+        if flow.markdown {
+            flow.out.push_str(&format!("$$\n{body}$$\n\n"));
+        } else {
+            flow.out
+                .push_str(&format!("\\begin{{equation*}}\n{body}\\end{{equation*}}\n"));
+        }
+        return;
+    }
+    // too wide for one line: M, q̈ and f entry by entry
+    flow.prose("M q̈ = f, entry by entry:");
+    flow.open();
+    let labels: Vec<String> = (0..mass.len())
+        .flat_map(|i| (0..mass.len()).map(move |j| format!("M_{{{}{}}}", i + 1, j + 1)))
+        .chain((0..forcing.len()).map(|i| format!("f_{{{}}}", i + 1)))
+        .collect();
+    let label_em = labels.iter().map(|l| tex_width(l)).fold(0.0, f64::max);
+    flow.out.push_str(&format!(
+        "\\ddot{{q}} &= \\begin{{pmatrix}} {} \\end{{pmatrix}} \\\\\n",
+        qdd.join(" \\\\ ")
+    ));
+    for (i, row) in mass.iter().enumerate() {
+        for (j, &e) in row.iter().enumerate() {
+            let l = format!("M_{{{}{}}}", i + 1, j + 1);
+            flow.out.push_str(&latex_equation(cx, &l, e, label_em));
+        }
+    }
+    for (i, &e) in forcing.iter().enumerate() {
+        let l = format!("f_{{{}}}", i + 1);
+        flow.out.push_str(&latex_equation(cx, &l, e, label_em));
+    }
+    flow.close();
+}
+
+/// One line of an aligned display.
+fn latex_display(cx: &mut Context, item: &Item, label_em: f64, flow: &mut Flow) {
+    flow.open();
+    let out = &mut *flow.out;
+    match item {
+        Item::Scalar(l, e) => out.push_str(&latex_equation(cx, &l.latex, *e, label_em)),
+        Item::Vector(l, v) => {
+            let column: Vec<Vec<sym::Id>> = v.iter().map(|&e| vec![e]).collect();
+            let index = component_index(v.len());
+            out.push_str(&latex_matrix(
+                cx, &l.latex, &column, "pmatrix", label_em, &index,
+            ));
+        }
+        Item::Matrix(l, m) => {
+            let rows: Vec<Vec<sym::Id>> = m.iter().map(|r| r.to_vec()).collect();
+            let index = |i: usize, j: usize| format!("{}{}", i + 1, j + 1);
+            out.push_str(&latex_matrix(
+                cx, &l.latex, &rows, "pmatrix", label_em, &index,
+            ));
+        }
+        Item::Table(l, m) => {
+            let index = |i: usize, j: usize| format!("{}{}", i + 1, j + 1);
+            out.push_str(&latex_matrix(cx, &l.latex, m, "bmatrix", label_em, &index));
+        }
+        Item::Numbers(l, m) => {
+            let rows: Vec<String> = m
+                .iter()
+                .map(|r| {
+                    r.iter()
+                        .map(|&x| latex_number(x))
+                        .collect::<Vec<_>>()
+                        .join(" & ")
+                })
+                .collect();
+            out.push_str(&format!(
+                "{} &= \\begin{{bmatrix}} {} \\end{{bmatrix}} \\\\\n",
+                l.latex,
+                rows.join(" \\\\ ")
+            ));
+        }
+        Item::Relation(a, b) => {
+            let lhs = cx.to_latex(*a);
+            if tex_width(&lhs) <= WIDEST_LABEL_EM {
+                out.push_str(&latex_equation(cx, &lhs, *b, label_em));
+            } else {
+                // a long left-hand side gets lines of its own, then `= rhs`
+                let lhs_lines = broken_lines(cx, *a, LINE_EM - label_em - 1.5);
+                out.push_str(&format!("& {} \\\\\n", lhs_lines.join(CONTINUE)));
+                out.push_str(&latex_equation(cx, "", *b, label_em));
+            }
+        }
+        _ => {}
+    }
+}
+
+fn latex_lines(cx: &mut Context, items: &[Item], out: &mut String, markdown: bool) {
+    let mut flow = Flow {
+        out,
+        markdown,
+        in_align: false,
+        in_list: false,
     };
     // the widest label of each run of displayed items: the column they share
     let mut label_em = vec![0.0; items.len()];
     let mut k = 0;
     while k < items.len() {
         let end = (k..items.len())
-            .find(|&j| matches!(items[j], Item::Note(_) | Item::MatrixForm { .. }))
+            .find(|&j| ends_run(&items[j]))
             .unwrap_or(items.len());
         let widest = items[k..end]
             .iter()
@@ -503,123 +644,17 @@ fn latex_lines(cx: &mut Context, items: &[Item], out: &mut String, markdown: boo
     }
     for (item, &label_em) in items.iter().zip(&label_em) {
         match item {
-            Item::Note(n) => {
-                close(out, &mut in_align);
-                if markdown {
-                    out.push_str(&format!("{n}\n\n"));
-                } else {
-                    out.push_str(&format!("{}\n\n", latex_prose(n)));
-                }
-            }
-            Item::Scalar(l, e) => {
-                open(out, &mut in_align);
-                out.push_str(&latex_equation(cx, &l.latex, *e, label_em));
-            }
-            Item::Vector(l, v) => {
-                open(out, &mut in_align);
-                let column: Vec<Vec<sym::Id>> = v.iter().map(|&e| vec![e]).collect();
-                let index = component_index(v.len());
-                out.push_str(&latex_matrix(
-                    cx, &l.latex, &column, "pmatrix", label_em, &index,
-                ));
-            }
-            Item::Matrix(l, m) => {
-                open(out, &mut in_align);
-                let rows: Vec<Vec<sym::Id>> = m.iter().map(|r| r.to_vec()).collect();
-                let index = |i: usize, j: usize| format!("{}{}", i + 1, j + 1);
-                out.push_str(&latex_matrix(
-                    cx, &l.latex, &rows, "pmatrix", label_em, &index,
-                ));
-            }
-            Item::Table(l, m) => {
-                open(out, &mut in_align);
-                let index = |i: usize, j: usize| format!("{}{}", i + 1, j + 1);
-                out.push_str(&latex_matrix(cx, &l.latex, m, "bmatrix", label_em, &index));
-            }
-            Item::Numbers(l, m) => {
-                open(out, &mut in_align);
-                let rows: Vec<String> = m
-                    .iter()
-                    .map(|r| {
-                        r.iter()
-                            .map(|&x| latex_number(x))
-                            .collect::<Vec<_>>()
-                            .join(" & ")
-                    })
-                    .collect();
-                out.push_str(&format!(
-                    "{} &= \\begin{{bmatrix}} {} \\end{{bmatrix}} \\\\\n",
-                    l.latex,
-                    rows.join(" \\\\ ")
-                ));
-            }
-            Item::Relation(a, b) => {
-                open(out, &mut in_align);
-                let lhs = cx.to_latex(*a);
-                if tex_width(&lhs) <= WIDEST_LABEL_EM {
-                    out.push_str(&latex_equation(cx, &lhs, *b, label_em));
-                } else {
-                    // a long left-hand side gets lines of its own, then `= rhs`
-                    let lhs_lines = broken_lines(cx, *a, LINE_EM - label_em - 1.5);
-                    out.push_str(&format!("& {} \\\\\n", lhs_lines.join(CONTINUE)));
-                    out.push_str(&latex_equation(cx, "", *b, label_em));
-                }
-            }
             Item::MatrixForm {
                 mass,
                 accelerations,
                 forcing,
-            } => {
-                close(out, &mut in_align);
-                let rows = latex_rows(cx, mass);
-                let qdd: Vec<String> = accelerations.iter().map(|&s| acc_latex(cx, s)).collect();
-                let f: Vec<String> = forcing.iter().map(|&e| cx.to_latex(e)).collect();
-                let body = format!(
-                    "\\begin{{bmatrix}} {} \\end{{bmatrix}}\n\\begin{{bmatrix}} {} \\end{{bmatrix}}\n=\n\\begin{{bmatrix}} {} \\end{{bmatrix}}\n",
-                    rows,
-                    qdd.join(" \\\\ "),
-                    f.join(" \\\\ ")
-                );
-                if tex_width(&body) <= LINE_EM {
-                    if markdown {
-                        out.push_str(&format!("$$\n{body}$$\n\n"));
-                    } else {
-                        out.push_str(&format!("\\begin{{equation*}}\n{body}\\end{{equation*}}\n"));
-                    }
-                    continue;
-                }
-                // too wide for one line: M, q̈ and f entry by entry
-                let note = "M q̈ = f, entry by entry:";
-                out.push_str(&if markdown {
-                    format!("{note}\n\n")
-                } else {
-                    format!("{}\n\n", latex_prose(note))
-                });
-                open(out, &mut in_align);
-                let labels: Vec<String> = (0..mass.len())
-                    .flat_map(|i| (0..mass.len()).map(move |j| format!("M_{{{}{}}}", i + 1, j + 1)))
-                    .chain((0..forcing.len()).map(|i| format!("f_{{{}}}", i + 1)))
-                    .collect();
-                let label_em = labels.iter().map(|l| tex_width(l)).fold(0.0, f64::max);
-                out.push_str(&format!(
-                    "\\ddot{{q}} &= \\begin{{pmatrix}} {} \\end{{pmatrix}} \\\\\n",
-                    qdd.join(" \\\\ ")
-                ));
-                for (i, row) in mass.iter().enumerate() {
-                    for (j, &e) in row.iter().enumerate() {
-                        let l = format!("M_{{{}{}}}", i + 1, j + 1);
-                        out.push_str(&latex_equation(cx, &l, e, label_em));
-                    }
-                }
-                for (i, &e) in forcing.iter().enumerate() {
-                    let l = format!("f_{{{}}}", i + 1);
-                    out.push_str(&latex_equation(cx, &l, e, label_em));
-                }
-                close(out, &mut in_align);
-            }
+            } => latex_matrix_form(cx, &mut flow, mass, accelerations, forcing),
+            i if ends_run(i) => prose_item(cx, i, &mut flow),
+            i => latex_display(cx, i, label_em, &mut flow),
         }
     }
-    close(out, &mut in_align);
+    flow.close();
+    flow.end_list();
 }
 
 /// A complete LaTeX document (article class, amsmath only) that compiles with a
@@ -631,13 +666,16 @@ pub fn latex(cx: &mut Context, doc: &Document) -> String {
     out.push_str("\\allowdisplaybreaks\n");
     out.push_str("\\setlength{\\textwidth}{6.5in}\\setlength{\\oddsidemargin}{0in}\n");
     out.push_str(&format!(
-        "\\title{{{} of \\texttt{{{}}}}}\n\\date{{}}\n",
+        "\\title{{{} of \\texttt{{{}}}{}}}\n\\date{{}}\n",
         latex_escape_text(&doc.subject),
-        latex_escape_text(&doc.title)
+        latex_escape_text(&doc.title),
+        latex_prose(doc.method.as_deref().unwrap_or(""))
     ));
     out.push_str("\\begin{document}\n\\maketitle\n");
     for s in &doc.sections {
-        out.push_str(&format!("\\section*{{{}}}\n", latex_prose(&s.title)));
+        if !s.title.is_empty() {
+            out.push_str(&format!("\\section*{{{}}}\n", latex_prose(&s.title)));
+        }
         latex_lines(cx, &s.items, &mut out, false);
     }
     out.push_str("\\end{document}\n");
@@ -646,9 +684,11 @@ pub fn latex(cx: &mut Context, doc: &Document) -> String {
 
 /// Markdown with `$$…$$` display math (GitHub, Pandoc, Jupyter).
 pub fn markdown(cx: &mut Context, doc: &Document) -> String {
-    let mut out = format!("# {} of `{}`\n\n", doc.subject, doc.title);
+    let mut out = format!("# {}\n\n", heading(doc));
     for s in &doc.sections {
-        out.push_str(&format!("## {}\n\n", s.title));
+        if !s.title.is_empty() {
+            out.push_str(&format!("## {}\n\n", s.title));
+        }
         latex_lines(cx, &s.items, &mut out, true);
     }
     out
