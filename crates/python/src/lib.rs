@@ -101,8 +101,8 @@ fn read<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<'py, PyD
     Ok(out)
 }
 
-/// `derive(text, file, independent)`: the derivation as the CLI's JSON (a
-/// string) and its text, LaTeX and Markdown reports; with `independent` (a list
+/// `derive(text, file, independent)`: the derivation in every format (the
+/// CLI's JSON as a string, text, LaTeX, Markdown, HTML); with `independent` (a list
 /// of coordinate names, empty for lagrange's choice) the minimal equations of a
 /// constrained model too, as `derive --eliminate` / `--independent` give them.
 #[pyfunction]
@@ -129,31 +129,37 @@ fn derive<'py>(
         mech::constraints::eliminate_dependent(&mut f.model, &mut d, chosen.as_deref())
             .map_err(|e| DerivationError::new_err(e.to_string()))?;
     }
+    let doc = report::document(&mut f.model, &d);
+    formats(py, &mut f.model.cx, &doc)
+}
+
+/// A document in every format, by the format's name (`text`, `latex`,
+/// `markdown`, `json`, `html`).
+fn formats<'py>(
+    py: Python<'py>,
+    cx: &mut sym::Context,
+    doc: &report::Document,
+) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
-    for (key, format) in [
-        ("json", report::Format::Json),
-        ("text", report::Format::Text),
-        ("latex", report::Format::Latex),
-        ("markdown", report::Format::Markdown),
-    ] {
-        out.set_item(key, report::render(&mut f.model, &d, format))?;
+    for format in report::FORMATS {
+        out.set_item(format.name(), report::render_document(cx, doc, format))?;
     }
     Ok(out)
 }
 
-/// `check(text, file, given, samples)`: the JSON of `lagrange check --format
-/// json` — Lagrange against Newton–Euler, M's positive definiteness at
-/// `samples` states, dimensions, and with `given = (path, text)` a hand
-/// derivation step by step.
+/// `check(text, file, given, samples)`: `lagrange check` in every format
+/// (`json` is what `--format json` writes) — Lagrange against Newton–Euler,
+/// M's positive definiteness at `samples` states, dimensions, and with
+/// `given = (path, text)` a hand derivation step by step.
 #[pyfunction]
 #[pyo3(signature = (text, file, given=None, samples=32))]
-fn check(
-    py: Python<'_>,
+fn check<'py>(
+    py: Python<'py>,
     text: &str,
     file: &str,
     given: Option<(String, String)>,
     samples: usize,
-) -> PyResult<String> {
+) -> PyResult<Bound<'py, PyDict>> {
     let (mut f, d) = derived(py, text, file)?;
     let hand = match given {
         Some((path, hand_text)) => {
@@ -166,22 +172,27 @@ fn check(
         None => None,
     };
     let r = mech::check(&mut f.model, &d, &Default::default());
-    let pd = if d.frictions.is_empty() {
-        Some(
-            sim::definiteness(&mut f.model, &d, samples)
-                .map_err(|e| LagrangeError::new_err(e.to_string()))?,
-        )
+    let definite = if d.frictions.is_empty() {
+        let p = sim::definiteness(&mut f.model, &d, samples)
+            .map_err(|e| LagrangeError::new_err(e.to_string()))?;
+        Some(report::check::Definite {
+            positive: p.positive,
+            checked: p.checked,
+            undefined: p.undefined,
+            radius: p.radius,
+        })
     } else {
         None
     };
-    let derived_dims = mech::dimensions::derivation_dimensions(&f.model, &d);
-    let pd = pd.map(|p| report::check::Definite {
-        positive: p.positive,
-        checked: p.checked,
-        undefined: p.undefined,
+    let derived_dimensions = mech::dimensions::derivation_dimensions(&f.model, &d);
+    let doc = report::check::document(&report::check::Checked {
+        file: &f,
+        report: &r,
+        definite,
+        derived_dimensions: &derived_dimensions,
+        hand: hand.as_ref(),
     });
-    let passed = report::check::all_hold(&f, &r, pd, &derived_dims, hand.as_ref());
-    Ok(report::check::json(&f, &r, pd, &derived_dims, hand.as_ref(), passed).to_string())
+    formats(py, &mut f.model.cx, &doc)
 }
 
 /// Integration options from the keyword arguments, checked as the CLI checks them.
@@ -474,19 +485,19 @@ fn values_and_point(
     Ok((values, point))
 }
 
-/// `linearize(text, file, about, set, inputs, outputs)`: the JSON of
-/// `lagrange linearize --format json` (about: `[(coordinate or rate, value)]`;
+/// `linearize(text, file, about, set, inputs, outputs)`: `lagrange
+/// linearize` in every format (`json` is what `--format json` writes; about: `[(coordinate or rate, value)]`;
 /// empty: the equilibrium nearest the initial configuration).
 #[pyfunction]
-fn linearize(
-    py: Python<'_>,
+fn linearize<'py>(
+    py: Python<'py>,
     text: &str,
     file: &str,
     about: Vec<(String, String)>,
     set: Vec<(String, f64)>,
     inputs: Vec<(String, String)>,
     outputs: Vec<(String, String)>,
-) -> PyResult<String> {
+) -> PyResult<Bound<'py, PyDict>> {
     let (mut f, d) = derived(py, text, file)?;
     let fail = |e: analysis::AnalysisError| LagrangeError::new_err(e.to_string());
     analysis::linearizable(&d).map_err(fail)?;
@@ -521,20 +532,21 @@ fn linearize(
     }
     let lin = analysis::linearize(&mut f.model, &d, &point, &outs, &values).map_err(fail)?;
     let modes = analysis::modes(&lin);
-    Ok(analysis::json::linearization(&f.model, &lin, &modes).to_string())
+    let doc = analysis::linearization_document(&mut f.model, &lin, &modes);
+    formats(py, &mut f.model.cx, &doc)
 }
 
-/// `equilibria(text, file, set, inputs, starts)`: the JSON of
-/// `lagrange equilibria --format json`.
+/// `equilibria(text, file, set, inputs, starts)`: `lagrange equilibria` in
+/// every format (`json` is what `--format json` writes).
 #[pyfunction]
-fn equilibria(
-    py: Python<'_>,
+fn equilibria<'py>(
+    py: Python<'py>,
     text: &str,
     file: &str,
     set: Vec<(String, f64)>,
     inputs: Vec<(String, String)>,
     starts: usize,
-) -> PyResult<String> {
+) -> PyResult<Bound<'py, PyDict>> {
     let (mut f, d) = derived(py, text, file)?;
     let fail = |e: analysis::AnalysisError| LagrangeError::new_err(e.to_string());
     analysis::linearizable(&d).map_err(fail)?;
@@ -544,7 +556,8 @@ fn equilibria(
         starts,
     };
     let found = analysis::equilibria(&mut f.model, &d, &point, &values, &options).map_err(fail)?;
-    Ok(analysis::json::equilibria(&f.model, &found).to_string())
+    let doc = analysis::equilibria_document(&mut f.model, &found);
+    formats(py, &mut f.model.cx, &doc)
 }
 
 /// `fmu(text, file, path, cc)`: builds the FMU `lagrange fmu` builds, at `path`.

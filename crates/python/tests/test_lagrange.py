@@ -327,3 +327,42 @@ def test_a_constraint_that_cannot_start_raises_model_error_at_its_statement():
         assert out.returncode == 2 and e.report.replace("twice.lag", path) in out.stderr
     finally:
         os.remove(path)
+
+
+def test_every_command_gives_every_format_the_cli_writes():
+    # check, check --given, linearize and equilibria: the same document as the
+    # CLI's, in each of its formats (the CLI's stdout is the reference)
+    m = lagrange.Model.from_file(example("cart_pendulum_damped"))
+    hand = os.path.join(EXAMPLES, "lecture_as_printed", "case_c.hand")
+    results = {
+        ("check",): m.check(),
+        ("check", "--given", hand): m.check(given=hand),
+        ("linearize",): m.linearize(),
+        ("equilibria",): m.equilibria(),
+    }
+    for args, ours in results.items():
+        for fmt in ["latex", "markdown", "text"]:
+            if fmt == "text" and "--given" in args:
+                continue  # its underlined diagnostics follow the terminal (colours, width)
+            theirs = cli(args[0], example("cart_pendulum_damped"), *args[1:], "--format", fmt).stdout
+            assert getattr(ours, fmt) == theirs, (args, fmt)
+        assert ours._repr_markdown_() == ours.markdown
+        assert ours._repr_latex_().startswith("$$") and ours._repr_latex_().endswith("$$")
+        assert str(ours) == ours.text
+        assert ours.html.startswith("<h2>")
+    assert results[("check",)].text.endswith("all checks passed\n")
+    assert "\\documentclass" in results[("linearize",)].latex
+    assert results[("linearize",)].markdown.startswith("# Linearization of `cart_pendulum_damped`")
+    # the equilibria are still a list of dicts, the report beside
+    found = results[("equilibria",)]
+    assert isinstance(found, list) and found == found.json["equilibria"]
+    assert found.text.startswith("Equilibria of `cart_pendulum_damped` (q̇ = 0, q̈ = 0): ")
+    assert f"{len(found)} found" in found.text
+
+
+def test_the_derivation_has_every_format_too():
+    m = lagrange.Model.from_file(example("cart_pendulum"))
+    d = m.derive()
+    for fmt in ["text", "latex", "markdown"]:
+        assert getattr(d, fmt) == cli("derive", example("cart_pendulum"), "--format", fmt).stdout
+    assert "<math display=\"block\">" in d.html

@@ -31,6 +31,7 @@ __all__ = [
     "Derivation",
     "CheckResult",
     "Linearization",
+    "Equilibria",
     "SimulationResult",
     "sweep",
     "LagrangeError",
@@ -95,13 +96,14 @@ class Model:
         """Derives the equations a second way (Newton–Euler) and compares; samples
         M's positive definiteness at ``samples`` states; checks dimensions; with
         ``given`` (a hand derivation, docs/hand-format.md) checks it step by step.
-        The result's ``json`` is what ``lagrange check --format json`` writes."""
+        The result's ``json`` is what ``lagrange check --format json`` writes, its
+        ``text``, ``latex``, ``markdown`` and ``html`` the other formats."""
         hand = None
         if given is not None:
             path = os.fspath(given)
             with open(path, encoding="utf-8") as f:
                 hand = (path, f.read())
-        return CheckResult(json.loads(_lagrange.check(self.text, self.file, hand, int(samples))))
+        return CheckResult(_lagrange.check(self.text, self.file, hand, int(samples)))
 
     def simulate(
         self,
@@ -158,7 +160,8 @@ class Model:
         """M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu about ``about`` (coordinates and rates,
         values or expressions such as ``"pi"``; default: the equilibrium nearest
         the initial configuration), the state space A, B, C, D (``outputs``:
-        name -> expression; default the coordinates) and the modes."""
+        name -> expression; default the coordinates) and the modes, in every
+        format of ``lagrange linearize``."""
         raw = _lagrange.linearize(
             self.text,
             self.file,
@@ -167,20 +170,21 @@ class Model:
             [(k, str(v)) for k, v in (inputs or {}).items()],
             [(k, str(v)) for k, v in (outputs or {}).items()],
         )
-        return Linearization(json.loads(raw))
+        return Linearization(raw)
 
     def equilibria(
         self,
         set: Mapping[str, float] | None = None,
         inputs: Mapping[str, Any] | None = None,
         starts: int = 256,
-    ) -> list[dict[str, Any]]:
+    ) -> "Equilibria":
         """Every equilibrium found from ``starts`` starting points, each with
-        ``q``, ``exact`` (strings), ``stability`` and ``modes``."""
+        ``q``, ``exact`` (strings), ``stability`` and ``modes``: a list, with
+        the report of ``lagrange equilibria`` in every format beside."""
         raw = _lagrange.equilibria(
             self.text, self.file, _pairs(set), [(k, str(v)) for k, v in (inputs or {}).items()], int(starts)
         )
-        return json.loads(raw)["equilibria"]
+        return Equilibria(raw)
 
 
 def _pairs(values: Mapping[str, float] | None) -> list[tuple[str, float]]:
@@ -203,6 +207,8 @@ class Derivation:
         self.latex: str = raw["latex"]
         #: The Markdown report.
         self.markdown: str = raw["markdown"]
+        #: The report as an HTML fragment (equations as MathML).
+        self.html: str = raw["html"]
 
     @property
     def coordinates(self) -> list[str]:
@@ -298,45 +304,127 @@ def _latex(e: str) -> str:
     return e.replace("*", " ").replace("_ddot", "''").replace("_dot", "'")
 
 
-class Linearization:
+class _Report:
+    """What every result has: the report of its command in every format."""
+
+    def __init__(self, raw: Mapping[str, str]) -> None:
+        #: All of it as ``--format json`` writes it.
+        self.json: dict[str, Any] = json.loads(raw["json"])
+        #: The text report (what the command prints).
+        self.text: str = raw["text"]
+        #: The LaTeX report (a document that compiles with pdflatex).
+        self.latex: str = raw["latex"]
+        #: The Markdown report.
+        self.markdown: str = raw["markdown"]
+        #: The report as an HTML fragment (equations as MathML).
+        self.html: str = raw["html"]
+
+    def __str__(self) -> str:
+        return self.text
+
+    def _repr_markdown_(self) -> str:
+        return self.markdown
+
+
+def _latex_number(x: float | None) -> str:
+    """A number for MathJax, six significant digits: ``1.5 \\times 10^{-7}``."""
+    if x is None:
+        return "\\text{NaN}"
+    mantissa, _, exponent = f"{x:.6g}".partition("e")
+    return mantissa if not exponent else f"{mantissa} \\times 10^{{{int(exponent)}}}"
+
+
+def _latex_text(s: str) -> str:
+    """Words for MathJax's ``\\text{…}``, which takes them as they are but for braces."""
+    return s.replace("{", "(").replace("}", ")")
+
+
+class Linearization(_Report):
     """A linearization: the matrices as NumPy arrays (``M0``, ``C0``, ``K0``,
     ``B0``, ``A``, ``B``, ``C``, ``D``), ``symbolic`` (strings, at an exact
     equilibrium), ``frequencies`` (rad/s), ``eigenvalues`` (complex),
-    ``stability``; ``json`` is what ``lagrange linearize --format json`` writes."""
+    ``stability``; ``json`` is what ``lagrange linearize --format json`` writes,
+    ``text``, ``latex``, ``markdown`` and ``html`` the other formats."""
 
-    def __init__(self, raw: Mapping[str, Any]) -> None:
-        self.json: dict[str, Any] = dict(raw)
+    def __init__(self, raw: Mapping[str, str]) -> None:
+        super().__init__(raw)
+        data = self.json
         for key in ["M0", "C0", "K0", "B0", "A", "B", "C", "D"]:
-            setattr(self, key, np.array(raw[key], dtype=float))
-        self.states: list[str] = raw["states"]
-        self.inputs: list[str] = raw["inputs"]
-        self.outputs: list[str] = raw["outputs"]
-        self.equilibrium: bool = raw["equilibrium"]
-        self.symbolic: dict[str, Any] | None = raw["symbolic"]
-        modes = raw["modes"]
+            setattr(self, key, np.array(data[key], dtype=float))
+        self.states: list[str] = data["states"]
+        self.inputs: list[str] = data["inputs"]
+        self.outputs: list[str] = data["outputs"]
+        self.equilibrium: bool = data["equilibrium"]
+        self.symbolic: dict[str, Any] | None = data["symbolic"]
+        modes = data["modes"]
         self.stability: str = modes["stability"]
         self.frequencies = np.array([m["omega"] if m["omega"] is not None else np.nan for m in modes["undamped"]])
         self.shapes = np.array([m["shape"] for m in modes["undamped"]])
         self.eigenvalues = np.array([complex(e["re"], e["im"]) for e in modes["eigenvalues"]])
 
+    def _repr_latex_(self) -> str:
+        rows = " \\\\ ".join(" & ".join(_latex_number(x) for x in row) for row in self.json["A"])
+        return f"$$\\dot x = A x + B u, \\quad A = \\begin{{bmatrix}} {rows} \\end{{bmatrix}} \\quad \\text{{({self.stability})}}$$"
+
     def __repr__(self) -> str:
         return f"Linearization({self.stability}, frequencies {self.frequencies} rad/s)"
 
 
-class CheckResult:
+class Equilibria(list):
+    """The equilibria ``lagrange equilibria`` finds: a list of dicts (``q``,
+    ``exact`` as strings, ``stability``, ``modes``), with ``json`` (what
+    ``--format json`` writes) and the report as ``text``, ``latex``,
+    ``markdown`` and ``html``."""
+
+    def __init__(self, raw: Mapping[str, str]) -> None:
+        report = _Report(raw)
+        super().__init__(report.json["equilibria"])
+        self.json: dict[str, Any] = report.json
+        self.text: str = report.text
+        self.latex: str = report.latex
+        self.markdown: str = report.markdown
+        self.html: str = report.html
+
+    def __str__(self) -> str:
+        return self.text
+
+    def _repr_markdown_(self) -> str:
+        return self.markdown
+
+    def _repr_latex_(self) -> str:
+        names = self.json["coordinates"]
+        lines = [
+            ", ".join(f"{_latex_text(q)} = {_latex_text(x)}" for q, x in zip(names, e["exact"])) + f": {e['stability']}"
+            for e in self
+        ]
+        body = " \\\\ ".join(f"\\text{{{line}}}" for line in lines) or "\\text{no equilibrium found}"
+        return f"$$\\begin{{array}}{{l}} {body} \\end{{array}}$$"
+
+
+class CheckResult(_Report):
     """What ``check`` found: ``passed``; per coordinate whether the equations
     agree and their difference; ``given``, the hand derivation's steps (when one
-    was checked); ``json``, all of it as the CLI writes it."""
+    was checked); ``json``, all of it as the CLI writes it; ``text``, ``latex``,
+    ``markdown`` and ``html``, the report in each format."""
 
-    def __init__(self, raw: Mapping[str, Any]) -> None:
-        self.json: dict[str, Any] = dict(raw)
-        self.passed: bool = raw["passed"]
-        self.symmetric: bool | None = raw["mass_matrix_symmetric"]
-        self.equations: list[dict[str, Any]] = raw["equations"]
-        self.given: dict[str, Any] | None = raw["given"]
+    def __init__(self, raw: Mapping[str, str]) -> None:
+        super().__init__(raw)
+        data = self.json
+        self.passed: bool = data["passed"]
+        self.symmetric: bool | None = data["mass_matrix_symmetric"]
+        self.equations: list[dict[str, Any]] = data["equations"]
+        self.given: dict[str, Any] | None = data["given"]
 
     def __bool__(self) -> bool:
         return self.passed
+
+    def _repr_latex_(self) -> str:
+        lines = [
+            f"\\text{{equation of {_latex_text(e['coordinate'])}: {'agrees' if e['agrees'] else 'DIFFERS'}}}"
+            for e in self.equations
+        ]
+        lines.append("\\textbf{" + ("all checks passed" if self.passed else "check FAILED") + "}")
+        return "$$\\begin{array}{l} " + " \\\\ ".join(lines) + " \\end{array}$$"
 
     def __repr__(self) -> str:
         return f"CheckResult(passed={self.passed})"
