@@ -335,24 +335,6 @@ fn choose(
     ))
 }
 
-/// The sign(…) and abs(…) nodes of `exprs` with their arguments, each once, in a
-/// deterministic order.
-pub(crate) fn discontinuities(cx: &sym::Context, exprs: &[Id]) -> Vec<(Id, Id)> {
-    let mut seen = std::collections::HashSet::new();
-    let mut out = Vec::new();
-    let mut stack: Vec<Id> = exprs.iter().rev().copied().collect();
-    while let Some(e) = stack.pop() {
-        if !seen.insert(e) {
-            continue;
-        }
-        if let sym::Node::Fun(sym::Func::Sign | sym::Func::Abs, arg) = cx.node(e) {
-            out.push((e, *arg));
-        }
-        stack.extend(cx.children(e).iter().rev());
-    }
-    out
-}
-
 /// Splits the forcing into its part free of the multipliers, f₀ = f(λ = 0), and
 /// the coefficients L (n × m) of f = f₀ − L λ; L is empty when f does not
 /// depend on λ (no friction takes its normal force from a constraint force).

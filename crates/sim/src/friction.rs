@@ -4,13 +4,13 @@
 //! it switches, found by the run's event machinery ([`crate::events`]).
 //!
 //! What is compiled ([`JointFriction`]) is shared; the modes, the sign
-//! assumptions and the last normal forces ([`FrictionState`]) are a run's.
+//! assumptions and the last normal forces ([`FrictionState`]) are a run's. The
+//! mode logic, which solves the whole system, is in [`crate::hybrid`].
 
 use crate::bind::Binder;
-use crate::compiled::CompiledSystem;
-use crate::error::{SetupError, SimError};
+use crate::error::SetupError;
 use crate::program::Program;
-use crate::workspace::Workspace;
+use crate::slots::Slots;
 use mech::{Derivation, Model, NormalForce};
 
 /// Friction mode of one joint.
@@ -119,6 +119,63 @@ impl JointFriction {
         }))
     }
 
+    /// Evaluates J, φ̈_rel(q̈ = 0) and ω_rel of every joint at the state loaded
+    /// in `inputs` (whose accelerations it clears).
+    pub fn eval_locks(&self, state: &mut FrictionState, inputs: &mut [f64], slots: &Slots) {
+        inputs[slots.accelerations()]
+            .iter_mut()
+            .for_each(|v| *v = 0.0);
+        self.locks
+            .eval(inputs, &mut state.locks_regs, &mut state.lock_out);
+    }
+
+    /// The normal forces N for the accelerations `qdd` just solved.
+    pub fn eval_normals(
+        &self,
+        state: &mut FrictionState,
+        inputs: &mut [f64],
+        slots: &Slots,
+        qdd: &[f64],
+    ) {
+        inputs[slots.accelerations()].copy_from_slice(qdd);
+        self.normals
+            .eval(inputs, &mut state.normals_regs, &mut state.normal_out);
+    }
+
+    /// Writes the joints' sliding directions and normal magnitudes into `inputs`.
+    pub fn load_slots(&self, state: &FrictionState, inputs: &mut [f64], slots: &Slots) {
+        for j in 0..state.len() {
+            inputs[slots.direction(j)] = match state.modes[j] {
+                Mode::Slide(s) => s as f64 * state.sigma[j],
+                Mode::Stick => 0.0,
+            };
+            inputs[slots.normal(j)] = state.normal[j];
+        }
+    }
+
+    /// Updates N (and σ) of every joint from the last evaluation of the normal
+    /// forces; the joint whose value was still changing, if any.
+    pub fn settle(&self, state: &mut FrictionState) -> Option<usize> {
+        let mut unsettled = None;
+        for j in 0..state.len() {
+            let nval = state.normal_out[j];
+            if self.resultant[j] {
+                let new = nval.abs();
+                if (new - state.normal[j]).abs() > 1e-12 * (1.0 + new.abs()) {
+                    unsettled = Some(j);
+                }
+                state.normal[j] = new;
+            } else {
+                state.normal[j] = nval;
+                if matches!(state.modes[j], Mode::Slide(_)) && nval * state.sigma[j] < 0.0 {
+                    state.sigma[j] = -state.sigma[j];
+                    unsettled = Some(j);
+                }
+            }
+        }
+        unsettled
+    }
+
     /// A run's state with the capacities (μ e, μ_s e per joint) of its values
     /// (the sliding equations carry μ e themselves; a stuck joint holds up to μ_s e |N|).
     pub fn state(&self, capacities: &[f64]) -> FrictionState {
@@ -177,235 +234,5 @@ impl FrictionState {
     /// Sets joint `j`'s mode.
     pub fn set_mode(&mut self, j: usize, mode: Mode) {
         self.modes[j] = mode;
-    }
-}
-
-impl Workspace {
-    /// Evaluates J, φ̈_rel(q̈ = 0) and ω_rel of every friction joint at the loaded state.
-    pub(crate) fn eval_locks(&mut self, c: &CompiledSystem) {
-        let Some(fr) = &c.friction else { return };
-        let q = c.slots.accelerations();
-        self.inputs[q].iter_mut().for_each(|v| *v = 0.0);
-        fr.locks.eval(
-            &self.inputs,
-            &mut self.friction.locks_regs,
-            &mut self.friction.lock_out,
-        );
-    }
-
-    /// The normal forces N of the friction joints for the q̈ just solved.
-    pub(crate) fn eval_normals(&mut self, c: &CompiledSystem) {
-        let Some(fr) = &c.friction else { return };
-        let q = c.slots.accelerations();
-        self.inputs[q].copy_from_slice(&self.qdd);
-        fr.normals.eval(
-            &self.inputs,
-            &mut self.friction.normals_regs,
-            &mut self.friction.normal_out,
-        );
-    }
-
-    /// Writes the friction joints' sliding directions and normal magnitudes into
-    /// the program inputs.
-    pub(crate) fn load_friction_slots(&mut self, c: &CompiledSystem) {
-        let f = &self.friction;
-        for j in 0..f.len() {
-            self.inputs[c.slots.direction(j)] = match f.modes[j] {
-                Mode::Slide(s) => s as f64 * f.sigma[j],
-                Mode::Stick => 0.0,
-            };
-            self.inputs[c.slots.normal(j)] = f.normal[j];
-        }
-    }
-
-    /// Updates N (and σ) of every joint from the last evaluation of the normal
-    /// forces; the joint whose value was still changing, if any.
-    pub(crate) fn settle_normals(&mut self, c: &CompiledSystem) -> Option<usize> {
-        let Some(fr) = &c.friction else { return None };
-        let f = &mut self.friction;
-        let mut unsettled = None;
-        for j in 0..f.len() {
-            let nval = f.normal_out[j];
-            if fr.resultant[j] {
-                let new = nval.abs();
-                if (new - f.normal[j]).abs() > 1e-12 * (1.0 + new.abs()) {
-                    unsettled = Some(j);
-                }
-                f.normal[j] = new;
-            } else {
-                f.normal[j] = nval;
-                if matches!(f.modes[j], Mode::Slide(_)) && nval * f.sigma[j] < 0.0 {
-                    f.sigma[j] = -f.sigma[j];
-                    unsettled = Some(j);
-                }
-            }
-        }
-        unsettled
-    }
-
-    /// ω_rel of friction joint `j` at (t, y).
-    pub(crate) fn relative_rate(&mut self, c: &CompiledSystem, t: f64, y: &[f64], j: usize) -> f64 {
-        self.load_state(c, t, y);
-        self.eval_locks(c);
-        self.friction.lock_out[j * (c.n() + 2) + c.n() + 1]
-    }
-
-    /// Sets ω_rel of friction joint `j` exactly to zero at a stick event, by
-    /// correcting the rate of the coordinate that ω_rel depends on most.
-    pub(crate) fn lock_relative_rate(
-        &mut self,
-        c: &CompiledSystem,
-        t: f64,
-        y: &mut [f64],
-        j: usize,
-    ) {
-        let n = c.n();
-        self.load_state(c, t, y);
-        self.eval_locks(c);
-        let base = j * (n + 2);
-        let w = self.friction.lock_out[base + n + 1];
-        let jac = &self.friction.lock_out[base..base + n];
-        if let Some((i, &ji)) = jac
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-        {
-            if ji != 0.0 {
-                y[n + i] -= w / ji;
-            }
-        }
-    }
-
-    /// Can friction joint `j` hold at (t, y) if locked? Returns (τ, μ_s e |N|).
-    pub(crate) fn holding_check(
-        &mut self,
-        c: &CompiledSystem,
-        t: f64,
-        y: &[f64],
-        j: usize,
-    ) -> Result<(f64, f64), SimError> {
-        let saved = self.friction.modes[j];
-        self.friction.set_mode(j, Mode::Stick);
-        let r = self.accelerations(c, t, y);
-        self.friction.set_mode(j, saved);
-        r?;
-        let f = &self.friction;
-        let cap = f.static_capacity[j] * f.normal_out[j].abs();
-        Ok((f.holding[j], cap))
-    }
-
-    /// Would locking friction joint `j` at (t, y) repeat the constraints — is its
-    /// relative rate's gradient J (nearly) a combination of the rows of A?
-    pub(crate) fn lock_repeats_constraints(
-        &mut self,
-        c: &CompiledSystem,
-        t: f64,
-        y: &[f64],
-        j: usize,
-    ) -> bool {
-        let n = c.n();
-        let Some(set) = &c.constraints else {
-            return false;
-        };
-        self.load_state(c, t, y);
-        self.eval_locks(c);
-        let Some(cs) = &mut self.constraints else {
-            return false;
-        };
-        set.eval(cs, &self.inputs);
-        let jac: Vec<f64> = self.friction.lock_out[j * (n + 2)..j * (n + 2) + n].to_vec();
-        let rest = cs.off_rows(&jac);
-        let size = jac.iter().map(|v| v * v).sum::<f64>().sqrt();
-        rest <= 1e-7 * size
-    }
-
-    /// The direction (±1) in which friction joint `j`, at rest at (t, y) but
-    /// unable to lock, slides on: the sign s for which its relative acceleration
-    /// with friction opposing s has the sign of s (the first consistent one, or
-    /// the sign of the acceleration when neither is).
-    pub(crate) fn passing_direction(
-        &mut self,
-        c: &CompiledSystem,
-        t: f64,
-        y: &[f64],
-        j: usize,
-    ) -> Result<i8, SimError> {
-        let saved = self.friction.modes[j];
-        let mut first = None;
-        for s in [1i8, -1] {
-            self.friction.set_mode(j, Mode::Slide(s));
-            let r = self.accelerations(c, t, y);
-            if let Err(e) = r {
-                self.friction.set_mode(j, saved);
-                return Err(e);
-            }
-            let a = self.relative_acceleration(c, j);
-            if a * f64::from(s) > 0.0 {
-                self.friction.set_mode(j, saved);
-                return Ok(s);
-            }
-            first.get_or_insert(if a < 0.0 { -1 } else { 1 });
-        }
-        self.friction.set_mode(j, saved);
-        Ok(first.unwrap_or(1))
-    }
-
-    /// The relative acceleration ω̇_rel = J q̈ + φ̈_rel(q̈ = 0) of friction joint
-    /// `j` for the q̈ last solved (at the loaded state).
-    fn relative_acceleration(&mut self, c: &CompiledSystem, j: usize) -> f64 {
-        let n = c.n();
-        self.eval_locks(c);
-        let base = j * (n + 2);
-        let lock = &self.friction.lock_out;
-        let jq: f64 = (0..n).map(|i| lock[base + i] * self.qdd[i]).sum();
-        jq + lock[base + n]
-    }
-
-    /// Guard of friction joint `j` in its current mode: positive while the mode
-    /// holds — s·ω_rel while sliding, μ_s e |N| − |τ| while stuck.
-    pub(crate) fn friction_guard(
-        &mut self,
-        c: &CompiledSystem,
-        t: f64,
-        y: &[f64],
-        j: usize,
-    ) -> Result<f64, SimError> {
-        match self.friction.modes[j] {
-            Mode::Slide(s) => Ok(s as f64 * self.relative_rate(c, t, y, j)),
-            Mode::Stick => {
-                let (tau, cap) = self.holding_check(c, t, y, j)?;
-                Ok(cap - tau.abs())
-            }
-        }
-    }
-
-    /// The mode a joint enters at (t, y) when its relative rotation is zero: stuck if
-    /// friction can hold it, otherwise sliding opposite to the holding moment.
-    ///
-    /// In a mechanism whose constraints make the joint's relative rate pass through
-    /// zero for every admissible motion (a four-bar's coupler and rocker turning
-    /// alike for an instant), locking the joint repeats the constraints: it cannot
-    /// stick on its own, and slides on in the direction its motion takes.
-    pub(crate) fn mode_at_rest(
-        &mut self,
-        c: &CompiledSystem,
-        t: f64,
-        y: &[f64],
-        j: usize,
-    ) -> Result<Mode, SimError> {
-        if self.lock_repeats_constraints(c, t, y, j) {
-            return Ok(Mode::Slide(self.passing_direction(c, t, y, j)?));
-        }
-        match self.holding_check(c, t, y, j) {
-            Ok((tau, cap)) => Ok(if tau.abs() <= cap {
-                Mode::Stick
-            } else {
-                Mode::Slide(if tau > 0.0 { -1 } else { 1 })
-            }),
-            Err(SimError::SingularMassMatrix { .. }) if c.constraints.is_some() => {
-                Ok(Mode::Slide(self.passing_direction(c, t, y, j)?))
-            }
-            Err(e) => Err(e),
-        }
     }
 }

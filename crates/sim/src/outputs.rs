@@ -81,7 +81,7 @@ impl Outputs {
         )?;
         let placements: Vec<Id> = model.bodies.iter().flat_map(|b| b.position).collect();
         let positions = binder.compile(model, "the body positions", placements, vec![])?;
-        let switch_nodes = crate::compiled::discontinuities(&model.cx, mf);
+        let switch_nodes = discontinuities(&model.cx, mf);
         let switch_labels = switch_nodes
             .iter()
             .map(|&(node, _)| model.cx.to_plain(node))
@@ -126,4 +126,22 @@ impl Outputs {
     pub fn body_count(&self) -> usize {
         self.positions.output_count() / 3
     }
+}
+
+/// The sign(…) and abs(…) nodes of `exprs` with their arguments, each once, in a
+/// deterministic order.
+fn discontinuities(cx: &sym::Context, exprs: &[Id]) -> Vec<(Id, Id)> {
+    let mut seen = std::collections::HashSet::new();
+    let mut out = Vec::new();
+    let mut stack: Vec<Id> = exprs.iter().rev().copied().collect();
+    while let Some(e) = stack.pop() {
+        if !seen.insert(e) {
+            continue;
+        }
+        if let sym::Node::Fun(sym::Func::Sign | sym::Func::Abs, arg) = cx.node(e) {
+            out.push((e, *arg));
+        }
+        stack.extend(cx.children(e).iter().rev());
+    }
+    out
 }

@@ -138,6 +138,21 @@ impl Workspace {
         self.inputs[c.slots.state()].copy_from_slice(&y[..2 * c.n()]);
     }
 
+    /// J, φ̈_rel(q̈ = 0) and ω_rel of every friction joint at the loaded state.
+    pub(crate) fn eval_locks(&mut self, c: &CompiledSystem) {
+        if let Some(fr) = &c.friction {
+            fr.eval_locks(&mut self.friction, &mut self.inputs, &c.slots);
+        }
+    }
+
+    /// The normal forces of the friction joints for the q̈ just solved, and
+    /// whether they settled (the joint still changing, if not).
+    fn settle_normals(&mut self, c: &CompiledSystem) -> Option<usize> {
+        let fr = c.friction.as_ref()?;
+        fr.eval_normals(&mut self.friction, &mut self.inputs, &c.slots, &self.qdd);
+        fr.settle(&mut self.friction)
+    }
+
     /// The error for a singular or indefinite M at (t, y).
     fn singular(&self, c: &CompiledSystem, t: f64, y: &[f64], negative: bool) -> SimError {
         let state = describe_state(c, y);
@@ -171,7 +186,9 @@ impl Workspace {
         if k == 0 {
             dense.evaluate_state(ds, &mut self.inputs, t, y);
         } else {
-            self.load_friction_slots(c);
+            if let Some(fr) = &c.friction {
+                fr.load_slots(&self.friction, &mut self.inputs, &c.slots);
+            }
             let ds = self.dense.as_mut().unwrap_or_else(|| unreachable!());
             dense.evaluate(ds, &self.inputs);
         }
@@ -224,7 +241,6 @@ impl Workspace {
         let mut unsettled = 0;
         for _ in 0..60 {
             self.solve_accelerations(c, t, y)?;
-            self.eval_normals(c);
             match self.settle_normals(c) {
                 None => return Ok(()),
                 Some(j) => unsettled = j,

@@ -6,7 +6,6 @@
 
 use crate::context::Context;
 use crate::node::{Func, Node};
-use crate::unit::UnitError;
 use crate::{Id, SymId};
 use std::fmt;
 
@@ -68,6 +67,24 @@ impl fmt::Display for Exponent {
 
 /// The SI base quantities, in the order of [`Dimension`]'s exponents.
 const BASE: [&str; 7] = ["kg", "m", "s", "A", "K", "mol", "cd"];
+
+/// The SI units with names of their own, as exponents of kg, m, s, A, K, mol, cd:
+/// what the printers name a dimension by when it is one of them.
+pub(crate) const NAMED_UNITS: [(&str, [i32; 7]); 5] = [
+    ("N", [1, 1, -2, 0, 0, 0, 0]),
+    ("J", [1, 2, -2, 0, 0, 0, 0]),
+    ("W", [1, 2, -3, 0, 0, 0, 0]),
+    ("Pa", [1, -1, -2, 0, 0, 0, 0]),
+    ("Hz", [0, 0, -1, 0, 0, 0, 0]),
+];
+
+/// The dimension of one of [`NAMED_UNITS`].
+fn named_dimension(name: &str) -> Option<Dimension> {
+    NAMED_UNITS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|&(_, e)| Dimension::from_exponents(e))
+}
 
 /// A physical dimension: the exponents of kg, m, s, A, K, mol and cd.
 ///
@@ -210,11 +227,6 @@ impl Dimension {
         self.angle = angle;
         self
     }
-
-    /// Reads a unit's dimension; see [`crate::Unit::parse`] for the syntax.
-    pub fn parse_unit(text: &str) -> Result<Dimension, UnitError> {
-        crate::Unit::parse(text).map(|u| u.dimension)
-    }
 }
 
 impl Dimension {
@@ -224,7 +236,7 @@ impl Dimension {
             return if self.angle { "\\mathrm{rad}" } else { "1" }.to_string();
         }
         for named in ["N", "J", "W", "Pa", "Hz"] {
-            if let Some(d) = crate::unit::named_dimension(named) {
+            if let Some(d) = named_dimension(named) {
                 if d == *self {
                     return format!("\\mathrm{{{named}}}");
                 }
@@ -271,7 +283,7 @@ impl fmt::Display for Dimension {
             return f.write_str(if self.angle { "rad" } else { "1" });
         }
         for named in ["N", "J", "W", "Pa", "Hz"] {
-            if let Some(d) = crate::unit::named_dimension(named) {
+            if let Some(d) = named_dimension(named) {
                 if d == *self {
                     // a moment and an energy share J's dimension
                     return f.write_str(if named == "J" { "J (or N·m)" } else { named });

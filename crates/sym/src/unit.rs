@@ -6,7 +6,7 @@
 //! converted on reading stays an exact number in the derivation (`30 deg` is
 //! π/6, not 0.5235987755982988).
 
-use crate::dimension::{Dimension, Exponent};
+use crate::dimension::{Dimension, Exponent, NAMED_UNITS};
 use crate::rational::Rational;
 use crate::{Context, Id};
 use std::fmt;
@@ -221,8 +221,11 @@ const fn scaled(name: &'static str, exponents: [i32; 7], factor: (i64, i64)) -> 
 const MASS: [i32; 7] = [1, 0, 0, 0, 0, 0, 0];
 const LENGTH: [i32; 7] = [0, 1, 0, 0, 0, 0, 0];
 const TIME: [i32; 7] = [0, 0, 1, 0, 0, 0, 0];
-const FORCE: [i32; 7] = [1, 1, -2, 0, 0, 0, 0];
-const PRESSURE: [i32; 7] = [1, -1, -2, 0, 0, 0, 0];
+const FORCE: [i32; 7] = NAMED_UNITS[0].1;
+const ENERGY: [i32; 7] = NAMED_UNITS[1].1;
+const POWER: [i32; 7] = NAMED_UNITS[2].1;
+const PRESSURE: [i32; 7] = NAMED_UNITS[3].1;
+const FREQUENCY: [i32; 7] = NAMED_UNITS[4].1;
 const NONE: [i32; 7] = [0; 7];
 
 const TABLE: &[Entry] = &[
@@ -238,10 +241,10 @@ const TABLE: &[Entry] = &[
     si("mol", [0, 0, 0, 0, 0, 1, 0], true),
     si("cd", [0, 0, 0, 0, 0, 0, 1], true),
     si("N", FORCE, true),
-    si("J", [1, 2, -2, 0, 0, 0, 0], true),
-    si("W", [1, 2, -3, 0, 0, 0, 0], true),
+    si("J", ENERGY, true),
+    si("W", POWER, true),
     si("Pa", PRESSURE, true),
-    si("Hz", [0, 0, -1, 0, 0, 0, 0], true),
+    si("Hz", FREQUENCY, true),
     si("C", [0, 0, 1, 1, 0, 0, 0], true),
     si("V", [1, 2, -3, -1, 0, 0, 0], true),
     Entry {
@@ -314,12 +317,11 @@ fn named(name: &str) -> Option<Unit> {
     })
 }
 
-/// The dimension of a table unit by its exact name (for printing named units).
-pub(crate) fn named_dimension(name: &str) -> Option<Dimension> {
-    TABLE
-        .iter()
-        .find(|e| e.name == name)
-        .map(|e| Dimension::from_exponents(e.exponents).as_angle(e.angle))
+impl Dimension {
+    /// Reads a unit's dimension; see [`Unit::parse`] for the syntax.
+    pub fn parse_unit(text: &str) -> Result<Dimension, UnitError> {
+        Unit::parse(text).map(|u| u.dimension)
+    }
 }
 
 struct UnitParser<'a> {
