@@ -66,8 +66,10 @@ const TI33: f64 = -0.59603920482822492497;
 
 /// Newton iterations per step at most.
 const NIT: usize = 7;
-/// Below this contraction rate the Jacobian is kept for the next step.
-const THET: f64 = 0.001;
+/// Below this contraction rate the Jacobian is kept for the next step (RADAU5
+/// suggests 0.1 where Jacobians are costly, as ours by differences are: n
+/// evaluations each).
+const THET: f64 = 0.1;
 const SAFE: f64 = 0.9;
 /// h_new / h within [1/FACL, 1/FACR] = [0.2, 8].
 const FACL: f64 = 5.0;
