@@ -213,10 +213,17 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
             args.out
         )));
     }
-    if !(1..=100).contains(&args.fps) || !(64..=4096).contains(&args.width) {
-        return Err(Failure::Input(
-            "--fps must be within 1…100 and --width within 64…4096".into(),
-        ));
+    if !(1..=100).contains(&args.fps) {
+        return Err(Failure::Input(format!(
+            "--fps {}: frames per second must be within 1…100",
+            args.fps
+        )));
+    }
+    if !(64..=4096).contains(&args.width) {
+        return Err(Failure::Input(format!(
+            "--width {}: the width must be within 64…4096 pixels",
+            args.width
+        )));
     }
     let m = motion(&args.run, &args.out)?;
     let sim = &m.simulation;
@@ -227,7 +234,15 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     let view = View::fit(m.drawing.planar, &sim.frames, &m.drawing.shapes, size);
     // frames at the GIF's own rate, each showing the latest sample before it
     let t_last = sim.rows.last().map_or(0.0, |r| r[0]);
-    let wanted = ((t_last * f64::from(args.fps)).ceil() as usize + 1).min(MAX_FRAMES);
+    let asked = (t_last * f64::from(args.fps)).ceil() as usize + 1;
+    let wanted = asked.min(MAX_FRAMES);
+    if asked > MAX_FRAMES {
+        eprintln!(
+            "note: {asked} frames at {} fps are more than the {MAX_FRAMES} a GIF gets: it plays in real time at {:.1} fps (a shorter --t-end keeps the rate)",
+            args.fps,
+            (wanted - 1) as f64 / t_last.max(1e-9)
+        );
+    }
     let step = if wanted > 1 {
         t_last / (wanted - 1) as f64
     } else {
@@ -235,7 +250,9 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     };
     let delay = ((1000.0 * step).round() as u32).max(10);
     crate::plot::register_font();
-    let area = BitMapBackend::gif(&args.out, size, delay)
+    // drawn beside the target and renamed over it when complete
+    let staged = crate::outputs::Staged::new(&args.out)?;
+    let area = BitMapBackend::gif(staged.path(), size, delay)
         .map_err(|e| Failure::Io(format!("cannot create `{}`: {e}", args.out)))?
         .into_drawing_area();
     let mut k = 0;
@@ -245,8 +262,10 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
             k += 1;
         }
         draw_frame(&area, &view, &m.drawing, &sim.frames[k], sim.rows[k][0])
-            .map_err(|e| Failure::Io(format!("cannot draw `{}`: {e}", args.out)))?;
+            .map_err(|e| Failure::Io(format!("cannot write `{}`: {e}", args.out)))?;
     }
+    drop(area);
+    staged.commit()?;
     eprintln!("wrote `{}`: {wanted} frames, {delay} ms apart", args.out);
     Ok(crate::html_report::stopped_early(sim))
 }

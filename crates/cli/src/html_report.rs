@@ -127,8 +127,7 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         &m.simulation,
         &coordinates,
     );
-    std::fs::write(&args.out, page)
-        .map_err(|e| Failure::Io(format!("cannot write `{}`: {e}", args.out)))?;
+    crate::outputs::write_whole(&args.out, page.as_bytes())?;
     eprintln!(
         "wrote `{}`: the derivation, {} samples and the animation",
         args.out,

@@ -73,11 +73,12 @@ pub struct BudgetArgs {
 }
 
 impl BudgetArgs {
-    /// The pipeline's budget.
+    /// The pipeline's budget, stopped by Ctrl-C.
     pub fn budget(self) -> pipeline::Budget {
         pipeline::Budget {
             max_nodes: self.max_nodes,
             max_seconds: self.max_seconds,
+            interrupt: Some(crate::signals::flag()),
         }
     }
 }
@@ -109,8 +110,7 @@ pub fn derived(
 /// Writes `text` to `out` or to standard output.
 pub fn write_output(out: Option<&str>, text: &str) -> Result<(), Failure> {
     match out {
-        Some(path) => std::fs::write(path, text)
-            .map_err(|e| Failure::Io(format!("cannot write `{path}`: {e}"))),
+        Some(path) => crate::outputs::write_whole(path, text.as_bytes()),
         None => {
             use std::io::Write;
             let mut stdout = std::io::stdout().lock();

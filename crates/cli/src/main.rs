@@ -16,6 +16,7 @@ mod html_report;
 mod load;
 mod outputs;
 mod plot;
+mod signals;
 mod simulate;
 mod sweep;
 
@@ -132,6 +133,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    signals::install();
     let result = match cli.command {
         Command::Derive {
             model,
@@ -195,6 +197,20 @@ fn main() -> ExitCode {
         Command::Codegen(args) => export::codegen(args),
         Command::Fmu(args) => export::fmu(args),
     };
+    // a signal that arrived ends the command with its status, after the work
+    // it interrupted has kept what it wrote and removed what it should
+    if let Some(status) = signals::exit_status() {
+        if let Err(failure) = result {
+            if !matches!(
+                failure,
+                load::Failure::Pipeline(pipeline::Error::Interrupted)
+            ) {
+                failure.report();
+            }
+        }
+        eprintln!("interrupted");
+        return ExitCode::from(status);
+    }
     match result {
         Ok(code) => code,
         Err(failure) => failure.report(),

@@ -67,16 +67,92 @@ pub fn check_distinct(paths: &[Role]) -> Result<(), Failure> {
     let resolved: Vec<Option<PathBuf>> = paths.iter().map(|r| resolved(r.path)).collect();
     for i in 0..paths.len() {
         for j in (i + 1)..paths.len() {
-            if let (Some(a), Some(b)) = (&resolved[i], &resolved[j]) {
-                if a == b {
-                    return Err(Failure::Input(format!(
-                        "{} `{}` is the same file as {} `{}`: refusing to overwrite it",
-                        paths[j].what, paths[j].path, paths[i].what, paths[i].path
-                    )));
-                }
+            let same_path = matches!((&resolved[i], &resolved[j]), (Some(a), Some(b)) if a == b);
+            if same_path || same_file(paths[i].path, paths[j].path) {
+                return Err(Failure::Input(format!(
+                    "{} `{}` is the same file as {} `{}`: refusing to overwrite it",
+                    paths[j].what, paths[j].path, paths[i].what, paths[i].path
+                )));
             }
         }
     }
+    Ok(())
+}
+
+/// Do two existing paths name one file (a hard link, or a symbolic link to it)?
+fn same_file(a: &str, b: &str) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+        _ => false,
+    }
+}
+
+/// A file drawn under a temporary name beside its target (with the target's
+/// extension, for writers that choose their format by it) and renamed over the
+/// target once complete; dropped without [`Staged::commit`], it leaves nothing.
+pub struct Staged {
+    tmp: tempfile::TempPath,
+    target: PathBuf,
+}
+
+impl Staged {
+    /// A staging file for `target`.
+    pub fn new(target: &str) -> Result<Staged, Failure> {
+        let t = Path::new(target);
+        let dir = match t.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let suffix = t
+            .extension()
+            .map(|e| format!(".{}", e.to_string_lossy()))
+            .unwrap_or_default();
+        let tmp = tempfile::Builder::new()
+            .prefix(".lagrange-")
+            .suffix(&suffix)
+            .tempfile_in(&dir)
+            .map_err(|e| Failure::Io(format!("cannot create a file beside `{target}`: {e}")))?
+            .into_temp_path();
+        Ok(Staged {
+            tmp,
+            target: t.to_path_buf(),
+        })
+    }
+
+    /// Where to write.
+    pub fn path(&self) -> &str {
+        self.tmp.to_str().unwrap_or_default()
+    }
+
+    /// Puts the complete file in its place.
+    pub fn commit(self) -> Result<(), Failure> {
+        let target = self.target.clone();
+        self.tmp
+            .persist(&target)
+            .map_err(|e| Failure::Io(format!("cannot write `{}`: {}", target.display(), e.error)))
+    }
+}
+
+/// Writes `bytes` to `path` whole or not at all: into a temporary file beside it,
+/// renamed over it once complete (an interrupted or failed write leaves the old
+/// file, or none, and no temporary file).
+pub fn write_whole(path: &str, bytes: &[u8]) -> Result<(), Failure> {
+    use std::io::Write;
+    let target = Path::new(path);
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let fail = |e: std::io::Error| Failure::Io(format!("cannot write `{path}`: {e}"));
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".lagrange-")
+        .suffix(".part")
+        .tempfile_in(&dir)
+        .map_err(fail)?;
+    tmp.write_all(bytes).map_err(fail)?;
+    tmp.as_file().sync_all().map_err(fail)?;
+    tmp.persist(target).map_err(|e| fail(e.error))?;
     Ok(())
 }
 

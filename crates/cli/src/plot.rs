@@ -308,20 +308,26 @@ pub fn draw(
     register_font();
     let rows = 2 + sys.coordinates().len().div_ceil(2);
     let size = (1400, 320 * rows as u32);
-    match format {
+    // drawn beside the target and renamed over it when complete
+    let staged = crate::outputs::Staged::new(path).map_err(|_| "cannot create it".to_string())?;
+    let drawn = match format {
         PlotFormat::Svg => draw_on(
-            SVGBackend::new(path, size).into_drawing_area(),
+            SVGBackend::new(staged.path(), size).into_drawing_area(),
             data,
             sys,
             notes,
         ),
         PlotFormat::Png => draw_on(
-            BitMapBackend::new(path, size).into_drawing_area(),
+            BitMapBackend::new(staged.path(), size).into_drawing_area(),
             data,
             sys,
             notes,
         ),
-    }
+    };
+    drawn?;
+    staged
+        .commit()
+        .map_err(|_| "cannot put it in place".to_string())
 }
 
 /// Draws the undamped mode shapes of a linearization: one line per mode over

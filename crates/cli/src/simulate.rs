@@ -148,6 +148,56 @@ const CSV_CHUNK: usize = 64 * 1024;
 /// (`tail -f`) still grows steadily.
 const CSV_LATENCY: std::time::Duration = std::time::Duration::from_millis(200);
 
+/// Where the CSV goes: a file (whose whole rows so far are `written` bytes long)
+/// or standard output.
+pub enum CsvOut {
+    /// A file.
+    File {
+        /// The file.
+        file: std::fs::File,
+        /// Bytes of complete rows in it.
+        written: u64,
+    },
+    /// Standard output.
+    Stdout(std::io::Stdout),
+}
+
+impl CsvOut {
+    /// The CSV file at `path` (created, or emptied), or standard output.
+    pub fn open(path: Option<&str>) -> Result<CsvOut, Failure> {
+        Ok(match path {
+            Some(path) => CsvOut::File {
+                file: std::fs::File::create(path)
+                    .map_err(|e| Failure::Io(format!("cannot create `{path}`: {e}")))?,
+                written: 0,
+            },
+            None => CsvOut::Stdout(std::io::stdout()),
+        })
+    }
+
+    /// Writes whole rows; on a failure (a full disk) a file is cut back to the
+    /// rows before, so that it never ends in a partial row.
+    pub fn write_rows(&mut self, bytes: &[u8]) -> Result<(), String> {
+        match self {
+            CsvOut::File { file, written } => {
+                let r = file.write_all(bytes).and_then(|()| file.flush());
+                if let Err(e) = r {
+                    let _ = file.set_len(*written);
+                    return Err(e.to_string());
+                }
+                *written += bytes.len() as u64;
+                Ok(())
+            }
+            CsvOut::Stdout(out) => {
+                let mut out = out.lock();
+                out.write_all(bytes)
+                    .and_then(|()| out.flush())
+                    .map_err(|e| e.to_string())
+            }
+        }
+    }
+}
+
 /// Streams rows to a CSV file (or standard output), keeps a thinned copy for the
 /// plots when plots are asked for, and drives the progress bar.
 ///
@@ -155,7 +205,7 @@ const CSV_LATENCY: std::time::Duration = std::time::Duration::from_millis(200);
 /// (`0.1`, `1e-7`). Rows are gathered into chunks of whole lines, so the output
 /// never ends in a partial row, however the run ends, and costs one write per chunk.
 struct CsvSink {
-    out: Box<dyn Write>,
+    out: CsvOut,
     chunk: Vec<u8>,
     last_write: std::time::Instant,
     digits: zmij::Buffer,
@@ -167,11 +217,12 @@ struct CsvSink {
 impl CsvSink {
     /// Writes the gathered rows.
     fn write_chunk(&mut self) -> Result<(), String> {
-        self.out.write_all(&self.chunk).map_err(|e| e.to_string())?;
-        self.out.flush().map_err(|e| e.to_string())?;
+        let chunk = std::mem::take(&mut self.chunk);
+        let r = self.out.write_rows(&chunk);
+        self.chunk = chunk;
         self.chunk.clear();
         self.last_write = std::time::Instant::now();
-        Ok(())
+        r
     }
 }
 
@@ -224,7 +275,9 @@ fn number(text: &str, flag: &str) -> Result<f64, Failure> {
 /// ask for very many rows).
 pub fn options(args: &Integration) -> Result<Options, Failure> {
     let integration = args.to_pipeline();
-    let options = integration.options()?;
+    let mut options = integration.options()?;
+    // Ctrl-C stops the run after its current step
+    options.interrupt = Some(crate::signals::flag());
     if let Some(w) = integration.rows_warning() {
         eprintln!(
             "warning: {}",
@@ -313,13 +366,7 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         };
         eprintln!("{}", pipeline::use_backend(&mut system, backend));
     }
-    let out: Box<dyn Write> = match &args.out {
-        Some(path) => Box::new(
-            std::fs::File::create(path)
-                .map_err(|e| Failure::Io(format!("cannot create `{path}`: {e}")))?,
-        ),
-        None => Box::new(std::io::stdout()),
-    };
+    let out = CsvOut::open(args.out.as_deref())?;
     let progress = std::io::IsTerminal::is_terminal(&std::io::stderr()).then(|| {
         let p = indicatif::ProgressBar::new(1000);
         p.set_style(

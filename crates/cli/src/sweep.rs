@@ -67,26 +67,38 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
         p
     });
     let started = std::time::Instant::now();
-    let outcomes = sweep::run(&compiled, &grid, &opts, &|k| {
-        if let Some(b) = &bar {
-            b.set_position(k as u64);
-        }
-    });
+    // rows written in the grid's order as the runs finish: an interrupted or
+    // failing sweep keeps every row before
+    let mut out = crate::simulate::CsvOut::open(args.out.as_deref())?;
+    out.write_rows(sweep::csv_header(&names, &states).as_bytes())
+        .map_err(|e| Failure::Io(format!("cannot write the CSV: {e}")))?;
+    let (mut written, mut failed) = (0usize, 0usize);
+    let streamed = sweep::stream(
+        &compiled,
+        &grid,
+        &opts,
+        &|k| {
+            if let Some(b) = &bar {
+                b.set_position(k as u64);
+            }
+        },
+        &mut |o| {
+            failed += usize::from(o.error.is_some());
+            written += 1;
+            out.write_rows(sweep::csv_row(&o, &names).as_bytes())
+        },
+    );
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    streamed.map_err(|e| Failure::Io(format!("cannot write the CSV: {e}")))?;
     let wall = started.elapsed().as_secs_f64();
-    crate::load::write_output(
-        args.out.as_deref(),
-        &sweep::to_csv(&outcomes, &names, &states),
-    )?;
-    let failed = outcomes.iter().filter(|o| o.error.is_some()).count();
     eprintln!(
         "{} runs ({} failed) in {:.3} s: {:.0} runs/s on {} threads",
-        outcomes.len(),
+        written,
         failed,
         wall,
-        outcomes.len() as f64 / wall.max(1e-9),
+        written as f64 / wall.max(1e-9),
         sweep::threads()
     );
     Ok(ExitCode::SUCCESS)

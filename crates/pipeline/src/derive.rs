@@ -4,13 +4,16 @@
 use crate::error::Error;
 use std::time::Duration;
 
-/// Limits of the symbolic work (`--max-nodes`, `--max-seconds`).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Limits of the symbolic work (`--max-nodes`, `--max-seconds`), and the flag
+/// that stops it when the user asks (Ctrl-C).
+#[derive(Clone, Debug)]
 pub struct Budget {
     /// Most expression nodes the derivation may build (about 100 bytes each).
     pub max_nodes: usize,
     /// Longest the derivation may take, in seconds.
     pub max_seconds: f64,
+    /// Set from another thread to stop the derivation ([`Error::Interrupted`]).
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl Default for Budget {
@@ -18,12 +21,13 @@ impl Default for Budget {
         Budget {
             max_nodes: sym::Budget::default().max_nodes,
             max_seconds: 300.0,
+            interrupt: None,
         }
     }
 }
 
 impl Budget {
-    fn to_sym(self) -> Result<sym::Budget, Error> {
+    fn to_sym(&self) -> Result<sym::Budget, Error> {
         if !(self.max_seconds.is_finite() && self.max_seconds > 0.0) {
             return Err(Error::invalid(
                 "--max-seconds",
@@ -84,21 +88,28 @@ pub fn derive_as(
     which: Derivation,
 ) -> Result<mech::Derivation, Error> {
     file.model.cx.set_budget(budget.to_sym()?);
+    file.model.cx.set_interrupt(budget.interrupt.clone());
     let how = match which {
         Derivation::Full => mech::derive,
         Derivation::Energies => mech::derive_energies,
     };
-    let d = how(&mut file.model).map_err(|e| match file.locate(&e) {
-        Some(diagnostic) => Error::Model(Box::new(diagnostic)),
-        None => Error::Derive {
-            file: file.file.clone(),
-            error: e,
-        },
+    let d = how(&mut file.model).map_err(|e| {
+        if file.model.cx.stop_reason() == Some(sym::StopReason::Interrupted) {
+            return Error::Interrupted;
+        }
+        match file.locate(&e) {
+            Some(diagnostic) => Error::Model(Box::new(diagnostic)),
+            None => Error::Derive {
+                file: file.file.clone(),
+                error: e,
+            },
+        }
     });
     // what follows (reports, compilation) is bounded by the derivation's size
     file.model.cx.set_budget(sym::Budget {
         max_nodes: usize::MAX,
         max_time: None,
     });
+    file.model.cx.set_interrupt(None);
     d
 }

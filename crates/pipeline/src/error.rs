@@ -30,6 +30,9 @@ pub enum Error {
     /// The system could not be built from the derivation with the settings given.
     #[error("{0}")]
     Setup(sim::SetupError),
+    /// The user asked the work to stop (Ctrl-C, a host's interrupt).
+    #[error("interrupted")]
+    Interrupted,
     /// A value given for an option or a name is not acceptable.
     #[error("{option}: {message}")]
     Invalid {

@@ -349,9 +349,10 @@ fn simulate<'py>(
     Ok(out)
 }
 
-/// `sweep(text, file, runs, t_end, dt_out, rtol, atol, method)`: one dict per
-/// run (in order) with `assignments`, `error`, `t_reached`, `final_state`,
-/// `maxima`, `energy_error`, `events`, `steps`; in parallel on every core.
+/// `sweep_runs(text, file, runs, swept, t_end, dt_out, rtol, atol, method)`: one
+/// dict per run (in order) with `assignments`, `error`, `t_reached`,
+/// `final_state`, `maxima`, `energy_error`, `events`, `steps`; in parallel on
+/// every core, the model compiled once with the parameters among `swept` free.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 fn sweep_runs<'py>(
@@ -359,6 +360,7 @@ fn sweep_runs<'py>(
     text: &str,
     file: &str,
     runs: Vec<Vec<(String, f64)>>,
+    swept: Vec<String>,
     t_end: f64,
     dt_out: f64,
     rtol: f64,
@@ -367,10 +369,12 @@ fn sweep_runs<'py>(
 ) -> PyResult<Bound<'py, PyList>> {
     let mut opts = options(py, t_end, dt_out, rtol, atol, method)?;
     // the grid's axes from the runs (each run assigns the same names)
-    let names: Vec<String> = runs
-        .first()
-        .map(|r| r.iter().map(|(n, _)| n.clone()).collect())
-        .unwrap_or_default();
+    let mut names = swept;
+    for n in sweep::Runs::names(&runs) {
+        if !names.contains(&n) {
+            names.push(n);
+        }
+    }
     let mut f = pipeline::read(file, text).map_err(|e| pipeline_error(py, e))?;
     let free: Vec<String> = names
         .iter()

@@ -144,12 +144,29 @@ def test_simulate_takes_set_init_inputs_and_method():
 
 
 def test_a_failed_run_raises_simulation_error_with_where_and_what_it_had():
-    m = lagrange.Model.from_file(example("cart_pendulum_damped"))
+    m = lagrange.Model.from_file(example("cart_pendulum_forced"))
     with pytest.raises(lagrange.SimulationError) as info:
-        m.simulate(1.0, set={"m": 0.0})  # a massless rod: M is singular
+        # a force that grows without bound as t approaches 0.5
+        m.simulate(1.0, inputs={"f1": "1/(0.5 - t)^2"})
     e = info.value
-    assert "singular" in str(e) or "mass matrix" in str(e)
-    assert e.t == 0.0 and isinstance(e.partial, lagrange.SimulationResult)
+    assert 0.3 < e.t <= 0.5, e.t
+    assert isinstance(e.partial, lagrange.SimulationResult)
+    assert len(e.partial["t"]) > 10
+
+
+def test_values_the_model_refuses_are_refused_as_the_cli_refuses_them():
+    m = lagrange.Model.from_file(example("cart_pendulum_damped"))
+    with pytest.raises(lagrange.ModelError) as info:
+        m.simulate(1.0, set={"m": 0.0})  # a massless rod
+    assert "the mass of `rod` would be 0" in str(info.value)
+    assert info.value.line == 16
+    with pytest.raises(lagrange.ModelError) as info:
+        m.simulate(1.0, set={"c": -1.0})
+    assert "a damping coefficient would be -1" in str(info.value)
+    for bad in (float("nan"), float("inf"), -float("inf")):
+        with pytest.raises(lagrange.LagrangeError) as info:
+            m.simulate(1.0, set={"k": bad})
+        assert "not a finite number" in str(info.value), str(info.value)
 
 
 def test_ctrl_c_stops_a_long_run():
@@ -192,7 +209,7 @@ def test_a_sweep_is_the_same_locally_and_on_dask_and_failed_runs_are_rows():
     m = lagrange.Model.from_file(example("cart_pendulum_damped"))
     grid = grid_runs()
     samples = [{"k": k, "c": c} for k in grid["k"] for c in grid["c"]]
-    samples.append({"k": 50.0, "c": 0.5, "m": 0.0})  # singular: a row with its error
+    samples.append({"k": 50.0, "c": 0.5, "m": 0.0})  # a massless rod: a row with its error
     assert len(samples) == 10_001
     t0 = time.perf_counter()
     local = lagrange.sweep(m, samples=samples, t_end=10.0)
@@ -207,9 +224,10 @@ def test_a_sweep_is_the_same_locally_and_on_dask_and_failed_runs_are_rows():
     assert list(local["error"].isna()) == list(remote["error"].isna())
     assert local["error"].isna().sum() == 10_000
     failed = local.iloc[-1]
-    assert "singular" in failed["error"] or "mass matrix" in failed["error"]
-    # each row is the single run with its values
-    one = m.simulate(10.0, set={"k": samples[1234]["k"], "c": samples[1234]["c"]})
+    assert "the mass of `rod` would be 0" in failed["error"]
+    # each row is the single run given the same values of the swept names (m is
+    # swept too, at its model value 1 in this row), bit for bit
+    one = m.simulate(10.0, set={"k": samples[1234]["k"], "c": samples[1234]["c"], "m": 1.0})
     row = local.iloc[1234]
     for s in m.states:
         assert row[f"final_{s}"] == one[s][-1]

@@ -66,12 +66,15 @@ pub enum StopReason {
     NodeLimit(usize),
     /// The work took longer than this.
     TimeLimit(Duration),
+    /// The user asked it to stop (Ctrl-C, a host's interrupt).
+    Interrupted,
 }
 
 impl std::fmt::Display for StopReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             StopReason::NodeLimit(n) => write!(f, "the expressions grew past {n} nodes"),
+            StopReason::Interrupted => write!(f, "it was interrupted"),
             StopReason::TimeLimit(d) => {
                 write!(
                     f,
@@ -107,6 +110,8 @@ pub struct Context {
     pub(crate) caches: Caches,
     budget: Budget,
     deadline: Option<Instant>,
+    /// Set from another thread (a signal handler, a host) to stop the work.
+    interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     stopped: Option<StopReason>,
     undefined: Id,
 }
@@ -135,6 +140,7 @@ impl Context {
             caches: Caches::default(),
             budget: Budget::default(),
             deadline: None,
+            interrupt: None,
             stopped: None,
             undefined: Id(0),
         };
@@ -161,6 +167,25 @@ impl Context {
         self.deadline = budget.max_time.map(|d| Instant::now() + d);
     }
 
+    /// A flag that, once set (from a signal handler or another thread), stops
+    /// the work like an exhausted budget, with [`StopReason::Interrupted`].
+    ///
+    /// ```
+    /// use std::sync::{atomic::AtomicBool, Arc};
+    /// let mut cx = sym::Context::new();
+    /// let flag = Arc::new(AtomicBool::new(true));
+    /// cx.set_interrupt(Some(flag));
+    /// let x = cx.parse("x").unwrap();
+    /// for k in 0..5000 {
+    ///     let c = cx.int(k);
+    ///     cx.add(&[x, c]);
+    /// }
+    /// assert_eq!(cx.stop_reason(), Some(sym::StopReason::Interrupted));
+    /// ```
+    pub fn set_interrupt(&mut self, flag: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>) {
+        self.interrupt = flag;
+    }
+
     /// The limits in force.
     pub fn budget(&self) -> Budget {
         self.budget
@@ -180,6 +205,13 @@ impl Context {
                 if Instant::now() >= d {
                     self.stopped = Some(StopReason::TimeLimit(limit));
                 }
+            }
+            if self
+                .interrupt
+                .as_ref()
+                .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+            {
+                self.stopped = Some(StopReason::Interrupted);
             }
         }
     }

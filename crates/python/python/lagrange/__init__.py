@@ -469,12 +469,22 @@ def _runs(grid: Mapping[str, Iterable[float]] | None, samples: Any) -> list[list
     return [[(str(k), float(v)) for k, v in row.items()] for row in samples]
 
 
+def _swept(runs: list[list[tuple[str, float]]]) -> list[str]:
+    """Every name some run assigns, in order of first appearance."""
+    names: dict[str, None] = {}
+    for r in runs:
+        for k, _ in r:
+            names.setdefault(k, None)
+    return list(names)
+
+
 def _run_batch(
-    text: str, file: str, runs: list[list[tuple[str, float]]], t_end: float, dt_out: float,
-    rtol: float, atol: float, method: str,
+    text: str, file: str, runs: list[list[tuple[str, float]]], swept: list[str], t_end: float,
+    dt_out: float, rtol: float, atol: float, method: str,
 ) -> list[dict[str, Any]]:
-    """One Dask task: a batch of runs, in parallel in Rust."""
-    return _lagrange.sweep_runs(text, file, runs, t_end, dt_out, rtol, atol, method)
+    """One Dask task: a batch of runs, in parallel in Rust (every batch compiled
+    with the whole sweep's names free, so that its numbers are the local sweep's)."""
+    return _lagrange.sweep_runs(text, file, runs, swept, t_end, dt_out, rtol, atol, method)
 
 
 def sweep(
@@ -505,13 +515,14 @@ def sweep(
     import pandas as pd
 
     runs = _runs(grid, samples)
+    swept = _swept(runs)
     args = (model.text, model.file)
     rest = (float(t_end), float(dt_out), float(rtol), float(atol), method)
     if client is None:
-        results = _lagrange.sweep_runs(*args, runs, *rest)
+        results = _lagrange.sweep_runs(*args, runs, swept, *rest)
     else:
         batches = [runs[i : i + batch_size] for i in range(0, len(runs), batch_size)]
-        futures = client.map(_run_batch, *zip(*[(*args, b, *rest) for b in batches]), pure=False)
+        futures = client.map(_run_batch, *zip(*[(*args, b, swept, *rest) for b in batches]), pure=False)
         results = [r for batch in client.gather(futures) for r in batch]
     rows = []
     for r in results:

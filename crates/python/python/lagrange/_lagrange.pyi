@@ -38,6 +38,7 @@ def sweep_runs(
     text: str,
     file: str,
     runs: list[list[tuple[str, float]]],
+    swept: list[str],
     t_end: float,
     dt_out: float,
     rtol: float,
