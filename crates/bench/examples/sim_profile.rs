@@ -21,7 +21,8 @@ fn main() {
         let mut sys =
             sim::System::compile(&mut f.model, &d, &Default::default()).expect("compiles");
         if native {
-            sys.use_native().expect("a C compiler");
+            sys.use_native(&codegen::native_source)
+                .expect("a C compiler");
         }
         let mut sink = sim::VecSink::default();
         let s = sim::simulate(&mut sys, &opts, &mut sink).expect("runs");

@@ -25,7 +25,7 @@ use sim::{Binding, Program};
 use sym::{Id, SymId};
 
 pub use fmu::{build_fmu, fmu_files};
-pub use lang::Language;
+pub use lang::{native_source, Language};
 
 /// One generated file.
 #[derive(Clone, Debug)]

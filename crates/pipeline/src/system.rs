@@ -111,7 +111,7 @@ pub fn use_backend(system: &mut System, backend: Backend) -> String {
             ),
             Err(e) => format!("note: {e}; using the interpreter"),
         },
-        Backend::Native => match system.use_native() {
+        Backend::Native => match system.use_native(&codegen::native_source) {
             Ok((cc, took)) => format!("compiled with `{cc}` in {:.2} s", took.as_secs_f64()),
             Err(e) => match system.use_jit() {
                 Ok(took) => format!(

@@ -1,7 +1,10 @@
-//! Native code for the hot program: the register program printed as C, compiled
-//! with the system's C compiler (`cc`, or `$CC`, which may carry arguments such as
-//! `gcc -m64`) into a shared library and loaded. Optional: when no compiler is
-//! found the interpreter is used, with the same results up to rounding.
+//! Native code for the hot program: the register program printed as C (by the
+//! caller: `codegen::native_source` is the printer, since `sim` cannot depend on
+//! `codegen`), compiled with the system's C compiler (`cc`, or `$CC`, which may
+//! carry arguments such as `gcc -m64`) into a shared library and loaded.
+//! Optional: when no compiler is found the interpreter is used. Products are
+//! never contracted into fused multiply–adds (`-ffp-contract=off`, whatever
+//! `$CC` says), so that the same program gives the interpreter's results.
 //!
 //! The build happens in a fresh directory private to this run (mode 0700, a
 //! random name, created exclusively), its files are created exclusively and
@@ -146,14 +149,16 @@ fn compiler_command() -> (String, Vec<String>) {
 }
 
 impl NativeProgram {
-    /// Compiles and loads `program`. Errors say why (no compiler, compiler error,
-    /// loading failed); callers fall back to the interpreter.
-    pub fn build(program: &Program) -> Result<NativeProgram, String> {
-        let source = program.to_c("lg");
+    /// Compiles and loads `source`, the C text of `program` with its entry
+    /// points `void lg_first(const double *in, double *out)` (the first stage's
+    /// outputs) and `void lg_all(…)` (every output), as `codegen::native_source`
+    /// prints them. Errors say why (no compiler, compiler error, loading
+    /// failed); callers fall back to the interpreter.
+    pub fn build_source(source: &str, program: &Program) -> Result<NativeProgram, String> {
         let dir = BuildDir::new()?;
         let c_path = dir.path().join("program.c");
         let so_path = dir.path().join("program.so");
-        write_new(&c_path, &source)?;
+        write_new(&c_path, source)?;
         let (cc, cc_args) = compiler_command();
         // -O1 keeps compile times reasonable for programs of 10⁵ instructions
         let opt = if program.operation_count() > 20_000 {
@@ -164,7 +169,14 @@ impl NativeProgram {
         let started = Instant::now();
         let out = Command::new(&cc)
             .args(&cc_args)
-            .args([opt, "-shared", "-fPIC", "-fno-math-errno", "-o"])
+            .args([
+                opt,
+                "-shared",
+                "-fPIC",
+                "-fno-math-errno",
+                "-ffp-contract=off",
+                "-o",
+            ])
             .arg(&so_path)
             .arg(&c_path)
             .arg("-lm")

@@ -10,19 +10,6 @@
 use std::collections::HashMap;
 use sym::{Context, Func, Id, Node, SymId};
 
-/// `v` as a C expression of type double: the shortest round-trip literal, or
-/// `HUGE_VAL`/`NAN` from `<math.h>` for the non-finite values constant folding can
-/// produce.
-fn c_double(v: f64) -> String {
-    if v.is_nan() {
-        "NAN".into()
-    } else if v.is_infinite() {
-        if v > 0.0 { "HUGE_VAL" } else { "(-HUGE_VAL)" }.into()
-    } else {
-        format!("{v:?}")
-    }
-}
-
 /// An operation; operands are register indices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Op {
@@ -774,66 +761,10 @@ impl Program {
         (code, outputs)
     }
 
-    /// C source of the program: `void NAME_first(const double *in, double *out)`
-    /// computes the first stage's outputs, `void NAME_all(…)` every output; `in`
-    /// holds the input slots, `out` receives the outputs in order.
-    pub fn to_c(&self, name: &str) -> String {
-        let n_in = self.n_inputs;
-        let first = n_in + self.constants.len();
-        let reg = |r: u32| -> String {
-            let r = r as usize;
-            if r < n_in {
-                format!("in[{r}]")
-            } else if r < first {
-                c_double(self.constants[r - n_in])
-            } else {
-                format!("r{}", r - first)
-            }
-        };
-        let body = |upto: usize, outputs: &[u32]| -> String {
-            let mut b = String::new();
-            for (i, op) in self.ops[..upto].iter().enumerate() {
-                let e = match *op {
-                    Op::Add(a, c) => format!("{} + {}", reg(a), reg(c)),
-                    Op::Sub(a, c) => format!("{} - {}", reg(a), reg(c)),
-                    Op::Mul(a, c) => format!("{} * {}", reg(a), reg(c)),
-                    Op::Div(a, c) => format!("{} / {}", reg(a), reg(c)),
-                    Op::Neg(a) => format!("-{}", reg(a)),
-                    Op::Powi(a, k) => format!("lg_powi({}, {k})", reg(a)),
-                    Op::Powf(a, k) => format!("pow({}, {})", reg(a), c_double(k)),
-                    Op::Sqrt(a) => format!("sqrt({})", reg(a)),
-                    Op::Sin(a) => format!("sin({})", reg(a)),
-                    Op::Cos(a) => format!("cos({})", reg(a)),
-                    Op::Tan(a) => format!("tan({})", reg(a)),
-                    Op::Exp(a) => format!("exp({})", reg(a)),
-                    Op::Ln(a) => format!("log({})", reg(a)),
-                    Op::Abs(a) => format!("fabs({})", reg(a)),
-                    Op::Sign(a) => format!("lg_sgn({})", reg(a)),
-                };
-                b.push_str(&format!("    const double r{i} = {e};\n"));
-            }
-            for (j, &o) in outputs.iter().enumerate() {
-                b.push_str(&format!("    out[{j}] = {};\n", reg(o)));
-            }
-            b
-        };
-        let mut c = String::from(
-            "#include <math.h>\n\
-             static inline double lg_sgn(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x); }\n\
-             static inline double lg_powi(double x, int k) {\n\
-             \x20   double r = 1.0, b = k < 0 ? 1.0 / x : x; unsigned n = k < 0 ? -k : k;\n\
-             \x20   while (n) { if (n & 1) r *= b; b *= b; n >>= 1; }\n\
-             \x20   return r;\n}\n",
-        );
-        c.push_str(&format!(
-            "void {name}_first(const double *restrict in, double *restrict out) {{\n{}}}\n",
-            body(self.stage1_ops, &self.outputs[..self.stage1_outputs])
-        ));
-        c.push_str(&format!(
-            "void {name}_all(const double *restrict in, double *restrict out) {{\n{}}}\n",
-            body(self.ops.len(), &self.outputs)
-        ));
-        c
+    /// Number of instructions of the first stage: the first stage's
+    /// instructions are the first this many of [`Program::listing`].
+    pub fn first_stage_operation_count(&self) -> usize {
+        self.stage1_ops
     }
 
     /// Number of outputs of the first stage (see [`Program::compile_staged`]).

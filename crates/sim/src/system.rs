@@ -6,6 +6,7 @@ use crate::compiled::CompiledSystem;
 use crate::dynamics::{Dynamics, RhsKind};
 use crate::error::{SetupError, SimError};
 use crate::friction::Mode;
+use crate::program::Program;
 use crate::workspace::{describe_state, Workspace};
 use mech::{Derivation, Model};
 use std::sync::Arc;
@@ -259,15 +260,20 @@ impl System {
     }
 
     /// Replaces the interpreter of the M-and-f program (or the recursive one's
-    /// local laws) by machine code built with the system C compiler. Returns the
+    /// local laws) by machine code built with the system C compiler from the C
+    /// text `print` gives for it (`codegen::native_source`). Returns the
     /// compiler command and how long it took; on failure the interpreter stays in
     /// use and the error says why.
-    pub fn use_native(&mut self) -> Result<(String, std::time::Duration), String> {
+    pub fn use_native(
+        &mut self,
+        print: &dyn Fn(&Program) -> String,
+    ) -> Result<(String, std::time::Duration), String> {
         let c = self.compiled_mut()?;
         match &mut c.dynamics {
-            Dynamics::Recursive { sweeps, .. } => sweeps.use_native(),
+            Dynamics::Recursive { sweeps, .. } => sweeps.use_native(print),
             Dynamics::Dense(dense) => {
-                let native = crate::native::NativeProgram::build(dense.machine_program())?;
+                let program = dense.machine_program();
+                let native = crate::native::NativeProgram::build_source(&print(program), program)?;
                 let built = (native.compiler.clone(), native.compile_time);
                 dense.machine = Some(crate::native::MachineCode::C(native));
                 Ok(built)

@@ -2,7 +2,7 @@
 
 use super::{Kernel, Module, Syntax, Target};
 use crate::File;
-use sim::Function;
+use sim::{Function, Program};
 
 /// The C target.
 pub(crate) struct C;
@@ -17,7 +17,7 @@ impl Target for C {
     }
 
     fn powi(&self, a: &str, k: i32) -> String {
-        format!("pow({a}, {k})")
+        format!("lg_powi({a}, {k})")
     }
 
     fn powf(&self, a: &str, k: &str) -> String {
@@ -73,6 +73,7 @@ impl Target for C {
         };
         let mut keys = m.list_keys(self, '"', &ended);
         keys.push(("up", name.to_ascii_uppercase()));
+        keys.push(("helpers", HELPERS.to_string()));
         keys.push(("prototypes", prototypes));
         vec![
             File {
@@ -90,6 +91,64 @@ impl Target for C {
         ]
     }
 }
+
+/// The C source of `program` as `sim`'s native back end loads it
+/// (`sim::NativeProgram::build_source`): `void lg_first(const double *in,
+/// double *out)` computes the outputs of the program's first stage,
+/// `void lg_all(…)` every output; `in` holds the input slots, `out` receives
+/// the outputs in order. Each operation is the interpreter's (powers by the
+/// same squarings as Rust's `powi`, sgn as `sym::sign`), so that compiled
+/// without contraction of products into fused multiply–adds it gives the
+/// interpreter's results to the bit.
+///
+/// ```
+/// use sim::{Binding, Program};
+/// let mut cx = sym::Context::new();
+/// let e = cx.parse("x^3 + sin(x)").unwrap();
+/// let x = cx.lookup("x").unwrap();
+/// let p = Program::compile(&cx, &[e], &|s| (s == x).then_some(Binding::Input(0))).unwrap();
+/// let c = codegen::native_source(&p);
+/// assert!(c.contains("void lg_all(const double *restrict in, double *restrict out)"));
+/// assert!(c.contains("lg_powi(in[0], 3)"));
+/// ```
+pub fn native_source(program: &Program) -> String {
+    let (code, outputs) = program.listing();
+    let input = |s: usize| format!("in[{s}]");
+    let first = program.first_stage_operation_count();
+    let first_outputs = program.first_stage_output_count();
+    let stage = |name: &str, code: &[sim::Instruction], outputs: &[sim::Operand]| {
+        format!(
+            "void lg_{name}(const double *restrict in, double *restrict out)\n{{\n{}}}\n",
+            super::statements(&C, code, outputs, &input, "out")
+        )
+    };
+    format!(
+        "/* A register program of lagrange, printed by its C target for the native back end. */\n\
+         #include <math.h>\n\n{HELPERS}\n{}{}",
+        stage("first", &code[..first], &outputs[..first_outputs]),
+        stage("all", &code, &outputs),
+    )
+}
+
+/// The operations C lacks, as the simulator's interpreter computes them.
+const HELPERS: &str = r#"/* sgn x as the simulator: 1, -1, 0 for ±0, NaN for NaN */
+static inline double lg_sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : (x == x ? 0.0 : x)); }
+
+/* x^k by the squarings of Rust's powi (compiler-builtins' __powidf2): |k|
+ * first, then the reciprocal for k < 0 */
+static inline double lg_powi(double x, int k)
+{
+    unsigned n = k < 0 ? 0u - (unsigned)k : (unsigned)k;
+    double r = 1.0;
+    for (;;) {
+        if (n & 1u) r *= x;
+        n >>= 1;
+        if (n == 0) break;
+        x *= x;
+    }
+    return k < 0 ? 1.0 / r : r;
+}
+"#;
 
 /// A kernel's return type, the arrays it writes (beyond the common arguments)
 /// and what it computes.
@@ -164,8 +223,7 @@ const char *const @name@_reaction_names[] = {@reactions@};
 const double @name@_default_parameters[] = {@values@};
 const double @name@_initial_state[] = {@initial@};
 
-static inline double lg_sign(double x) { return (double)((x > 0.0) - (x < 0.0)); }
-
+@helpers@
 /* Solves A X = B for X by LU with partial pivoting: A (n x n) is overwritten
  * by its factors, B (n x k) by X. Returns 0, or -1 if A is singular. */
 static int lg_solve(int n, double *a, int k, double *b)

@@ -16,6 +16,8 @@ mod matlab;
 mod python;
 mod rust;
 
+pub use c::native_source;
+
 use crate::{CodegenError, File, Slot, System};
 use sim::{Function, Instruction, Operand, Program};
 use std::fmt::Write;

@@ -314,10 +314,15 @@ impl Recursive {
         self.nodes.len()
     }
 
-    /// Runs the local laws as machine code from the system C compiler.
-    pub fn use_native(&mut self) -> Result<(String, std::time::Duration), String> {
+    /// Runs the local laws as machine code from the system C compiler, built
+    /// from the C text `print` gives for their program.
+    pub fn use_native(
+        &mut self,
+        print: &dyn Fn(&Program) -> String,
+    ) -> Result<(String, std::time::Duration), String> {
         // the constants sit in `constant_out`; machine code writes every output
-        let native = crate::native::NativeProgram::build(&self.program)?;
+        let native =
+            crate::native::NativeProgram::build_source(&print(&self.program), &self.program)?;
         let built = (native.compiler.clone(), native.compile_time);
         self.native = Some(crate::native::MachineCode::C(native));
         Ok(built)

@@ -1,0 +1,56 @@
+//! The tools a test of generated code needs (a C compiler, rustc, Octave,
+//! Julia, Python modules): found, or skipped loudly — a line `SKIPPED <test>:
+//! <tool> not found` on stderr — and a failure when `CI` is set (CI installs
+//! every one of them: `.ci/run`).
+
+#![allow(dead_code)]
+
+use std::process::Command;
+
+/// Whether `program args…` runs and succeeds.
+pub fn runs(program: &str, args: &[&str]) -> bool {
+    Command::new(program)
+        .args(args)
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// `found`, after saying so when it is false: `SKIPPED <test>: <tool> not
+/// found` on stderr, and a panic under CI.
+pub fn require(test: &str, tool: &str, found: bool) -> bool {
+    if !found {
+        eprintln!("SKIPPED {test}: {tool} not found");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "{test}: {tool} is missing under CI (.ci/run installs it)"
+        );
+    }
+    found
+}
+
+/// The C compiler (`$CC`'s first word, or `cc`), when it runs.
+pub fn cc(test: &str) -> Option<String> {
+    let cc = std::env::var("CC")
+        .ok()
+        .and_then(|c| c.split_whitespace().next().map(str::to_string))
+        .unwrap_or_else(|| "cc".into());
+    let found = runs(&cc, &["--version"]);
+    require(test, &format!("a C compiler (`{cc}`)"), found).then_some(cc)
+}
+
+/// rustc (`$RUSTC`, or `rustc`), when it runs.
+pub fn rustc(test: &str) -> Option<String> {
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let found = runs(&rustc, &["--version"]);
+    require(test, &format!("rustc (`{rustc}`)"), found).then_some(rustc)
+}
+
+/// GNU Octave, when it runs.
+pub fn octave(test: &str) -> Option<String> {
+    require(test, "octave", runs("octave", &["--version"])).then(|| "octave".into())
+}
+
+/// Julia, when it runs.
+pub fn julia(test: &str) -> Option<String> {
+    require(test, "julia", runs("julia", &["--version"])).then(|| "julia".into())
+}
