@@ -75,11 +75,19 @@ fn may_write(dir: &Path, names: &[&str]) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Says on stderr why the module is not named after the model, when it is not.
+fn say_module_name(model: &str) {
+    if let Some(reason) = codegen::module_name(model).reason {
+        eprintln!("note: {reason}");
+    }
+}
+
 /// Runs `lagrange codegen`.
 pub fn codegen(args: CodegenArgs) -> Result<ExitCode, Failure> {
     let (mut file, d) = derived(&args.model, args.budget)?;
     let files = codegen::generate(&mut file.model, &d, args.lang.into())
         .map_err(|e| Failure::Input(format!("{}: {e}", file.file)))?;
+    say_module_name(&file.model.name);
     let dir = Path::new(&args.out);
     if dir.exists() && !dir.is_dir() {
         return Err(Failure::Input(format!(
@@ -138,6 +146,7 @@ pub fn fmu(args: FmuArgs) -> Result<ExitCode, Failure> {
     let d = crate::load::derive(&mut file, args.budget)?;
     let sys = codegen::system(&mut file.model, &d)
         .map_err(|e| Failure::Input(format!("{}: {e}", file.file)))?;
+    say_module_name(&file.model.name);
     let work = tempfile::Builder::new()
         .prefix("lagrange-fmu-")
         .tempdir()

@@ -137,7 +137,10 @@ fn simulate(model: &str, t_end: f64, dt: f64) -> (Vec<String>, Vec<Vec<f64>>) {
 
 #[test]
 fn the_fmu_passes_fmpys_validation_and_matches_lagrange_simulate() {
-    let py = python::with(&["fmpy"]);
+    let test = "the_fmu_passes_fmpys_validation_and_matches_lagrange_simulate";
+    let Some(py) = python::with(test, &["fmpy"]) else {
+        return;
+    };
     for (model, columns) in [
         (
             "double_pendulum",

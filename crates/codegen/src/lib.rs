@@ -19,6 +19,7 @@
 
 mod fmu;
 mod lang;
+mod names;
 
 use mech::{Derivation, Model};
 use sim::{Binding, Program};
@@ -26,6 +27,7 @@ use sym::{Id, SymId};
 
 pub use fmu::{build_fmu, fmu_files};
 pub use lang::{native_source, Language};
+pub use names::{module_name, ModuleName};
 
 /// One generated file.
 #[derive(Clone, Debug)]
@@ -68,8 +70,11 @@ pub struct Argument {
 /// layout: `[t | q (n) | q̇ (n) | q̈ (n) | u (m) | p (P)]`.
 #[derive(Clone, Debug)]
 pub struct System {
-    /// The model's name (a valid identifier).
+    /// The module's name: the model's, or a safe identifier made from it (see
+    /// [`module_name`]).
     pub name: String,
+    /// The model's name, as the model gives it (its file's stem).
+    pub model: String,
     /// Coordinate names.
     pub coordinates: Vec<String>,
     /// The names of their rates (`theta_dot`).
@@ -251,9 +256,9 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
             .map(|c| initial_values.get(&c.velocity).copied().unwrap_or(0.0)),
     );
     let name_of = |model: &Model, s: SymId| model.cx.symbol(s).name.clone();
-    let name = identifier(&model.name);
     Ok(System {
-        name,
+        name: module_name(&model.name).name,
+        model: model.name.clone(),
         coordinates: coords.iter().map(|c| name_of(model, c.symbol)).collect(),
         velocities: coords.iter().map(|c| name_of(model, c.velocity)).collect(),
         coordinate_dimensions: coords.iter().map(|c| c.dimension).collect(),
@@ -287,18 +292,6 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
         reaction,
         energies,
     })
-}
-
-/// A model name as an identifier in every target language.
-fn identifier(name: &str) -> String {
-    let mut s: String = name
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
-        .collect();
-    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
-        s.insert_str(0, "model_");
-    }
-    s
 }
 
 /// The files of the module and its usage example in `lang`.

@@ -6,7 +6,10 @@
 //! with `sim::System` (what `lagrange simulate` integrates) to 1e-12, and the
 //! Jacobians with central differences of the simulator's right-hand side — an
 //! independent computation — to 1e-6. Julia and MATLAB output is checked for
-//! structure, and run by Octave when it is installed.
+//! structure, and run by Julia and Octave. A test whose tool is missing says
+//! `SKIPPED <test>: <tool> not found` and fails under CI.
+
+mod tools;
 
 use std::io::Write as _;
 use std::path::Path;
@@ -231,6 +234,9 @@ fn write_files(dir: &Path, files: &[codegen::File]) {
 
 #[test]
 fn generated_c_agrees_with_the_simulator() {
+    let Some(cc) = tools::cc("generated_c_agrees_with_the_simulator") else {
+        return;
+    };
     for (name, text) in models() {
         let c = case(&name, &text);
         let dir = tempfile::tempdir().unwrap();
@@ -258,7 +264,7 @@ fn generated_c_agrees_with_the_simulator() {
         );
         std::fs::write(dir.path().join("harness.c"), harness).unwrap();
         let exe = dir.path().join("harness");
-        let status = Command::new("cc")
+        let status = Command::new(&cc)
             .args(["-std=c99", "-O1", "-Wall", "-Wextra", "-Werror"])
             .arg(dir.path().join("harness.c"))
             .arg(dir.path().join(format!("{s}.c")))
@@ -271,7 +277,7 @@ fn generated_c_agrees_with_the_simulator() {
         let out = run(&mut Command::new(&exe), &input_text(&c));
         compare(&c, "C", &out);
         // and the usage example builds and runs
-        let status = Command::new("cc")
+        let status = Command::new(&cc)
             .args(["-std=c99", "-O1", "-Wall", "-Werror"])
             .arg(dir.path().join("example.c"))
             .arg(dir.path().join(format!("{s}.c")))
@@ -288,6 +294,9 @@ fn generated_c_agrees_with_the_simulator() {
 
 #[test]
 fn generated_rust_agrees_with_the_simulator() {
+    let Some(rustc) = tools::rustc("generated_rust_agrees_with_the_simulator") else {
+        return;
+    };
     // one crate holding every model's module: one rustc run
     let dir = tempfile::tempdir().unwrap();
     let cases: Vec<Case> = models().iter().map(|(n, t)| case(n, t)).collect();
@@ -331,7 +340,6 @@ fn generated_rust_agrees_with_the_simulator() {
     ));
     std::fs::write(dir.path().join("main.rs"), main).unwrap();
     let exe = dir.path().join("harness");
-    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
     let out = Command::new(rustc)
         .args(["--edition", "2021", "-O"])
         .arg(dir.path().join("main.rs"))
@@ -352,14 +360,16 @@ fn generated_rust_agrees_with_the_simulator() {
 
 mod python;
 
-/// A Python with NumPy.
-fn python() -> String {
-    python::with(&["numpy"])
+/// A Python with NumPy, or `None` after saying that `test` is skipped.
+fn python(test: &str) -> Option<String> {
+    python::with(test, &["numpy"])
 }
 
 #[test]
 fn generated_python_agrees_with_the_simulator() {
-    let py = python();
+    let Some(py) = python("generated_python_agrees_with_the_simulator") else {
+        return;
+    };
     for (name, text) in models() {
         let c = case(&name, &text);
         let dir = tempfile::tempdir().unwrap();
@@ -395,6 +405,10 @@ fn generated_python_agrees_with_the_simulator() {
 
 #[test]
 fn the_input_jacobian_is_the_inverse_mass_matrix_times_the_input_derivative() {
+    let test = "the_input_jacobian_is_the_inverse_mass_matrix_times_the_input_derivative";
+    let Some(py) = python(test) else {
+        return;
+    };
     // B = [0; M⁻¹ ∂f/∂u], with ∂f/∂u here by central differences of the
     // generated f (itself checked against the simulator through ẏ)
     let text =
@@ -416,17 +430,14 @@ fn the_input_jacobian_is_the_inverse_mass_matrix_times_the_input_derivative() {
         s = c.sys.name
     );
     std::fs::write(dir.path().join("b.py"), script).unwrap();
-    let out = run(
-        Command::new(python()).arg("b.py").current_dir(dir.path()),
-        "",
-    );
+    let out = run(Command::new(&py).arg("b.py").current_dir(dir.path()), "");
     let v: Vec<f64> = out.split_whitespace().map(|x| x.parse().unwrap()).collect();
     assert_eq!(v[0], 0.0);
     assert!(v[1] < 1e-8, "{out}");
 }
 
 #[test]
-fn julia_and_matlab_output_has_every_function_and_runs_under_octave_if_present() {
+fn julia_and_matlab_output_has_every_function() {
     for (name, text) in models() {
         let c = case(&name, &text);
         let s = &c.sys.name;
@@ -474,53 +485,116 @@ fn julia_and_matlab_output_has_every_function_and_runs_under_octave_if_present()
                 .iter()
                 .find(|x| x.name == format!("{s}_{f}.m"))
                 .unwrap_or_else(|| panic!("{name}: no {s}_{f}.m"));
-            assert!(file.text.starts_with("function "), "{name}: {f}");
+            let code = file.text.lines().find(|l| !l.starts_with('%')).unwrap();
+            assert!(code.starts_with("function "), "{name}: {f}");
             assert!(file.text.contains(&format!("= {s}_{f}(")), "{name}: {f}");
             assert!(!file.text.contains("(0)"), "{name}: {f} is 1-based");
         }
     }
-    match Command::new("octave").arg("--version").output() {
-        Ok(o) if o.status.success() => {
-            let (name, text) = &models()[0];
-            let c = case(name, text);
-            let dir = tempfile::tempdir().unwrap();
-            write_files(
-                dir.path(),
-                &codegen::emit(&c.sys, codegen::Language::Matlab).unwrap(),
-            );
-            let s = &c.sys.name;
-            let x = &c.samples[0];
-            let vec = |v: &[f64]| {
-                let v: Vec<String> = v.iter().map(|x| format!("{x:e}")).collect();
-                format!("[{}]'", v.join(", "))
-            };
-            let script = format!(
-                "info = {s}_info(); ydot = {s}_rhs({t:e}, {y}, {u}, info.default_parameters); printf('%.17g ', ydot); printf('\\n');\n",
-                t = x.t,
-                y = vec(&x.y),
-                u = vec(&x.u),
-            );
-            std::fs::write(dir.path().join("check.m"), script).unwrap();
-            let out = run(
-                Command::new("octave")
-                    .args(["--no-gui", "--quiet", "check.m"])
-                    .current_dir(dir.path()),
-                "",
-            );
-            let v: Vec<f64> = out.split_whitespace().map(|x| x.parse().unwrap()).collect();
-            for (a, b) in v.iter().zip(&c.expected[0].ydot) {
-                assert!(close(*a, *b, 1e-12), "Octave: {a} vs {b}");
-            }
-        }
-        _ => {
-            // CI installs Octave (.ci/run); elsewhere the structure checks above stand alone
-            assert!(
-                std::env::var("CI").is_err(),
-                "octave is missing under CI: .ci/run installs it"
-            );
-            eprintln!(
-                "NOTE: octave is not installed: the MATLAB output was checked for structure only"
-            );
-        }
+}
+
+/// `v` as a column literal of MATLAB or Julia (`[1.0, 2.0]'` / `[1.0, 2.0]`).
+fn column(v: &[f64], transpose: &str) -> String {
+    let v: Vec<String> = v.iter().map(|x| format!("{x:e}")).collect();
+    format!("[{}]{transpose}", v.join(", "))
+}
+
+/// Compares a line of ẏ printed by another tool with the simulator's.
+fn compare_ydot(tool: &str, c: &Case, k: usize, out: &str) {
+    let v: Vec<f64> = out.split_whitespace().map(|x| x.parse().unwrap()).collect();
+    assert_eq!(
+        v.len(),
+        c.expected[k].ydot.len(),
+        "{tool} {}: {out}",
+        c.name
+    );
+    for (a, b) in v.iter().zip(&c.expected[k].ydot) {
+        assert!(close(*a, *b, 1e-12), "{tool} {}: {a} vs {b}", c.name);
+    }
+}
+
+#[test]
+fn generated_matlab_runs_under_octave_and_agrees_with_the_simulator() {
+    let test = "generated_matlab_runs_under_octave_and_agrees_with_the_simulator";
+    let Some(octave) = tools::octave(test) else {
+        return;
+    };
+    for (name, text) in models().iter().take(3) {
+        let c = case(name, text);
+        let dir = tempfile::tempdir().unwrap();
+        write_files(
+            dir.path(),
+            &codegen::emit(&c.sys, codegen::Language::Matlab).unwrap(),
+        );
+        let s = &c.sys.name;
+        let x = &c.samples[0];
+        let script = format!(
+            "info = {s}_info(); ydot = {s}_rhs({t:e}, {y}, {u}, info.default_parameters); printf('%.17g ', ydot); printf('\\n');\n",
+            t = x.t,
+            y = column(&x.y, "'"),
+            u = column(&x.u, "'"),
+        );
+        std::fs::write(dir.path().join("check.m"), script).unwrap();
+        let out = run(
+            Command::new(&octave)
+                .args(["--no-gui", "--quiet", "check.m"])
+                .current_dir(dir.path()),
+            "",
+        );
+        compare_ydot("Octave", &c, 0, &out);
+        let out = run(
+            Command::new(&octave)
+                .args(["--no-gui", "--quiet", "example.m"])
+                .current_dir(dir.path()),
+            "",
+        );
+        assert_eq!(out.lines().count(), 6, "{out}");
+    }
+}
+
+#[test]
+fn generated_julia_runs_and_agrees_with_the_simulator() {
+    let test = "generated_julia_runs_and_agrees_with_the_simulator";
+    let Some(julia) = tools::julia(test) else {
+        return;
+    };
+    for (name, text) in models().iter().take(3) {
+        let c = case(name, text);
+        let dir = tempfile::tempdir().unwrap();
+        let files = codegen::emit(&c.sys, codegen::Language::Julia).unwrap();
+        write_files(dir.path(), &files);
+        let s = &c.sys.name;
+        let module = files[1]
+            .text
+            .lines()
+            .find_map(|l| l.strip_prefix("using ."))
+            .unwrap()
+            .to_string();
+        let x = &c.samples[0];
+        let script = format!(
+            "include(\"{s}.jl\")\nusing .{module}\n\
+             ydot = rhs({t:e}, {y}, {u}, {module}.DEFAULT_PARAMETERS)\n\
+             println(join([repr(v) for v in ydot], \" \"))\n",
+            t = x.t,
+            y = column(&x.y, ""),
+            u = if x.u.is_empty() {
+                "Float64[]".into()
+            } else {
+                column(&x.u, "")
+            },
+        );
+        std::fs::write(dir.path().join("check.jl"), script).unwrap();
+        let out = run(
+            Command::new(&julia).arg("check.jl").current_dir(dir.path()),
+            "",
+        );
+        compare_ydot("Julia", &c, 0, &out);
+        let out = run(
+            Command::new(&julia)
+                .arg("example.jl")
+                .current_dir(dir.path()),
+            "",
+        );
+        assert_eq!(out.lines().count(), 6, "{out}");
     }
 }

@@ -15,11 +15,18 @@ pub fn runs(program: &str, args: &[&str]) -> bool {
         .is_ok_and(|o| o.status.success())
 }
 
+/// Writes `line` to stderr past the test harness's capture of `eprintln!`,
+/// so that it shows in every run, not only in a failing one.
+pub fn skipped(line: &str) {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr(), "{line}");
+}
+
 /// `found`, after saying so when it is false: `SKIPPED <test>: <tool> not
 /// found` on stderr, and a panic under CI.
 pub fn require(test: &str, tool: &str, found: bool) -> bool {
     if !found {
-        eprintln!("SKIPPED {test}: {tool} not found");
+        skipped(&format!("SKIPPED {test}: {tool} not found"));
         assert!(
             std::env::var_os("CI").is_none(),
             "{test}: {tool} is missing under CI (.ci/run installs it)"
