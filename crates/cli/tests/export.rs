@@ -9,11 +9,16 @@ use std::process::Command;
 
 #[path = "../../codegen/tests/python/mod.rs"]
 mod python;
+#[path = "../../codegen/tests/tools/mod.rs"]
+mod tools;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
 #[test]
 fn codegen_writes_a_module_whose_example_builds_and_runs() {
+    let Some(cc) = tools::cc("codegen_writes_a_module_whose_example_builds_and_runs") else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("gen");
     let codegen = || {
@@ -32,7 +37,7 @@ fn codegen_writes_a_module_whose_example_builds_and_runs() {
         assert!(out.join(f).is_file(), "{f}");
     }
     let exe = dir.path().join("example");
-    let status = Command::new("cc")
+    let status = Command::new(&cc)
         .arg(out.join("example.c"))
         .arg(out.join("double_pendulum.c"))
         .args(["-lm", "-o"])
@@ -138,6 +143,9 @@ fn simulate(model: &str, t_end: f64, dt: f64) -> (Vec<String>, Vec<Vec<f64>>) {
 #[test]
 fn the_fmu_passes_fmpys_validation_and_matches_lagrange_simulate() {
     let test = "the_fmu_passes_fmpys_validation_and_matches_lagrange_simulate";
+    if tools::cc(test).is_none() {
+        return;
+    }
     let Some(py) = python::with(test, &["fmpy"]) else {
         return;
     };

@@ -340,11 +340,11 @@ pub fn fmu_files(sys: &System) -> Result<Vec<File>, CodegenError> {
 pub fn build_fmu(sys: &System, cc: &str, work: &Path) -> Result<Vec<u8>, CodegenError> {
     let files = fmu_files(sys)?;
     let build = |e: String| CodegenError::Build(e);
+    // `work` must exist: a directory removed under us (an interrupt) is not made again
+    let sources = work.join("sources");
+    std::fs::create_dir(&sources).map_err(|e| build(format!("{}: {e}", sources.display())))?;
     for f in &files {
         let path = work.join(&f.name);
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| build(format!("{}: {e}", dir.display())))?;
-        }
         std::fs::write(&path, &f.text).map_err(|e| build(format!("{}: {e}", path.display())))?;
     }
     let binary = work.join(format!("{}.so", sys.name));

@@ -20,6 +20,8 @@
 mod fmu;
 mod lang;
 mod names;
+mod outputs;
+mod write;
 
 use mech::{Derivation, Model};
 use sim::{Binding, Program};
@@ -28,6 +30,10 @@ use sym::{Id, SymId};
 pub use fmu::{build_fmu, fmu_files};
 pub use lang::{native_source, Language};
 pub use names::{module_name, ModuleName};
+pub use outputs::{check_distinct, check_fmu_path, OutputError};
+pub use write::{
+    check_files, is_temporary, ownership, replace_file, write_files, Ownership, WriteError,
+};
 
 /// One generated file.
 #[derive(Clone, Debug)]

@@ -86,7 +86,6 @@ pub(crate) struct Syntax {
     /// one the CLI takes.
     pub(crate) names: &'static [&'static str],
     /// What starts a line comment.
-    #[allow(dead_code)] // for the files' first line, next
     pub(crate) comment: &'static str,
     /// The literals of NaN and +∞.
     pub(crate) non_finite: [&'static str; 2],
@@ -634,5 +633,12 @@ pub(crate) fn emit(sys: &System, lang: Language) -> Result<Vec<File>, CodegenErr
         .into_iter()
         .map(|k| Ok(t.function(&module, k, &module.body(t, k)?)))
         .collect::<Result<Vec<String>, CodegenError>>()?;
-    Ok(t.files(&module, &functions))
+    let comment = t.syntax().comment;
+    Ok(t.files(&module, &functions)
+        .into_iter()
+        .map(|f| File {
+            text: crate::write::with_header(comment, &sys.model, &f.text),
+            name: f.name,
+        })
+        .collect())
 }

@@ -76,8 +76,9 @@ fn find(modules: &[&str]) -> Result<String, String> {
         "python3 -m venv",
     )?;
     ok(
-        Command::new(staging.join("bin/pip"))
-            .args(["install", "--quiet"])
+        // `python -m pip`: a venv's scripts name the path it was made at
+        Command::new(staging.join("bin/python"))
+            .args(["-m", "pip", "install", "--quiet"])
             .args(modules)
             .status(),
         "pip install",
@@ -86,8 +87,8 @@ fn find(modules: &[&str]) -> Result<String, String> {
         // another test got there first; its environment may lack a module of ours
         let _ = std::fs::remove_dir_all(&staging);
         ok(
-            Command::new(root.join("bin/pip"))
-                .args(["install", "--quiet"])
+            Command::new(root.join("bin/python"))
+                .args(["-m", "pip", "install", "--quiet"])
                 .args(modules)
                 .status(),
             "pip install",
