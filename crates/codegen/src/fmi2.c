@@ -6,10 +6,15 @@
  *   cc -shared -fPIC -O2 fmi2.c @NAME@.c -lm -o @NAME@.so
  * Value references: parameters, q, q', der(q), der(q'), inputs, T, V, reactions.
  * Co-simulation steps with an adaptive Dormand-Prince 5(4) integrator at the
- * experiment's tolerance (default 1e-10).
+ * experiment's tolerance (default 1e-10), at most MAX_STEPS steps per
+ * communication step. Arguments that make no sense (a step that is not
+ * positive and finite, a tolerance outside (0, 1), a value that is not finite,
+ * parameter values that break a rule of the model) are refused with fmi2Error
+ * and a message through the logger.
  */
 #include <math.h>
 #include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "@NAME@.h"
@@ -77,13 +82,54 @@ typedef struct {
     double t;
     double p[NP + 1], y[NX], u[NU + 1];
     double ydot[NX], R[NR + 1], E[2];
-    int stale; /* ydot, R, E need computing */
+    int stale;     /* ydot, R, E need computing */
+    int unchecked; /* the parameters need checking against the rules */
     double rtol, atol, h; /* co-simulation integrator */
 } Instance;
 
 static void lg_log(Instance *m, fmi2Status status, const char *category, const char *message)
 {
     if (m->logger) m->logger(m->environment, m->name, status, category, "%s", message);
+}
+
+/* An error through the logger, formatted; returns fmi2Error. */
+static fmi2Status lg_error(Instance *m, const char *format, ...)
+{
+    char message[512];
+    va_list args;
+    va_start(args, format);
+    vsnprintf(message, sizeof message, format, args);
+    va_end(args);
+    lg_log(m, fmi2Error, "logStatusError", message);
+    return fmi2Error;
+}
+
+@RULES@
+/* fmi2OK when the parameters keep every rule of the model (the ones its
+ * reader checks its own values against), else fmi2Error naming the rule. */
+static fmi2Status lg_check(Instance *m)
+{
+    double value[NRULES + 1];
+    if (!m->unchecked) return fmi2OK;
+    lg_rules(m->p, value);
+    for (int i = 0; i < NRULES; ++i) {
+        int kept = lg_rule_strict[i] ? value[i] > 0.0 : value[i] >= 0.0;
+        if (!kept)
+            return lg_error(m, "the parameter values break a rule of the model: %s (it is %g)",
+                            lg_rule_text[i], value[i]);
+    }
+    m->unchecked = 0;
+    return fmi2OK;
+}
+
+/* The name of the variable with value reference r, for messages. */
+static void lg_name(unsigned r, char *name, size_t size)
+{
+    if (r < VR_Q) snprintf(name, size, "%s", @NAME@_parameter_names[r]);
+    else if (r < VR_Q + N) snprintf(name, size, "%s", @NAME@_coordinate_names[r - VR_Q]);
+    else if (r < VR_DER) snprintf(name, size, "the rate of %s", @NAME@_coordinate_names[r - VR_Q - N]);
+    else if (r >= VR_U && r < VR_E) snprintf(name, size, "%s", @NAME@_input_names[r - VR_U]);
+    else snprintf(name, size, "value reference %u", r);
 }
 
 static void lg_start(Instance *m)
@@ -93,6 +139,7 @@ static void lg_start(Instance *m)
     for (int i = 0; i < NU; ++i) m->u[i] = 0.0;
     m->t = 0.0;
     m->stale = 1;
+    m->unchecked = 1;
     m->h = 0.0;
 }
 
@@ -100,6 +147,7 @@ static void lg_start(Instance *m)
 static fmi2Status lg_update(Instance *m)
 {
     if (!m->stale) return fmi2OK;
+    if (lg_check(m) != fmi2OK) return fmi2Error;
     if (@NAME@_rhs(m->t, m->y, m->u, m->p, m->ydot) != 0) {
         lg_log(m, fmi2Error, "logStatusError", "the mass matrix is singular");
         return fmi2Error;
@@ -154,9 +202,13 @@ FMI2_Export fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranc
                                            fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
     Instance *m = (Instance *)c;
-    (void)stopTimeDefined;
-    (void)stopTime;
-    if (toleranceDefined && tolerance > 0.0) {
+    /* a relative tolerance is a fraction: (0, 1); NaN fails every comparison */
+    if (toleranceDefined && !(tolerance > 0.0 && tolerance < 1.0))
+        return lg_error(m, "fmi2SetupExperiment: the tolerance %g is not a relative tolerance in (0, 1)", tolerance);
+    if (!isfinite(startTime)) return lg_error(m, "fmi2SetupExperiment: the start time %g is not finite", startTime);
+    if (stopTimeDefined && !(stopTime >= startTime && stopTime <= HUGE_VAL))
+        return lg_error(m, "fmi2SetupExperiment: the stop time %g is before the start time %g", stopTime, startTime);
+    if (toleranceDefined) {
         m->rtol = tolerance;
         m->atol = tolerance * 1e-2;
     }
@@ -166,7 +218,12 @@ FMI2_Export fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranc
 }
 
 FMI2_Export fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return fmi2OK; }
-FMI2_Export fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return lg_update((Instance *)c); }
+FMI2_Export fmi2Status fmi2ExitInitializationMode(fmi2Component c)
+{
+    Instance *m = (Instance *)c;
+    m->stale = 1;
+    return lg_update(m);
+}
 FMI2_Export fmi2Status fmi2Terminate(fmi2Component c) { (void)c; return fmi2OK; }
 
 FMI2_Export fmi2Status fmi2Reset(fmi2Component c)
@@ -198,15 +255,22 @@ FMI2_Export fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[
 FMI2_Export fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[])
 {
     Instance *m = (Instance *)c;
+    /* every value is checked before any is set */
     for (size_t i = 0; i < nvr; ++i) {
         unsigned r = vr[i];
-        if (r < VR_Q) m->p[r] = value[i];
-        else if (r < VR_DER) m->y[r - VR_Q] = value[i];
-        else if (r >= VR_U && r < VR_E) m->u[r - VR_U] = value[i];
-        else {
-            lg_log(m, fmi2Error, "logStatusError", "only parameters, states and inputs can be set");
-            return fmi2Error;
-        }
+        char name[160];
+        lg_name(r, name, sizeof name);
+        if (!(r < VR_DER || (r >= VR_U && r < VR_E)))
+            return lg_error(m, "fmi2SetReal: %s cannot be set: only parameters, states and inputs can", name);
+        if (!isfinite(value[i])) return lg_error(m, "fmi2SetReal: %s = %g: a value must be finite", name, value[i]);
+    }
+    for (size_t i = 0; i < nvr; ++i) {
+        unsigned r = vr[i];
+        if (r < VR_Q) {
+            m->p[r] = value[i];
+            m->unchecked = 1; /* against the rules, at the next evaluation */
+        } else if (r < VR_DER) m->y[r - VR_Q] = value[i];
+        else m->u[r - VR_U] = value[i];
     }
     m->stale = 1;
     return fmi2OK;
@@ -271,6 +335,7 @@ FMI2_Export fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean 
 FMI2_Export fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t)
 {
     Instance *m = (Instance *)c;
+    if (!isfinite(t)) return lg_error(m, "fmi2SetTime: the time %g is not finite", t);
     m->t = t;
     m->stale = 1;
     return fmi2OK;
@@ -279,7 +344,9 @@ FMI2_Export fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t)
 FMI2_Export fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx)
 {
     Instance *m = (Instance *)c;
-    if (nx != NX) return fmi2Error;
+    if (nx != NX) return lg_error(m, "fmi2SetContinuousStates: %zu states given, the model has %d", nx, NX);
+    for (size_t i = 0; i < nx; ++i)
+        if (!isfinite(x[i])) return lg_error(m, "fmi2SetContinuousStates: state %zu = %g: a value must be finite", i, x[i]);
     memcpy(m->y, x, sizeof(double) * NX);
     m->stale = 1;
     return fmi2OK;
@@ -328,15 +395,25 @@ static int lg_f(Instance *m, double t, const double *y, double *dy)
     return @NAME@_rhs(t, y, m->u, m->p, dy);
 }
 
-/* Integrates from m->t to t_end (inputs held); 0, or -1 on a singular mass
- * matrix or a step size that collapses (the state stays at the last good point). */
+/* The most integrator steps (accepted or rejected) one communication step may
+ * take: it bounds the time fmi2DoStep can run (each step is 7 evaluations of
+ * the model) however long the communication step. A smooth model at the
+ * default tolerance takes tens to thousands of steps per second of simulated
+ * time, so this covers communication steps of minutes to hours; a longer one
+ * is refused with a message to give shorter ones, never left to run for days. */
+#define MAX_STEPS 100000
+
+/* Integrates from m->t to t_end (inputs held); 0, -1 on a singular mass matrix
+ * or a step size that collapses, -2 past MAX_STEPS steps. */
 static int lg_advance(Instance *m, double t_end)
 {
     static const double *const A[] = {NULL, A2, A3, A4, A5, A6};
     double k[7][NX], y1[NX], ys[NX];
     double h = m->h > 0.0 ? m->h : fmin(1e-3, t_end - m->t);
+    long steps = 0;
     if (lg_f(m, m->t, m->y, k[0]) != 0) return -1;
     while (m->t < t_end) {
+        if (++steps > MAX_STEPS) return -2;
         int last = 0;
         if (m->t + h >= t_end) {
             h = t_end - m->t;
@@ -392,13 +469,38 @@ FMI2_Export fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2V
 FMI2_Export fmi2Status fmi2DoStep(fmi2Component c, fmi2Real current, fmi2Real step, fmi2Boolean noPrior)
 {
     Instance *m = (Instance *)c;
+    double y0[NX], h0 = m->h;
+    int failed;
     (void)noPrior;
+    /* FMI 2.0, section 4.2.2 (Computation), of communicationStepSize: "The
+     * latter must be > 0.0"; section 4.1: "The communication step size has to
+     * be greater than zero." A zero, negative or NaN step is an illegal
+     * argument, and so is one that does not end at a finite time. */
+    if (!isfinite(current)) return lg_error(m, "fmi2DoStep: the communication point %g is not finite", current);
+    if (!(step > 0.0) || !isfinite(current + step))
+        return lg_error(m, "fmi2DoStep: the communication step size %g is not positive and finite (FMI 2.0, 4.2.2)",
+                        step);
+    if (!(current + step > current))
+        return lg_error(m, "fmi2DoStep: the step %g from t = %g ends where it starts (below the resolution of t)",
+                        step, current);
+    if (lg_check(m) != fmi2OK) return fmi2Error;
+    memcpy(y0, m->y, sizeof y0);
     m->t = current;
-    if (step <= 0.0) return fmi2OK;
-    if (lg_advance(m, current + step) != 0) {
-        lg_log(m, fmi2Error, "logStatusError",
-               "the step failed: the mass matrix is singular or the step size collapsed");
-        return fmi2Error;
+    failed = lg_advance(m, current + step);
+    if (failed != 0) {
+        double reached = m->t;
+        /* the step could not be carried out: the state is the one it started from */
+        memcpy(m->y, y0, sizeof y0);
+        m->t = current;
+        m->h = h0;
+        m->stale = 1;
+        if (failed == -2)
+            return lg_error(m, "fmi2DoStep: the step from t = %g to %g needs more than %d integrator steps "
+                               "(t = %g was reached): give shorter communication steps",
+                            current, current + step, MAX_STEPS, reached);
+        return lg_error(m, "fmi2DoStep: the step from t = %g failed near t = %g: the mass matrix is singular "
+                           "or the step size collapsed",
+                        current, reached);
     }
     return lg_update(m);
 }

@@ -293,6 +293,51 @@ fn model_description(sys: &System, guid: &str) -> String {
     s
 }
 
+/// `s` as a C string literal.
+fn c_string(s: &str) -> String {
+    let mut out = String::from('"');
+    for c in s.chars() {
+        match c {
+            '"' | '\\' | '?' => {
+                out.push('\\');
+                out.push(c);
+            }
+            c if c.is_ascii_graphic() || c == ' ' => out.push(c),
+            c => {
+                let mut buf = [0u8; 4];
+                for b in c.encode_utf8(&mut buf).bytes() {
+                    out.push_str(&format!("\\{b:03o}"));
+                }
+            }
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// The rules of the parameters' values as `fmi2.c` checks them: their count,
+/// what each says, whether each is strict, and `lg_rules(p, out)` computing
+/// each one's expression.
+fn rules_c(sys: &System) -> Result<String, CodegenError> {
+    let mut text: Vec<String> = sys.rules.iter().map(|r| c_string(&r.description)).collect();
+    text.push("NULL".into());
+    let mut strict: Vec<&str> = sys
+        .rules
+        .iter()
+        .map(|r| if r.strict { "1" } else { "0" })
+        .collect();
+    strict.push("0");
+    Ok(format!(
+        "#define NRULES {}\n\
+         static const char *const lg_rule_text[NRULES + 1] = {{{}}};\n\
+         static const int lg_rule_strict[NRULES + 1] = {{{}}};\n{}",
+        sys.rules.len(),
+        text.join(", "),
+        strict.join(", "),
+        crate::lang::parameter_function(sys, "lg_rules", &sys.rule_values)?
+    ))
+}
+
 /// The files of the FMU but its binary: `modelDescription.xml` first, then the
 /// sources (under `sources/`).
 ///
@@ -309,12 +354,14 @@ pub fn fmu_files(sys: &System) -> Result<Vec<File>, CodegenError> {
     let placeholder = model_description(sys, "{00000000-0000-0000-0000-000000000000}");
     let mut sources = crate::emit(sys, Language::C)?;
     sources.retain(|f| f.name != "example.c");
-    let mut all_text = placeholder.clone();
+    let rules = rules_c(sys)?;
+    let mut all_text = placeholder.clone() + &rules;
     for f in &sources {
         all_text.push_str(&f.text);
     }
     let guid = guid(&all_text);
     let fmi = FMI2_C
+        .replace("@RULES@", &rules)
         .replace("@NAME@", &sys.name)
         .replace("@UPPER@", &sys.name.to_ascii_uppercase())
         .replace("@GUID@", &guid);

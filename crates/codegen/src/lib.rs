@@ -21,6 +21,7 @@ mod fmu;
 mod lang;
 mod names;
 mod outputs;
+mod rules;
 mod write;
 
 use mech::{Derivation, Model};
@@ -31,6 +32,7 @@ pub use fmu::{build_fmu, fmu_files};
 pub use lang::{native_source, Language};
 pub use names::{module_name, ModuleName};
 pub use outputs::{check_distinct, check_fmu_path, OutputError};
+pub use rules::{value_rules, ValueRule};
 pub use write::{
     check_files, is_temporary, ownership, replace_file, write_files, Ownership, WriteError,
 };
@@ -110,6 +112,10 @@ pub struct System {
     pub reaction: Program,
     /// T, V.
     pub energies: Program,
+    /// The rules the parameters' values must keep (see [`value_rules`]).
+    pub rules: Vec<ValueRule>,
+    /// The value of each rule's expression (in the parameters).
+    pub rule_values: Program,
 }
 
 impl System {
@@ -251,6 +257,12 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
         "the energies",
         vec![d.kinetic_energy, d.potential_energy],
     )?;
+    let rules = value_rules(model);
+    let rule_values = compile(
+        model,
+        "the rules of the parameters' values",
+        rules.iter().map(|r| r.expression).collect(),
+    )?;
     let initial_values = model.initial_values();
     let mut initial: Vec<f64> = coords
         .iter()
@@ -297,6 +309,8 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
         jacobian,
         reaction,
         energies,
+        rules,
+        rule_values,
     })
 }
 

@@ -130,6 +130,33 @@ pub fn native_source(program: &Program) -> String {
     )
 }
 
+/// `static void NAME(const double *p, double *out)`: the outputs of
+/// `program`, a program of the parameters alone (read from `p`), of `sys`.
+pub(crate) fn parameter_function(
+    sys: &crate::System,
+    name: &str,
+    program: &Program,
+) -> Result<String, crate::CodegenError> {
+    let (code, outputs) = program.listing();
+    let other = std::cell::Cell::new(false);
+    let input = |slot: usize| match sys.slot(slot) {
+        crate::Slot::P(j) => format!("p[{j}]"),
+        _ => {
+            other.set(true);
+            "0".into()
+        }
+    };
+    let body = super::statements(&C, &code, &outputs, &input, "out");
+    if other.get() {
+        return Err(crate::CodegenError::Compile(format!(
+            "`{name}` depends on more than the parameters"
+        )));
+    }
+    Ok(format!(
+        "static void {name}(const double *p, double *out)\n{{\n    (void)p;\n    (void)out;\n{body}}}\n"
+    ))
+}
+
 /// The operations C lacks, as the simulator's interpreter computes them.
 const HELPERS: &str = r#"/* sgn x as the simulator: 1, -1, 0 for ±0, NaN for NaN */
 static inline double lg_sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : (x == x ? 0.0 : x)); }

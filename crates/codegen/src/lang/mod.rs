@@ -17,6 +17,7 @@ mod python;
 mod rust;
 
 pub use c::native_source;
+pub(crate) use c::parameter_function;
 
 use crate::{CodegenError, File, Slot, System};
 use sim::{Function, Instruction, Operand, Program};
