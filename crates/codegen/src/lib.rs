@@ -176,23 +176,8 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
     let n = model.coordinates.len();
     let coords = model.coordinates.clone();
     let values = model.parameter_values(&[]);
-    // inputs, then the rates of inputs that appear
-    let mut input_syms: Vec<SymId> = model.inputs.iter().map(|i| i.symbol).collect();
+    let input_syms = input_symbols(model, d);
     let prepare = |model: &mut Model, e: Id| model.expand_definitions(e);
-    let mut all: Vec<Id> = d.mass_matrix.iter().flatten().copied().collect();
-    all.extend(d.forcing.iter().copied());
-    let all: Vec<Id> = all.into_iter().map(|e| prepare(model, e)).collect();
-    for i in model.inputs.clone() {
-        let mut s = i.symbol;
-        while let Some(ds) = model.cx.derivative_symbol_of(s) {
-            if all.iter().any(|&e| model.cx.depends_on(e, ds)) {
-                input_syms.push(ds);
-                s = ds;
-            } else {
-                break;
-            }
-        }
-    }
     let params: Vec<SymId> = model.parameters.iter().map(|p| p.symbol).collect();
     let m = input_syms.len();
     let mut slots: std::collections::HashMap<SymId, usize> = std::collections::HashMap::new();
@@ -263,16 +248,7 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
         "the rules of the parameters' values",
         rules.iter().map(|r| r.expression).collect(),
     )?;
-    let initial_values = model.initial_values();
-    let mut initial: Vec<f64> = coords
-        .iter()
-        .map(|c| initial_values.get(&c.symbol).copied().unwrap_or(0.0))
-        .collect();
-    initial.extend(
-        coords
-            .iter()
-            .map(|c| initial_values.get(&c.velocity).copied().unwrap_or(0.0)),
-    );
+    let initial = initial_state(model);
     let name_of = |model: &Model, s: SymId| model.cx.symbol(s).name.clone();
     Ok(System {
         name: module_name(&model.name).name,
@@ -312,6 +288,38 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
         rules,
         rule_values,
     })
+}
+
+/// The inputs of `model`, then the rates of inputs that its equations use.
+fn input_symbols(model: &mut Model, d: &Derivation) -> Vec<SymId> {
+    let mut symbols: Vec<SymId> = model.inputs.iter().map(|i| i.symbol).collect();
+    let mut all: Vec<Id> = d.mass_matrix.iter().flatten().copied().collect();
+    all.extend(d.forcing.iter().copied());
+    let all: Vec<Id> = all
+        .into_iter()
+        .map(|e| model.expand_definitions(e))
+        .collect();
+    for i in model.inputs.clone() {
+        let mut s = i.symbol;
+        while let Some(ds) = model.cx.derivative_symbol_of(s) {
+            if all.iter().any(|&e| model.cx.depends_on(e, ds)) {
+                symbols.push(ds);
+                s = ds;
+            } else {
+                break;
+            }
+        }
+    }
+    symbols
+}
+
+/// The model's initial state (q, q̇).
+fn initial_state(model: &mut Model) -> Vec<f64> {
+    let values = model.initial_values();
+    let value = |s: SymId| values.get(&s).copied().unwrap_or(0.0);
+    let mut initial: Vec<f64> = model.coordinates.iter().map(|c| value(c.symbol)).collect();
+    initial.extend(model.coordinates.iter().map(|c| value(c.velocity)));
+    initial
 }
 
 /// The files of the module and its usage example in `lang`.
