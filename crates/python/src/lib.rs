@@ -563,13 +563,17 @@ fn equilibria<'py>(
 /// `fmu(text, file, path, cc)`: builds the FMU `lagrange fmu` builds, at `path`.
 #[pyfunction]
 fn fmu(py: Python<'_>, text: &str, file: &str, path: &str, cc: &str) -> PyResult<usize> {
+    let fail = |e: &dyn std::fmt::Display| LagrangeError::new_err(e.to_string());
+    // the CLI's checks (never the model, a hard link to it included; never a
+    // directory; never into a missing one), before any work
+    let out = std::path::Path::new(path);
+    ::codegen::check_fmu_path(std::path::Path::new(file), "path", out).map_err(|e| fail(&e))?;
     let (mut f, d) = derived(py, text, file)?;
-    let sys =
-        ::codegen::system(&mut f.model, &d).map_err(|e| LagrangeError::new_err(e.to_string()))?;
-    let work = tempfile::tempdir().map_err(|e| LagrangeError::new_err(e.to_string()))?;
-    let bytes = ::codegen::build_fmu(&sys, cc, work.path())
-        .map_err(|e| LagrangeError::new_err(e.to_string()))?;
-    std::fs::write(path, &bytes).map_err(|e| LagrangeError::new_err(format!("{path}: {e}")))?;
+    let sys = ::codegen::system(&mut f.model, &d).map_err(|e| fail(&e))?;
+    let work = tempfile::tempdir().map_err(|e| fail(&e))?;
+    let bytes = ::codegen::build_fmu(&sys, cc, work.path()).map_err(|e| fail(&e))?;
+    // whole or not at all, through a temporary file renamed over `path`
+    ::codegen::replace_file(out, &bytes).map_err(|e| fail(&e))?;
     Ok(bytes.len())
 }
 

@@ -273,6 +273,31 @@ def test_fmu_writes_the_clis_fmu(tmp_path):
     assert ours == theirs
 
 
+def test_fmu_refuses_the_model_a_directory_and_a_missing_directory(tmp_path):
+    import shutil
+
+    model = tmp_path / "dp.lag"
+    shutil.copy(example("double_pendulum"), model)
+    text = model.read_text()
+    m = lagrange.Model.from_file(model)
+    hard = tmp_path / "dp.fmu"
+    os.link(model, hard)
+    soft = tmp_path / "soft.fmu"
+    os.symlink(model, soft)
+    (tmp_path / "folder.fmu").mkdir()
+    for path, says in [
+        (model, "ends in .fmu"),
+        (hard, "is the same file as the model"),
+        (soft, "is the same file as the model"),
+        (tmp_path / "folder.fmu", "is a directory"),
+        (tmp_path / "missing" / "dp.fmu", "does not exist"),
+    ]:
+        with pytest.raises(lagrange.LagrangeError, match=says):
+            m.fmu(path)
+    assert model.read_text() == text
+    assert sorted(os.listdir(tmp_path)) == ["dp.fmu", "dp.lag", "folder.fmu", "soft.fmu"]
+
+
 def test_derive_eliminate_gives_the_clis_minimal_equations():
     import json
 

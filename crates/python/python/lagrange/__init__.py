@@ -147,7 +147,11 @@ class Model:
         return _lagrange.codegen(self.text, self.file, lang)
 
     def fmu(self, path: str | os.PathLike[str], cc: str = "cc") -> int:
-        """Builds the FMI 2.0 FMU ``lagrange fmu`` builds at ``path``; its size in bytes."""
+        """Builds the FMI 2.0 FMU ``lagrange fmu`` builds at ``path``; its size in bytes.
+
+        ``path`` ends in ``.fmu``; it may not be the model file (a link to it
+        included), nor a directory, nor in a directory that does not exist
+        (:class:`LagrangeError`). The file is written whole or not at all."""
         return _lagrange.fmu(self.text, self.file, os.fspath(path), cc)
 
     def linearize(
