@@ -114,9 +114,20 @@ static fmi2Status lg_check(Instance *m)
     lg_rules(m->p, value);
     for (int i = 0; i < NRULES; ++i) {
         int kept = lg_rule_strict[i] ? value[i] > 0.0 : value[i] >= 0.0;
-        if (!kept)
-            return lg_error(m, "the parameter values break a rule of the model: %s (it is %g)",
-                            lg_rule_text[i], value[i]);
+        if (!kept) {
+            /* the rule, its quantity's value and the parameters it comes from */
+            char given[320] = "";
+            size_t used = 0;
+            for (int k = lg_rule_first[i]; lg_rule_uses[k] >= 0 && used < sizeof given; ++k) {
+                int j = lg_rule_uses[k];
+                int w = snprintf(given + used, sizeof given - used, "%s%s = %g", used ? ", " : "",
+                                 @NAME@_parameter_names[j], m->p[j]);
+                if (w < 0) break;
+                used += (size_t)w;
+            }
+            return lg_error(m, "the parameter values break a rule of the model: %s (it is %g with %s)",
+                            lg_rule_text[i], value[i], given);
+        }
     }
     m->unchecked = 0;
     return fmi2OK;

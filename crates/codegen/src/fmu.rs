@@ -316,8 +316,9 @@ fn c_string(s: &str) -> String {
 }
 
 /// The rules of the parameters' values as `fmi2.c` checks them: their count,
-/// what each says, whether each is strict, and `lg_rules(p, out)` computing
-/// each one's expression.
+/// what each says, whether each is strict, the parameters each depends on
+/// (indices, each list ended by -1) and `lg_rules(p, out)` computing each
+/// one's quantity.
 fn rules_c(sys: &System) -> Result<String, CodegenError> {
     let mut text: Vec<String> = sys.rules.iter().map(|r| c_string(&r.description)).collect();
     text.push("NULL".into());
@@ -327,13 +328,26 @@ fn rules_c(sys: &System) -> Result<String, CodegenError> {
         .map(|r| if r.strict { "1" } else { "0" })
         .collect();
     strict.push("0");
+    let mut uses: Vec<String> = Vec::new();
+    let mut first: Vec<String> = Vec::new();
+    for r in &sys.rules {
+        first.push(uses.len().to_string());
+        uses.extend(r.parameters.iter().map(|j| j.to_string()));
+        uses.push("-1".into());
+    }
+    first.push(uses.len().to_string());
+    uses.push("-1".into());
     Ok(format!(
         "#define NRULES {}\n\
          static const char *const lg_rule_text[NRULES + 1] = {{{}}};\n\
-         static const int lg_rule_strict[NRULES + 1] = {{{}}};\n{}",
+         static const int lg_rule_strict[NRULES + 1] = {{{}}};\n\
+         static const int lg_rule_first[NRULES + 1] = {{{}}};\n\
+         static const int lg_rule_uses[] = {{{}}};\n{}",
         sys.rules.len(),
         text.join(", "),
         strict.join(", "),
+        first.join(", "),
+        uses.join(", "),
         crate::lang::parameter_function(sys, "lg_rules", &sys.rule_values)?
     ))
 }

@@ -32,7 +32,7 @@ pub use fmu::{build_fmu, fmu_files};
 pub use lang::{native_source, Language};
 pub use names::{module_name, ModuleName};
 pub use outputs::{check_distinct, check_fmu_path, OutputError};
-pub use rules::{value_rules, ValueRule};
+pub use rules::{parameter_rules, ParameterRule};
 pub use write::{
     check_files, is_temporary, ownership, replace_file, write_files, Ownership, WriteError,
 };
@@ -112,8 +112,8 @@ pub struct System {
     pub reaction: Program,
     /// T, V.
     pub energies: Program,
-    /// The rules the parameters' values must keep (see [`value_rules`]).
-    pub rules: Vec<ValueRule>,
+    /// The rules the parameters' values must keep (see [`parameter_rules`]).
+    pub rules: Vec<ParameterRule>,
     /// The value of each rule's expression (in the parameters).
     pub rule_values: Program,
 }
@@ -242,7 +242,7 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
         "the energies",
         vec![d.kinetic_energy, d.potential_energy],
     )?;
-    let rules = value_rules(model);
+    let rules = parameter_rules(model);
     let rule_values = compile(
         model,
         "the rules of the parameters' values",

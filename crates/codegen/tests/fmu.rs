@@ -7,12 +7,14 @@ mod tools;
 
 use std::process::Command;
 
-/// A rigid rod (mass and inertia are parameters) on a pin, pushed by an input.
+/// A rigid rod on a pin, with a spring and a damper on its angle, pushed by an
+/// input: every quantity the reader holds to a rule is a parameter.
 const ROD: &str = "parameter m = 1.5 unit kg\nparameter I = 0.08 unit kg*m^2\n\
-    parameter l = 0.6 unit m\ninput F = 0 unit N*m\n\
-    coordinate th = 0.3 rate 0 unit rad\n\
+    parameter l = 0.6 unit m\nparameter k = 2 unit N*m/rad\nparameter c = 0.1 unit N*m*s/rad\n\
+    input F = 0 unit N*m\ncoordinate th = 0.3 rate 0 unit rad\n\
     body rod mass m inertia I angle th at (l/2*sin(th), -l/2*cos(th))\n\
-    joint pivot pin ground rod at (0, 0)\ngravity 9.81\nmoment F on th\n";
+    joint pivot pin ground rod at (0, 0)\ngravity 9.81\nmoment F on th\n\
+    spring stiffness k on th\ndamper coefficient c on th\n";
 
 /// The driver: the FMI 2.0 declarations it calls, a logger keeping the last
 /// message, an alarm on every call, and one line per case — its name, the
@@ -57,8 +59,8 @@ static void logger(void *env, const char *name, fmi2Status s, const char *catego
 }
 static const fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
 
-/* value references: parameters m, I, l; th, th_dot; their derivatives; F */
-enum { VR_M = 0, VR_I = 1, VR_TH = 3, VR_THD = 4, VR_F = 7 };
+/* value references: parameters m, I, l, k, c; th, th_dot; their derivatives; F */
+enum { VR_M = 0, VR_I = 1, VR_K = 3, VR_C = 4, VR_TH = 5, VR_THD = 6, VR_F = 9 };
 
 static fmi2Component fresh(int type)
 {
@@ -187,6 +189,8 @@ int main(void)
     rule("mass-zero", VR_M, 0.0);
     rule("inertia-negative", VR_I, -0.08);
     rule("inertia-zero", VR_I, 0.0);
+    rule("stiffness-negative", VR_K, -5.0);
+    rule("damping-negative", VR_C, -0.1);
     return 0;
 }
 "#;
@@ -338,12 +342,23 @@ fn fmu_entry_points_refuse_nonsense_and_always_return() {
     for (rule, says) in [
         (
             "mass-negative",
-            "the mass of `rod` must be positive (it is -1)",
+            "the mass of `rod` must be positive (it is -1 with m = -1)",
         ),
-        ("mass-zero", "the mass of `rod` must be positive (it is 0)"),
+        (
+            "mass-zero",
+            "the mass of `rod` must be positive (it is 0 with m = 0)",
+        ),
         (
             "inertia-negative",
-            "the moment of inertia I_zz of `rod` must be zero or positive (it is -0.08)",
+            "the inertia of `rod` must be zero or positive (it is -0.08 with I = -0.08)",
+        ),
+        (
+            "stiffness-negative",
+            "a stiffness must be zero or positive (it is -5 with k = -5)",
+        ),
+        (
+            "damping-negative",
+            "a damping coefficient must be zero or positive (it is -0.1 with c = -0.1)",
         ),
     ] {
         for door in ["exit", "step", "derivatives"] {
