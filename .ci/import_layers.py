@@ -22,7 +22,7 @@ import sys
 import tempfile
 
 # The crates held to it (extend as crates lose their circles).
-CRATES = ["crates/sym", "crates/mech", "crates/model", "crates/sim", "crates/pipeline", "crates/analysis", "crates/report", "crates/sweep", "crates/cli"]
+CRATES = ["crates/sym", "crates/mech", "crates/model", "crates/sim", "crates/pipeline", "crates/analysis", "crates/report", "crates/sweep", "crates/codegen", "crates/cli"]
 
 ROOTS = ("lib.rs", "main.rs")
 

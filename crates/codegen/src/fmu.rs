@@ -348,7 +348,7 @@ fn rules_c(sys: &System) -> Result<String, CodegenError> {
         strict.join(", "),
         first.join(", "),
         uses.join(", "),
-        crate::lang::parameter_function(sys, "lg_rules", &sys.rule_values)?
+        crate::lang::c::parameter_function(sys, "lg_rules", &sys.rule_values)?
     ))
 }
 

@@ -29,7 +29,8 @@ use sim::{Binding, Program};
 use sym::{Id, SymId};
 
 pub use fmu::{build_fmu, fmu_files};
-pub use lang::{native_source, Language};
+pub use lang::c::native_source;
+pub use lang::Language;
 pub use names::{module_name, ModuleName};
 pub use outputs::{check_distinct, check_fmu_path, OutputError};
 pub use rules::{parameter_rules, ParameterRule};

@@ -10,14 +10,11 @@
 //! power and an array element, its comments, the frame of each function and
 //! file, and the usage example.
 
-mod c;
+pub(crate) mod c;
 mod julia;
 mod matlab;
 mod python;
 mod rust;
-
-pub use c::native_source;
-pub(crate) use c::parameter_function;
 
 use crate::{CodegenError, File, Slot, System};
 use sim::{Function, Instruction, Operand, Program};
