@@ -19,13 +19,24 @@
 
 mod fmu;
 mod lang;
+mod names;
+mod outputs;
+mod rules;
+mod write;
 
 use mech::{Derivation, Model};
 use sim::{Binding, Program};
 use sym::{Id, SymId};
 
 pub use fmu::{build_fmu, fmu_files};
+pub use lang::c::native_source;
 pub use lang::Language;
+pub use names::{module_name, ModuleName};
+pub use outputs::{check_distinct, check_fmu_path, OutputError};
+pub use rules::{parameter_rules, ParameterRule};
+pub use write::{
+    check_files, is_temporary, ownership, replace_file, write_files, Ownership, WriteError,
+};
 
 /// One generated file.
 #[derive(Clone, Debug)]
@@ -68,8 +79,11 @@ pub struct Argument {
 /// layout: `[t | q (n) | q̇ (n) | q̈ (n) | u (m) | p (P)]`.
 #[derive(Clone, Debug)]
 pub struct System {
-    /// The model's name (a valid identifier).
+    /// The module's name: the model's, or a safe identifier made from it (see
+    /// [`module_name`]).
     pub name: String,
+    /// The model's name, as the model gives it (its file's stem).
+    pub model: String,
     /// Coordinate names.
     pub coordinates: Vec<String>,
     /// The names of their rates (`theta_dot`).
@@ -99,6 +113,10 @@ pub struct System {
     pub reaction: Program,
     /// T, V.
     pub energies: Program,
+    /// The rules the parameters' values must keep (see [`parameter_rules`]).
+    pub rules: Vec<ParameterRule>,
+    /// The value of each rule's expression (in the parameters).
+    pub rule_values: Program,
 }
 
 impl System {
@@ -159,23 +177,8 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
     let n = model.coordinates.len();
     let coords = model.coordinates.clone();
     let values = model.parameter_values(&[]);
-    // inputs, then the rates of inputs that appear
-    let mut input_syms: Vec<SymId> = model.inputs.iter().map(|i| i.symbol).collect();
+    let input_syms = input_symbols(model, d);
     let prepare = |model: &mut Model, e: Id| model.expand_definitions(e);
-    let mut all: Vec<Id> = d.mass_matrix.iter().flatten().copied().collect();
-    all.extend(d.forcing.iter().copied());
-    let all: Vec<Id> = all.into_iter().map(|e| prepare(model, e)).collect();
-    for i in model.inputs.clone() {
-        let mut s = i.symbol;
-        while let Some(ds) = model.cx.derivative_symbol_of(s) {
-            if all.iter().any(|&e| model.cx.depends_on(e, ds)) {
-                input_syms.push(ds);
-                s = ds;
-            } else {
-                break;
-            }
-        }
-    }
     let params: Vec<SymId> = model.parameters.iter().map(|p| p.symbol).collect();
     let m = input_syms.len();
     let mut slots: std::collections::HashMap<SymId, usize> = std::collections::HashMap::new();
@@ -240,20 +243,17 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
         "the energies",
         vec![d.kinetic_energy, d.potential_energy],
     )?;
-    let initial_values = model.initial_values();
-    let mut initial: Vec<f64> = coords
-        .iter()
-        .map(|c| initial_values.get(&c.symbol).copied().unwrap_or(0.0))
-        .collect();
-    initial.extend(
-        coords
-            .iter()
-            .map(|c| initial_values.get(&c.velocity).copied().unwrap_or(0.0)),
-    );
+    let rules = parameter_rules(model);
+    let rule_values = compile(
+        model,
+        "the rules of the parameters' values",
+        rules.iter().map(|r| r.expression).collect(),
+    )?;
+    let initial = initial_state(model);
     let name_of = |model: &Model, s: SymId| model.cx.symbol(s).name.clone();
-    let name = identifier(&model.name);
     Ok(System {
-        name,
+        name: module_name(&model.name).name,
+        model: model.name.clone(),
         coordinates: coords.iter().map(|c| name_of(model, c.symbol)).collect(),
         velocities: coords.iter().map(|c| name_of(model, c.velocity)).collect(),
         coordinate_dimensions: coords.iter().map(|c| c.dimension).collect(),
@@ -286,19 +286,41 @@ pub fn system(model: &mut Model, d: &Derivation) -> Result<System, CodegenError>
         jacobian,
         reaction,
         energies,
+        rules,
+        rule_values,
     })
 }
 
-/// A model name as an identifier in every target language.
-fn identifier(name: &str) -> String {
-    let mut s: String = name
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+/// The inputs of `model`, then the rates of inputs that its equations use.
+fn input_symbols(model: &mut Model, d: &Derivation) -> Vec<SymId> {
+    let mut symbols: Vec<SymId> = model.inputs.iter().map(|i| i.symbol).collect();
+    let mut all: Vec<Id> = d.mass_matrix.iter().flatten().copied().collect();
+    all.extend(d.forcing.iter().copied());
+    let all: Vec<Id> = all
+        .into_iter()
+        .map(|e| model.expand_definitions(e))
         .collect();
-    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
-        s.insert_str(0, "model_");
+    for i in model.inputs.clone() {
+        let mut s = i.symbol;
+        while let Some(ds) = model.cx.derivative_symbol_of(s) {
+            if all.iter().any(|&e| model.cx.depends_on(e, ds)) {
+                symbols.push(ds);
+                s = ds;
+            } else {
+                break;
+            }
+        }
     }
-    s
+    symbols
+}
+
+/// The model's initial state (q, q̇).
+fn initial_state(model: &mut Model) -> Vec<f64> {
+    let values = model.initial_values();
+    let value = |s: SymId| values.get(&s).copied().unwrap_or(0.0);
+    let mut initial: Vec<f64> = model.coordinates.iter().map(|c| value(c.symbol)).collect();
+    initial.extend(model.coordinates.iter().map(|c| value(c.velocity)));
+    initial
 }
 
 /// The files of the module and its usage example in `lang`.
