@@ -57,7 +57,21 @@ pub fn octave(test: &str) -> Option<String> {
     require(test, "octave", runs("octave", &["--version"])).then(|| "octave".into())
 }
 
-/// Julia, when it runs.
+/// Julia, when it runs. Unlike the other tools it is not an error under CI
+/// when missing: no registry CI may reach (crates.io, PyPI, Debian, npm)
+/// carries Julia — Debian dropped it, and juliaup downloads from
+/// julialang.org — so CI skips these tests loudly instead. Setting
+/// `LAGRANGE_REQUIRE_JULIA` makes a missing Julia a failure again.
 pub fn julia(test: &str) -> Option<String> {
-    require(test, "julia", runs("julia", &["--version"])).then(|| "julia".into())
+    if runs("julia", &["--version"]) {
+        return Some("julia".into());
+    }
+    skipped(&format!(
+        "SKIPPED {test}: julia not found (no package registry carries Julia; install it from julialang.org to run this test)"
+    ));
+    assert!(
+        std::env::var_os("LAGRANGE_REQUIRE_JULIA").is_none(),
+        "{test}: julia is missing and LAGRANGE_REQUIRE_JULIA is set"
+    );
+    None
 }
