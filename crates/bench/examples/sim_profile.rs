@@ -21,7 +21,7 @@ fn main() {
         let mut sys =
             sim::System::compile(&mut f.model, &d, &Default::default()).expect("compiles");
         if native {
-            sys.use_native(&codegen::native_source)
+            sys.use_native(&codegen::native_source, None)
                 .expect("a C compiler");
         }
         let mut sink = sim::VecSink::default();

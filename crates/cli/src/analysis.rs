@@ -2,7 +2,8 @@
 //! state space, modes and stability about an operating point; every equilibrium
 //! with its stability.
 
-use crate::load::{derive, load, write_output, BudgetArgs, Failure};
+use crate::load::{derive, load, BudgetArgs, Failure};
+use crate::outputs::write_output;
 use crate::outputs::{check_distinct, plot_format, Role};
 use std::process::ExitCode;
 
@@ -112,42 +113,17 @@ fn values_and_point(
     file: &mut model::ModelFile,
     args: &PointArgs,
 ) -> Result<(std::collections::HashMap<sym::SymId, f64>, analysis::Point), Failure> {
-    let mut overrides = Vec::new();
+    let mut set = Vec::new();
     for s in &args.set {
         let (k, v) = pair(s, "--set")?;
-        let p = file
-            .model
-            .parameters
-            .iter()
-            .find(|p| file.model.cx.symbol(p.symbol).name == k)
-            .ok_or_else(|| {
-                Failure::Input(format!("--set: `{k}` is not a parameter of the model"))
-            })?;
-        // in the parameter's declared unit
-        overrides.push((p.symbol, file.model.in_si(p.symbol, number(v, "--set")?)));
+        set.push((k.to_string(), number(v, "--set")?));
     }
-    let values = file.model.parameter_values(&overrides);
-    if let Some(broken) = file.model.broken_rule(&values) {
-        let diagnostic = file.rule_error(&broken, "--set");
-        return Err(Failure::model(diagnostic));
-    }
-    let n = file.model.coordinates.len();
-    let zero = file.model.cx.zero();
-    let mut point = analysis::Point::at_rest(&mut file.model, vec![zero; n]);
+    let mut inputs = Vec::new();
     for s in &args.input {
         let (k, v) = pair(s, "--input")?;
-        let e = file.input_definition(k, v).map_err(Failure::Input)?;
-        let i = file
-            .model
-            .inputs
-            .iter()
-            .position(|i| file.model.cx.symbol(i.symbol).name == k)
-            .ok_or_else(|| Failure::Input(format!("--input: `{k}` is not an input")))?;
-        point.u[i] = e;
+        inputs.push((k.to_string(), v.to_string()));
     }
-    let t = sym::Rational::from_f64(args.time).unwrap_or(sym::Rational::ZERO);
-    point.t = file.model.cx.num(t);
-    Ok((values, point))
+    Ok(pipeline::operating_point(file, &set, &inputs, args.time)?)
 }
 
 fn coordinate_index(model: &mech::Model, name: &str) -> Option<(usize, bool)> {

@@ -1,7 +1,8 @@
 //! `lagrange derive MODEL [--format text|latex|markdown|json] [--out FILE]
 //! [--eliminate] [--independent Q1,Q2,…]`.
 
-use crate::load::{derive, load, write_output, BudgetArgs, Failure};
+use crate::load::{derive, load, BudgetArgs, Failure};
+use crate::outputs::write_output;
 use std::process::ExitCode;
 
 /// Whether (and in which coordinates) to add the minimal equations.

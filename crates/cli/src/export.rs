@@ -4,7 +4,6 @@
 use crate::load::{derived, BudgetArgs, Failure};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::{Mutex, MutexGuard, OnceLock};
 
 /// The language names `--lang` takes.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -48,37 +47,9 @@ pub struct CodegenArgs {
     pub budget: BudgetArgs,
 }
 
-/// What an interrupted `codegen` or `fmu` must remove: its build directory
-/// (the command owns Ctrl-C and SIGTERM; the library's guards cannot run when
-/// the process is killed). Files are written while this lock is held, so that
-/// an interrupt waits for the write under way to end: every output is whole
-/// or absent, and no temporary file is left.
-#[derive(Default)]
-struct Leftovers {
-    dirs: Vec<PathBuf>,
-}
-
-/// The leftovers registered so far; the first call installs the handler that
-/// removes them and exits with status 130.
-fn leftovers() -> MutexGuard<'static, Leftovers> {
-    static LEFTOVERS: OnceLock<Mutex<Leftovers>> = OnceLock::new();
-    LEFTOVERS
-        .get_or_init(|| {
-            let _ = ctrlc::set_handler(|| {
-                for d in &leftovers().dirs {
-                    let _ = std::fs::remove_dir_all(d);
-                }
-                std::process::exit(130);
-            });
-            Mutex::new(Leftovers::default())
-        })
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-}
-
-/// [`codegen::replace_file`] under the leftovers' lock (see [`Leftovers`]).
+/// Writes `bytes` whole over `path` (see [`codegen::replace_file`]): a signal
+/// that arrives meanwhile is acted on once the file is in place.
 fn replace_whole(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    let _writing = leftovers();
     codegen::replace_file(path, bytes).map_err(write_failure)
 }
 
@@ -154,19 +125,16 @@ pub fn fmu(args: FmuArgs) -> Result<ExitCode, Failure> {
     let sys = codegen::system(&mut file.model, &d)
         .map_err(|e| Failure::Input(format!("{}: {e}", file.file)))?;
     say_module_name(&file.model.name);
-    let work = {
-        // created and registered under the lock, so that an interrupt in between
-        // cannot leave it behind
-        let mut leftovers = leftovers();
-        let work = tempfile::Builder::new()
-            .prefix("lagrange-fmu-")
-            .tempdir()
-            .map_err(|e| Failure::Io(format!("cannot create a build directory: {e}")))?;
-        leftovers.dirs.push(work.path().to_path_buf());
-        work
-    };
-    let bytes =
-        codegen::build_fmu(&sys, &args.cc, work.path()).map_err(|e| Failure::Io(e.to_string()))?;
+    // removed when dropped: on success, on failure, and when Ctrl-C kills the compiler
+    let work = tempfile::Builder::new()
+        .prefix("lagrange-fmu-")
+        .tempdir()
+        .map_err(|e| Failure::Io(format!("cannot create a build directory: {e}")))?;
+    let bytes = codegen::build_fmu(&sys, &args.cc, work.path(), Some(&crate::signals::flag()))
+        .map_err(|e| match e {
+            codegen::CodegenError::Interrupted => Failure::Pipeline(pipeline::Error::Interrupted),
+            other => Failure::Io(other.to_string()),
+        })?;
     replace_whole(out, &bytes)?;
     eprintln!(
         "wrote {} ({} bytes): FMI 2.0 Model Exchange and Co-Simulation, {} states",

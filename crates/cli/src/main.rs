@@ -180,7 +180,7 @@ fn main() -> ExitCode {
         ),
         Command::Example { family, links, out } => match family.as_str() {
             "chain" if links >= 1 => {
-                load::write_output(out.as_deref(), &model::generate::chain(links))
+                outputs::write_output(out.as_deref(), &model::generate::chain(links))
                     .map(|_| ExitCode::SUCCESS)
             }
             "chain" => Err(load::Failure::Input("--links must be at least 1".into())),

@@ -179,3 +179,17 @@ pub fn plot_format(path: &str) -> Result<PlotFormat, Failure> {
         ))),
     }
 }
+
+/// Writes `text` to `out` or to standard output.
+pub fn write_output(out: Option<&str>, text: &str) -> Result<(), Failure> {
+    match out {
+        Some(path) => write_whole(path, text.as_bytes()),
+        None => {
+            use std::io::Write;
+            let mut stdout = std::io::stdout().lock();
+            stdout
+                .write_all(text.as_bytes())
+                .map_err(|e| Failure::Io(format!("cannot write to standard output: {e}")))
+        }
+    }
+}

@@ -364,7 +364,10 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         } else {
             pipeline::Backend::Jit
         };
-        eprintln!("{}", pipeline::use_backend(&mut system, backend));
+        eprintln!(
+            "{}",
+            pipeline::use_backend(&mut system, backend, Some(&crate::signals::flag()))
+        );
     }
     let out = CsvOut::open(args.out.as_deref())?;
     let progress = std::io::IsTerminal::is_terminal(&std::io::stderr()).then(|| {

@@ -320,7 +320,8 @@ fn an_interrupted_fmu_build_leaves_no_temporary_directory() {
     )
     .unwrap();
     std::fs::set_permissions(&cc, std::os::unix::fs::PermissionsExt::from_mode(0o755)).unwrap();
-    for signal in ["-INT", "-TERM"] {
+    // the status says which signal: 128 + 2 for SIGINT, 128 + 15 for SIGTERM
+    for (signal, code) in [("-INT", 130), ("-TERM", 143)] {
         let tmp = dir.path().join(format!("tmp{signal}"));
         std::fs::create_dir(&tmp).unwrap();
         let out = dir.path().join("dp.fmu");
@@ -349,7 +350,7 @@ fn an_interrupted_fmu_build_leaves_no_temporary_directory() {
         std::thread::sleep(Duration::from_millis(50));
         kill(signal, child.id());
         let status = wait(&mut child, Duration::from_secs(30));
-        assert_eq!(status.code(), Some(130), "{signal}");
+        assert_eq!(status.code(), Some(code), "{signal}");
         assert!(
             entries(&tmp).is_empty(),
             "{signal} left {:?}",

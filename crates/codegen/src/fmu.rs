@@ -397,8 +397,14 @@ pub fn fmu_files(sys: &System) -> Result<Vec<File>, CodegenError> {
 }
 
 /// Builds the FMU: compiles the sources with `cc` in `work` (a private
-/// directory the caller provides) and returns the zip archive's bytes.
-pub fn build_fmu(sys: &System, cc: &str, work: &Path) -> Result<Vec<u8>, CodegenError> {
+/// directory the caller provides and removes) and returns the zip archive's
+/// bytes. `interrupt`, once set, kills the compiler: [`CodegenError::Interrupted`].
+pub fn build_fmu(
+    sys: &System,
+    cc: &str,
+    work: &Path,
+    interrupt: Option<&std::sync::atomic::AtomicBool>,
+) -> Result<Vec<u8>, CodegenError> {
     let files = fmu_files(sys)?;
     let build = |e: String| CodegenError::Build(e);
     // `work` must exist: a directory removed under us (an interrupt) is not made again
@@ -409,15 +415,18 @@ pub fn build_fmu(sys: &System, cc: &str, work: &Path) -> Result<Vec<u8>, Codegen
         std::fs::write(&path, &f.text).map_err(|e| build(format!("{}: {e}", path.display())))?;
     }
     let binary = work.join(format!("{}.so", sys.name));
-    let out = Command::new(cc)
+    let mut command = Command::new(cc);
+    command
         .args(["-shared", "-fPIC", "-O2", "-fvisibility=hidden", "-std=c99"])
         .arg(work.join("sources/fmi2.c"))
         .arg(work.join(format!("sources/{}.c", sys.name)))
         .arg("-lm")
         .arg("-o")
-        .arg(&binary)
-        .output()
-        .map_err(|e| build(format!("cannot run the C compiler `{cc}`: {e}")))?;
+        .arg(&binary);
+    let out = sim::run_compiler(&mut command, interrupt).map_err(|e| match e {
+        sim::CompilerRunError::Interrupted => CodegenError::Interrupted,
+        other => build(format!("cannot run the C compiler `{cc}`: {other}")),
+    })?;
     if !out.status.success() {
         return Err(build(format!(
             "the C compiler `{cc}` failed:\n{}",

@@ -62,6 +62,9 @@ pub enum CodegenError {
     /// The FMU's binary could not be built or packed.
     #[error("{0}")]
     Build(String),
+    /// The build was interrupted (its compiler killed).
+    #[error("interrupted")]
+    Interrupted,
 }
 
 /// A named scalar the generated functions take.

@@ -62,7 +62,7 @@ fn same(a: f64, b: f64) -> bool {
 /// Builds `program` natively from codegen's printer and compares both stages
 /// with the interpreter at `states` (each a full input vector), bit for bit.
 fn bit_identical(what: &str, program: &Program, states: &[Vec<f64>]) {
-    let native = NativeProgram::build_source(&codegen::native_source(program), program)
+    let native = NativeProgram::build_source(&codegen::native_source(program), program, None)
         .unwrap_or_else(|e| panic!("{what}: {e}"));
     let (mut regs, n_out) = (program.registers(), program.output_count());
     let n_first = program.first_stage_output_count();
@@ -214,7 +214,7 @@ fn a_system_on_native_code_agrees_with_the_interpreter() {
         let d = mech::derive(&mut f.model).unwrap();
         let mut a = System::compile(&mut f.model, &d, &Settings::default()).unwrap();
         let mut b = System::compile(&mut f.model, &d, &Settings::default()).unwrap();
-        b.use_native(&codegen::native_source)
+        b.use_native(&codegen::native_source, None)
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(b.is_native() && !a.is_native(), "{name}");
         let mut rng = Lcg(0x5eed ^ name.len() as u64);
@@ -251,7 +251,7 @@ fn native_and_interpreted_runs_agree() {
         let d = mech::derive(&mut f.model).unwrap();
         let mut a = System::compile(&mut f.model, &d, &Settings::default()).unwrap();
         let mut b = System::compile(&mut f.model, &d, &Settings::default()).unwrap();
-        b.use_native(&codegen::native_source).unwrap();
+        b.use_native(&codegen::native_source, None).unwrap();
         let opts = Options {
             t_end: 2.0,
             dt_out: 0.5,

@@ -23,11 +23,13 @@
 mod derive;
 mod error;
 mod options;
+mod point;
 mod system;
 mod values;
 
 pub use derive::{derive, derive_as, load, read, Budget, Derivation};
 pub use error::Error;
 pub use options::{Integration, MANY_ROWS};
+pub use point::{operating_point, place};
 pub use system::{prefers_tree, system, use_backend, Backend, Built, Request};
 pub use values::Values;

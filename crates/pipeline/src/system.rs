@@ -99,8 +99,13 @@ pub enum Backend {
 }
 
 /// Puts `system` on `backend`; returns what happened, for the user (`compiled
-/// with cc in 0.21 s`, or why it fell back).
-pub fn use_backend(system: &mut System, backend: Backend) -> String {
+/// with cc in 0.21 s`, or why it fell back). `interrupt`, once set, stops a C
+/// compile (and nothing is left of it).
+pub fn use_backend(
+    system: &mut System,
+    backend: Backend,
+    interrupt: Option<&std::sync::atomic::AtomicBool>,
+) -> String {
     match backend {
         Backend::Interpreter => "interpreted".into(),
         Backend::Jit => match system.use_jit() {
@@ -111,7 +116,7 @@ pub fn use_backend(system: &mut System, backend: Backend) -> String {
             ),
             Err(e) => format!("note: {e}; using the interpreter"),
         },
-        Backend::Native => match system.use_native(&codegen::native_source) {
+        Backend::Native => match system.use_native(&codegen::native_source, interrupt) {
             Ok((cc, took)) => format!("compiled with `{cc}` in {:.2} s", took.as_secs_f64()),
             Err(e) => match system.use_jit() {
                 Ok(took) => format!(

@@ -575,7 +575,7 @@ fn fmu(py: Python<'_>, text: &str, file: &str, path: &str, cc: &str) -> PyResult
     let (mut f, d) = derived(py, text, file)?;
     let sys = ::codegen::system(&mut f.model, &d).map_err(|e| fail(&e))?;
     let work = tempfile::tempdir().map_err(|e| fail(&e))?;
-    let bytes = ::codegen::build_fmu(&sys, cc, work.path()).map_err(|e| fail(&e))?;
+    let bytes = ::codegen::build_fmu(&sys, cc, work.path(), None).map_err(|e| fail(&e))?;
     // whole or not at all, through a temporary file renamed over `path`
     ::codegen::replace_file(out, &bytes).map_err(|e| fail(&e))?;
     Ok(bytes.len())

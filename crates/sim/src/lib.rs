@@ -22,6 +22,7 @@
 //! assert!((x.last().unwrap() + 1.0).abs() < 1e-7);
 //! ```
 
+mod backend;
 mod bind;
 mod compiled;
 mod constraints;
@@ -32,9 +33,7 @@ mod events;
 mod friction;
 mod hybrid;
 mod integrate;
-mod jit;
 mod linalg;
-mod native;
 mod outputs;
 mod program;
 mod prologue;
@@ -43,6 +42,11 @@ mod slots;
 mod system;
 mod workspace;
 
+#[cfg(feature = "native")]
+pub use backend::c::NativeProgram;
+pub use backend::compiler::{run_compiler, CompilerRunError};
+#[cfg(feature = "jit")]
+pub use backend::jit::JitProgram;
 pub use bind::Settings;
 pub use compiled::{compilations, CompiledSystem};
 pub use definiteness::{definiteness, Definiteness, Rng};
@@ -53,9 +57,7 @@ pub use error::{SetupError, SimError};
 pub use events::{Event, EventKind, Hybrid};
 pub use friction::Mode;
 pub use integrate::{Method, OdeRhs, Stats, Stepper, StopReason};
-pub use jit::JitProgram;
 pub use linalg::{cholesky_solve, lu_solve, Singular};
-pub use native::NativeProgram;
 pub use program::{Binding, CompileError, Function, Instruction, Operand, Program};
 pub use simulate::{simulate, Failure, Options, Sink, Summary, VecSink};
 pub use slots::Slots;

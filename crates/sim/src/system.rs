@@ -1,6 +1,7 @@
 //! A system ready to run: a shared [`CompiledSystem`] and the [`Workspace`] of
 //! this run. What the simulator, the analyses and the clients call.
 
+use crate::backend::MachineCode;
 use crate::bind::Settings;
 use crate::compiled::CompiledSystem;
 use crate::dynamics::{Dynamics, RhsKind};
@@ -264,19 +265,22 @@ impl System {
     /// text `print` gives for it (`codegen::native_source`). Returns the
     /// compiler command and how long it took; on failure the interpreter stays in
     /// use and the error says why.
+    ///
+    /// `interrupt`, once set (Ctrl-C), kills the compiler: the build ends with an
+    /// error and leaves nothing behind.
     pub fn use_native(
         &mut self,
         print: &dyn Fn(&Program) -> String,
+        interrupt: Option<&std::sync::atomic::AtomicBool>,
     ) -> Result<(String, std::time::Duration), String> {
         let c = self.compiled_mut()?;
         match &mut c.dynamics {
-            Dynamics::Recursive { sweeps, .. } => sweeps.use_native(print),
+            Dynamics::Recursive { sweeps, .. } => sweeps.use_native(print, interrupt),
             Dynamics::Dense(dense) => {
-                let program = dense.machine_program();
-                let native = crate::native::NativeProgram::build_source(&print(program), program)?;
-                let built = (native.compiler.clone(), native.compile_time);
-                dense.machine = Some(crate::native::MachineCode::C(native));
-                Ok(built)
+                let (code, cc, took) =
+                    MachineCode::native(dense.machine_program(), print, interrupt)?;
+                dense.machine = Some(code);
+                Ok((cc, took))
             }
         }
     }
@@ -304,9 +308,8 @@ impl System {
         match &mut c.dynamics {
             Dynamics::Recursive { sweeps, .. } => sweeps.use_jit(),
             Dynamics::Dense(dense) => {
-                let jit = crate::jit::JitProgram::build(dense.machine_program())?;
-                let took = jit.compile_time;
-                dense.machine = Some(crate::native::MachineCode::Jit(Box::new(jit)));
+                let (code, took) = MachineCode::jit(dense.machine_program())?;
+                dense.machine = Some(code);
                 Ok(took)
             }
         }

@@ -173,7 +173,7 @@ fn ours(n: usize) -> Ours {
     rec.accelerations(&mut scratch, &inputs, &mut qdd)
         .expect("evaluates");
     o.qdd_at_y0 = qdd.clone();
-    if let Ok((_, took)) = rec.use_native(&codegen::native_source) {
+    if let Ok((_, took)) = rec.use_native(&codegen::native_source, None) {
         o.recursive_cc_s = Some(took.as_secs_f64());
         o.recursive_native_us = Some(
             per_call(
@@ -230,7 +230,7 @@ fn ours(n: usize) -> Ours {
         o.dense_jit_us = Some(timed_rhs(&mut jitted, &y0));
     }
     let built = (n <= DENSE_NATIVE_MAX)
-        .then(|| dense.use_native(&codegen::native_source).ok())
+        .then(|| dense.use_native(&codegen::native_source, None).ok())
         .flatten();
     if let Some((_, took)) = built {
         o.dense_cc_s = Some(took.as_secs_f64());
@@ -263,7 +263,7 @@ fn simulate_as_simulate_does(text: &str, o: &mut Ours) {
     }
     let mut sys = compile();
     if (sys.rhs_kind() == sim::RhsKind::Recursive || o.n <= DENSE_NATIVE_MAX)
-        && sys.use_native(&codegen::native_source).is_ok()
+        && sys.use_native(&codegen::native_source, None).is_ok()
     {
         let mut sink = VecSink::default();
         let t0 = Instant::now();
@@ -290,7 +290,7 @@ fn hand_comparison() -> (f64, f64, Option<f64>) {
     let d = mech::derive(&mut f.model).expect("derives");
     let mut interp = System::compile(&mut f.model, &d, &Settings::default()).expect("compiles");
     let mut native = System::compile(&mut f.model, &d, &Settings::default()).expect("compiles");
-    let has_native = native.use_native(&codegen::native_source).is_ok();
+    let has_native = native.use_native(&codegen::native_source, None).is_ok();
     let mut y0 = interp.initial().to_vec();
     y0.push(0.0);
     let y = [y0[0], y0[1], y0[2], y0[3]];

@@ -9,16 +9,17 @@
 //! The build happens in a fresh directory private to this run (mode 0700, a
 //! random name, created exclusively), its files are created exclusively and
 //! never through a symbolic link, and the directory is removed on every path —
-//! success, compiler failure, or an interrupt while the compiler runs — so that no
-//! other local user can plant, swap or read the code this process loads.
+//! success, compiler failure, or an interrupt (the caller's flag kills the
+//! compiler) — so that no other local user can plant, swap or read the code this
+//! process loads. The library installs no signal handler: its host owns them.
 
 use crate::program::Program;
 use std::ffi::CString;
 use std::io::Write;
 use std::os::unix::fs::{OpenOptionsExt, PermissionsExt};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
-use std::sync::{Mutex, OnceLock};
+use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 type Entry = unsafe extern "C" fn(*const f64, *mut f64);
@@ -51,77 +52,15 @@ impl Drop for NativeProgram {
     }
 }
 
-/// Machine code for a program: from the system C compiler or from the JIT.
-pub(crate) enum MachineCode {
-    C(NativeProgram),
-    Jit(Box<crate::jit::JitProgram>),
-}
-
-impl MachineCode {
-    /// Every output (see [`NativeProgram::eval_all`]).
-    #[inline]
-    pub(crate) fn eval_all(&self, inputs: &[f64], out: &mut [f64]) {
-        match self {
-            MachineCode::C(c) => c.eval_all(inputs, out),
-            MachineCode::Jit(j) => j.eval_all(inputs, out),
-        }
-    }
-}
-
-/// Build directories that exist right now, removed by the interrupt handler.
-fn live_dirs() -> &'static Mutex<Vec<PathBuf>> {
-    static DIRS: OnceLock<Mutex<Vec<PathBuf>>> = OnceLock::new();
-    DIRS.get_or_init(|| {
-        // on Ctrl-C or SIGTERM while the compiler runs, remove what was written
-        let _ = ctrlc::set_handler(|| {
-            if let Ok(dirs) = live_dirs().lock() {
-                for d in dirs.iter() {
-                    let _ = std::fs::remove_dir_all(d);
-                }
-            }
-            std::process::exit(130);
-        });
-        Mutex::new(Vec::new())
-    })
-}
-
-/// A private build directory, registered for removal on interrupt and removed
-/// when dropped.
-struct BuildDir {
-    dir: Option<tempfile::TempDir>,
-}
-
-impl BuildDir {
-    fn new() -> Result<BuildDir, String> {
-        let dirs = live_dirs();
-        let dir = tempfile::Builder::new()
-            .prefix("lagrange-native-")
-            .rand_bytes(12)
-            .permissions(std::fs::Permissions::from_mode(0o700))
-            .tempdir()
-            .map_err(|e| format!("cannot create a private build directory: {e}"))?;
-        if let Ok(mut d) = dirs.lock() {
-            d.push(dir.path().to_path_buf());
-        }
-        Ok(BuildDir { dir: Some(dir) })
-    }
-
-    fn path(&self) -> &Path {
-        self.dir
-            .as_ref()
-            .map_or_else(|| Path::new("/nonexistent"), |d| d.path())
-    }
-}
-
-impl Drop for BuildDir {
-    fn drop(&mut self) {
-        if let Some(d) = self.dir.take() {
-            if let Ok(mut dirs) = live_dirs().lock() {
-                dirs.retain(|p| p != d.path());
-            }
-            let _ = d.close();
-        }
-    }
+/// A private build directory (mode 0700, a random name), removed when dropped —
+/// on every path, an interrupted compile included (the compiler is killed first).
+fn build_dir() -> Result<tempfile::TempDir, String> {
+    tempfile::Builder::new()
+        .prefix("lagrange-native-")
+        .rand_bytes(12)
+        .permissions(std::fs::Permissions::from_mode(0o700))
+        .tempdir()
+        .map_err(|e| format!("cannot create a private build directory: {e}"))
 }
 
 /// Writes `text` to a new file at `path`: created exclusively, mode 0600, never
@@ -154,8 +93,14 @@ impl NativeProgram {
     /// outputs) and `void lg_all(…)` (every output), as `codegen::native_source`
     /// prints them. Errors say why (no compiler, compiler error, loading
     /// failed); callers fall back to the interpreter.
-    pub fn build_source(source: &str, program: &Program) -> Result<NativeProgram, String> {
-        let dir = BuildDir::new()?;
+    ///
+    /// `interrupt`, once set, kills the compiler and ends the build with an error.
+    pub fn build_source(
+        source: &str,
+        program: &Program,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<NativeProgram, String> {
+        let dir = build_dir()?;
         let c_path = dir.path().join("program.c");
         let so_path = dir.path().join("program.so");
         write_new(&c_path, source)?;
@@ -167,7 +112,8 @@ impl NativeProgram {
             "-O2"
         };
         let started = Instant::now();
-        let out = Command::new(&cc)
+        let mut command = Command::new(&cc);
+        command
             .args(&cc_args)
             .args([
                 opt,
@@ -179,9 +125,11 @@ impl NativeProgram {
             ])
             .arg(&so_path)
             .arg(&c_path)
-            .arg("-lm")
-            .output()
-            .map_err(|e| format!("cannot run the C compiler `{cc}`: {e}"))?;
+            .arg("-lm");
+        let out = super::compiler::run_compiler(&mut command, interrupt).map_err(|e| match e {
+            super::compiler::CompilerRunError::Interrupted => "interrupted".to_string(),
+            other => format!("cannot run the C compiler: {other}"),
+        })?;
         let compile_time = started.elapsed();
         let shown = std::iter::once(cc.as_str())
             .chain(cc_args.iter().map(String::as_str))

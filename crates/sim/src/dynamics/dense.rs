@@ -3,8 +3,8 @@
 //! and for small systems the same program with the LDLᵀ solve unrolled into it,
 //! which machine code runs.
 
+use crate::backend::MachineCode;
 use crate::linalg::{cholesky_solve, lu_solve, Singular};
-use crate::native::MachineCode;
 use crate::program::Program;
 
 /// Largest system whose LDLᵀ solve is unrolled into the compiled program.

@@ -15,6 +15,7 @@
 // the sweeps index small matrices and their columns together, as the algebra does
 #![allow(clippy::needless_range_loop)]
 
+use crate::backend::MachineCode;
 use crate::error::SetupError;
 use crate::program::{Binding, CompileError, Program};
 use mech::{Model, TreeForm};
@@ -73,7 +74,7 @@ pub struct Recursive {
     program: Program,
     /// The outputs that change with the state (most of a chain's are constants).
     varying: Vec<(u32, u32)>,
-    native: Option<crate::native::MachineCode>,
+    native: Option<MachineCode>,
     /// The program's outputs with its constants in place (a scratch starts from it).
     constant_out: Vec<f64>,
     nodes: Vec<NodeLayout>,
@@ -319,20 +320,18 @@ impl Recursive {
     pub fn use_native(
         &mut self,
         print: &dyn Fn(&Program) -> String,
+        interrupt: Option<&std::sync::atomic::AtomicBool>,
     ) -> Result<(String, std::time::Duration), String> {
         // the constants sit in `constant_out`; machine code writes every output
-        let native =
-            crate::native::NativeProgram::build_source(&print(&self.program), &self.program)?;
-        let built = (native.compiler.clone(), native.compile_time);
-        self.native = Some(crate::native::MachineCode::C(native));
-        Ok(built)
+        let (code, cc, took) = MachineCode::native(&self.program, print, interrupt)?;
+        self.native = Some(code);
+        Ok((cc, took))
     }
 
     /// Runs the local laws as machine code from the JIT (no C compiler needed).
     pub fn use_jit(&mut self) -> Result<std::time::Duration, String> {
-        let jit = crate::jit::JitProgram::build(&self.program)?;
-        let took = jit.compile_time;
-        self.native = Some(crate::native::MachineCode::Jit(Box::new(jit)));
+        let (code, took) = MachineCode::jit(&self.program)?;
+        self.native = Some(code);
         Ok(took)
     }
 
