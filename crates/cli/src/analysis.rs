@@ -108,11 +108,8 @@ fn split_top(s: &str) -> Vec<&str> {
     out.into_iter().filter(|x| !x.trim().is_empty()).collect()
 }
 
-/// The parameter values (with `--set`) and the point's inputs and time.
-fn values_and_point(
-    file: &mut model::ModelFile,
-    args: &PointArgs,
-) -> Result<(std::collections::HashMap<sym::SymId, f64>, analysis::Point), Failure> {
+/// The operating point's values (`--set`, `--input`, `--time`), as given.
+fn point_request(args: &PointArgs) -> Result<pipeline::PointRequest, Failure> {
     let mut set = Vec::new();
     for s in &args.set {
         let (k, v) = pair(s, "--set")?;
@@ -123,23 +120,11 @@ fn values_and_point(
         let (k, v) = pair(s, "--input")?;
         inputs.push((k.to_string(), v.to_string()));
     }
-    Ok(pipeline::operating_point(file, &set, &inputs, args.time)?)
-}
-
-fn coordinate_index(model: &mech::Model, name: &str) -> Option<(usize, bool)> {
-    model.coordinates.iter().enumerate().find_map(|(i, c)| {
-        if model.cx.symbol(c.symbol).name == name {
-            Some((i, false))
-        } else if model.cx.symbol(c.velocity).name == name {
-            Some((i, true))
-        } else {
-            None
-        }
+    Ok(pipeline::PointRequest {
+        set,
+        inputs,
+        time: args.time,
     })
-}
-
-fn analysis_failure(file: &model::ModelFile, e: analysis::AnalysisError) -> Failure {
-    Failure::Input(format!("{}: {e}", file.file))
 }
 
 /// Runs `linearize`.
@@ -166,55 +151,30 @@ pub fn linearize(args: LinearizeArgs) -> Result<ExitCode, Failure> {
     check_distinct(&roles)?;
     let plot = args.plot.as_deref().map(plot_format).transpose()?;
     let d = derive(&mut file, args.budget)?;
-    analysis::linearizable(&d).map_err(|e| analysis_failure(&file, e))?;
-    let (values, mut point) = values_and_point(&mut file, &args.point)?;
-    match &args.about {
-        Some(about) => {
-            for part in split_top(about) {
-                let (k, v) = pair(part, "--about")?;
-                let (i, rate, e) = file
-                    .state_value(k, v)
-                    .map_err(|e| Failure::Input(format!("--about: {e}")))?;
-                if rate {
-                    point.qd[i] = e;
-                } else {
-                    point.q[i] = e;
-                }
-            }
-        }
-        None => {
-            // the equilibrium nearest the initial configuration
-            let options = analysis::Options {
-                ranges: Vec::new(),
-                starts: 0,
-            };
-            let eq = analysis::equilibria(&mut file.model, &d, &point, &values, &options)
-                .map_err(|e| analysis_failure(&file, e))?;
-            let e = eq.first().ok_or_else(|| {
-                Failure::Input(format!(
-                    "{}: no equilibrium near the initial configuration; give the operating point with --about",
-                    file.file
-                ))
-            })?;
-            point.q = e.exact.clone();
-        }
-    }
+    let at = point_request(&args.point)?;
+    let about = match &args.about {
+        Some(about) => Some(
+            split_top(about)
+                .into_iter()
+                .map(|part| pair(part, "--about").map(|(k, v)| (k.to_string(), v.to_string())))
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+        None => None,
+    };
     let mut outputs = Vec::new();
     for (k, o) in args.output.iter().enumerate() {
         let (name, text) = match o.split_once('=') {
             Some((n, t)) if !n.trim().is_empty() && !n.contains(['(', '*', '+']) => {
-                (n.trim().to_string(), t)
+                (n.trim().to_string(), t.to_string())
             }
-            _ => (format!("y{}", k + 1), o.as_str()),
+            _ => (format!("y{}", k + 1), o.clone()),
         };
-        let e = file
-            .motion_expression(&format!("--output {name}"), text)
-            .map_err(Failure::Input)?;
-        outputs.push((name, e));
+        outputs.push((name, text));
     }
-    let lin = analysis::linearize(&mut file.model, &d, &point, &outputs, &values)
-        .map_err(|e| analysis_failure(&file, e))?;
-    let modes = analysis::modes(&lin);
+    let pipeline::Linearized {
+        linearization: lin,
+        modes,
+    } = pipeline::linearization(&mut file, &d, &at, about.as_deref(), &outputs)?;
     let doc = analysis::linearization_document(&mut file.model, &lin, &modes);
     let text = report::render_document(&mut file.model.cx, &doc, args.format.into());
     write_output(args.out.as_deref(), &text)?;
@@ -244,38 +204,20 @@ pub fn equilibria(args: EquilibriaArgs) -> Result<ExitCode, Failure> {
         crate::outputs::check_output(&file.file.clone(), o)?;
     }
     let d = derive(&mut file, args.budget)?;
-    analysis::linearizable(&d).map_err(|e| analysis_failure(&file, e))?;
-    let (values, point) = values_and_point(&mut file, &args.point)?;
+    let at = point_request(&args.point)?;
     let mut ranges = Vec::new();
     for r in &args.range {
         let (k, v) = pair(r, "--range")?;
-        let (i, rate) = coordinate_index(&file.model, k)
-            .ok_or_else(|| Failure::Input(format!("--range: `{k}` is not a coordinate")))?;
-        if rate {
-            return Err(Failure::Input(format!(
-                "--range: `{k}` is a rate; equilibria are at rest"
-            )));
-        }
         let (lo, hi) = v
             .split_once(':')
             .ok_or_else(|| Failure::Input(format!("--range expects Q=LOW:HIGH, got `{r}`")))?;
-        // in the coordinate's declared unit
-        let q = file.model.coordinates[i].symbol;
-        let (lo, hi) = (number(lo, "--range")?, number(hi, "--range")?);
-        let (lo, hi) = (file.model.in_si(q, lo), file.model.in_si(q, hi));
-        if lo >= hi {
-            return Err(Failure::Input(format!(
-                "--range {k}: LOW must be below HIGH"
-            )));
-        }
-        ranges.push((i, lo, hi));
+        ranges.push((
+            k.to_string(),
+            number(lo, "--range")?,
+            number(hi, "--range")?,
+        ));
     }
-    let options = analysis::Options {
-        ranges,
-        starts: args.starts,
-    };
-    let found = analysis::equilibria(&mut file.model, &d, &point, &values, &options)
-        .map_err(|e| analysis_failure(&file, e))?;
+    let found = pipeline::equilibria(&mut file, &d, &at, &ranges, args.starts)?;
     let doc = analysis::equilibria_document(&mut file.model, &found);
     let text = report::render_document(&mut file.model.cx, &doc, args.format.into());
     write_output(args.out.as_deref(), &text)?;

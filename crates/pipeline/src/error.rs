@@ -30,6 +30,15 @@ pub enum Error {
     /// The system could not be built from the derivation with the settings given.
     #[error("{0}")]
     Setup(sim::SetupError),
+    /// An analysis (linearization, equilibria) that cannot be done on this
+    /// model or at this point.
+    #[error("{file}: {error}")]
+    Analysis {
+        /// The model file.
+        file: String,
+        /// Why.
+        error: analysis::AnalysisError,
+    },
     /// The user asked the work to stop (Ctrl-C, a host's interrupt).
     #[error("interrupted")]
     Interrupted,

@@ -20,6 +20,7 @@
 //! assert!((rows.column("x").unwrap().last().unwrap() + 1.0).abs() < 1e-7);
 //! ```
 
+mod analyses;
 mod derive;
 mod error;
 mod options;
@@ -27,6 +28,7 @@ mod point;
 mod system;
 mod values;
 
+pub use analyses::{equilibria, linearization, Linearized, PointRequest};
 pub use derive::{derive, derive_as, load, read, Budget, Derivation};
 pub use error::Error;
 pub use options::{Integration, MANY_ROWS};

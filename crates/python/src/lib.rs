@@ -1,13 +1,17 @@
 //! The native module `lagrange._lagrange` behind the Python package: every
-//! function takes a model as its file text and name, reads and derives it in
-//! Rust, and returns plain Python data (the package's Python layer wraps it in
-//! classes, NumPy arrays and pandas frames). Simulations and sweeps run with the
-//! GIL released; Ctrl-C stops them after the current step.
+//! function takes a model as its file text and name, goes the road the command
+//! line goes (`pipeline`: the same reading, checks, derivation budget,
+//! right-hand side and operating points), and returns plain Python data (the
+//! package's Python layer wraps it in classes, NumPy arrays and pandas frames).
+//! All the work runs on a thread of its own with the GIL released; Ctrl-C sets
+//! the work's interrupt flag — a derivation, a compiler run, a simulation or a
+//! sweep stops, nothing half-written is left — and raises `KeyboardInterrupt`.
 
 use pyo3::create_exception;
-use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyValueError};
+use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyMemoryError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyBytes, PyDict, PyList};
+use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
@@ -36,6 +40,36 @@ create_exception!(
     "A simulation that stopped early: `.t`, `.state` and the data computed so far in `.partial`."
 );
 
+/// What stopped the work on its thread, turned into a Python exception once
+/// the GIL is held again.
+enum Failure {
+    /// The pipeline's own error.
+    Pipeline(pipeline::Error),
+    /// A bad value given by the caller (`ValueError`).
+    Value(String),
+    /// Memory for the results could not be had (`MemoryError`).
+    Memory(String),
+    /// Anything else (`LagrangeError`).
+    Other(String),
+}
+
+impl From<pipeline::Error> for Failure {
+    fn from(e: pipeline::Error) -> Failure {
+        Failure::Pipeline(e)
+    }
+}
+
+impl From<model::ModelError> for Failure {
+    fn from(e: model::ModelError) -> Failure {
+        Failure::Pipeline(pipeline::Error::Model(Box::new(e)))
+    }
+}
+
+/// Any displayable error as a [`Failure::Other`].
+fn other(e: impl std::fmt::Display) -> Failure {
+    Failure::Other(e.to_string())
+}
+
 /// A model error as a `ModelError` with its place as attributes.
 fn model_error(py: Python<'_>, e: &model::ModelError) -> PyErr {
     let report = format!(
@@ -53,25 +87,104 @@ fn model_error(py: Python<'_>, e: &model::ModelError) -> PyErr {
     err
 }
 
-/// A pipeline error as the Python exception for it.
-fn pipeline_error(py: Python<'_>, e: pipeline::Error) -> PyErr {
-    match e {
-        pipeline::Error::Model(m) => model_error(py, &m),
-        pipeline::Error::Derive { .. } => DerivationError::new_err(e.to_string()),
-        pipeline::Error::Invalid { .. } => PyValueError::new_err(e.to_string()),
-        other => LagrangeError::new_err(other.to_string()),
+/// The Python exception for a failure.
+fn raise(py: Python<'_>, failure: Failure) -> PyErr {
+    match failure {
+        Failure::Pipeline(pipeline::Error::Model(m)) => model_error(py, &m),
+        Failure::Pipeline(e @ pipeline::Error::Derive { .. }) => {
+            DerivationError::new_err(e.to_string())
+        }
+        Failure::Pipeline(e @ pipeline::Error::Invalid { .. }) => {
+            PyValueError::new_err(e.to_string())
+        }
+        Failure::Pipeline(pipeline::Error::Interrupted) => {
+            PyKeyboardInterrupt::new_err("interrupted")
+        }
+        Failure::Pipeline(e) => LagrangeError::new_err(e.to_string()),
+        Failure::Value(m) => PyValueError::new_err(m),
+        Failure::Memory(m) => PyMemoryError::new_err(m),
+        Failure::Other(m) => LagrangeError::new_err(m),
     }
 }
 
-/// Reads and derives a model.
-fn derived(
+/// Runs `work` on a thread of its own with the GIL released, checking for
+/// Ctrl-C every 50 ms; on one, sets the flag `work` was given, waits for it to
+/// stop and raises `KeyboardInterrupt`.
+fn off_gil<T: Send + 'static>(
     py: Python<'_>,
+    work: impl FnOnce(Arc<AtomicBool>) -> Result<T, Failure> + Send + 'static,
+) -> PyResult<T> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let (tx, rx) = std::sync::mpsc::channel();
+    let handle = {
+        let flag = flag.clone();
+        std::thread::spawn(move || {
+            let _ = tx.send(work(flag));
+        })
+    };
+    let mut rx = rx;
+    loop {
+        // the receiver moves into the GIL-free closure and back out
+        let (got, back) = py.detach(move || {
+            let got = rx.recv_timeout(std::time::Duration::from_millis(50));
+            (got, rx)
+        });
+        rx = back;
+        match got {
+            Ok(result) => {
+                let _ = handle.join();
+                return result.map_err(|f| raise(py, f));
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(LagrangeError::new_err(
+                    "the work's thread ended without a result",
+                ));
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+        }
+        if let Err(e) = py.check_signals() {
+            flag.store(true, Ordering::Relaxed);
+            let _ = py.detach(|| handle.join());
+            return Err(if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                e
+            } else {
+                PyKeyboardInterrupt::new_err("interrupted")
+            });
+        }
+    }
+}
+
+/// The budget of symbolic work, stopped by `flag`.
+fn budget(flag: &Arc<AtomicBool>) -> pipeline::Budget {
+    pipeline::Budget {
+        interrupt: Some(flag.clone()),
+        ..Default::default()
+    }
+}
+
+/// Reads and derives a model, stopped by `flag`.
+fn derived(
     text: &str,
     file: &str,
-) -> PyResult<(model::ModelFile, mech::Derivation)> {
-    let mut f = pipeline::read(file, text).map_err(|e| pipeline_error(py, e))?;
-    let d = pipeline::derive(&mut f, &Default::default()).map_err(|e| pipeline_error(py, e))?;
+    flag: &Arc<AtomicBool>,
+) -> Result<(model::ModelFile, mech::Derivation), Failure> {
+    let mut f = pipeline::read(file, text)?;
+    let d = pipeline::derive(&mut f, &budget(flag))?;
     Ok((f, d))
+}
+
+/// A document in every format, by the format's name (`text`, `latex`,
+/// `markdown`, `json`, `html`).
+fn formats(cx: &mut sym::Context, doc: &report::Document) -> BTreeMap<String, String> {
+    report::FORMATS
+        .into_iter()
+        .map(|format| {
+            (
+                format.name().to_string(),
+                report::render_document(cx, doc, format),
+            )
+        })
+        .collect()
 }
 
 /// `read(text, file)`: the model's names (coordinates, rates, parameters with
@@ -107,44 +220,33 @@ fn read<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<'py, PyD
 /// constrained model too, as `derive --eliminate` / `--independent` give them.
 #[pyfunction]
 #[pyo3(signature = (text, file, independent=None))]
-fn derive<'py>(
-    py: Python<'py>,
+fn derive(
+    py: Python<'_>,
     text: &str,
     file: &str,
     independent: Option<Vec<String>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (mut f, mut d) = derived(py, text, file)?;
-    if let Some(names) = independent {
-        let mut chosen = Vec::new();
-        for name in &names {
-            let i = f
-                .model
-                .coordinates
-                .iter()
-                .position(|c| f.model.cx.symbol(c.symbol).name == *name)
-                .ok_or_else(|| PyValueError::new_err(format!("`{name}` is not a coordinate")))?;
-            chosen.push(i);
+) -> PyResult<BTreeMap<String, String>> {
+    let (text, file) = (text.to_string(), file.to_string());
+    off_gil(py, move |flag| {
+        let (mut f, mut d) = derived(&text, &file, &flag)?;
+        if let Some(names) = independent {
+            let mut chosen = Vec::new();
+            for name in &names {
+                let i = f
+                    .model
+                    .coordinates
+                    .iter()
+                    .position(|c| f.model.cx.symbol(c.symbol).name == *name)
+                    .ok_or_else(|| Failure::Value(format!("`{name}` is not a coordinate")))?;
+                chosen.push(i);
+            }
+            let chosen = (!chosen.is_empty()).then_some(chosen);
+            mech::constraints::eliminate_dependent(&mut f.model, &mut d, chosen.as_deref())
+                .map_err(other)?;
         }
-        let chosen = (!chosen.is_empty()).then_some(chosen);
-        mech::constraints::eliminate_dependent(&mut f.model, &mut d, chosen.as_deref())
-            .map_err(|e| DerivationError::new_err(e.to_string()))?;
-    }
-    let doc = report::document(&mut f.model, &d);
-    formats(py, &mut f.model.cx, &doc)
-}
-
-/// A document in every format, by the format's name (`text`, `latex`,
-/// `markdown`, `json`, `html`).
-fn formats<'py>(
-    py: Python<'py>,
-    cx: &mut sym::Context,
-    doc: &report::Document,
-) -> PyResult<Bound<'py, PyDict>> {
-    let out = PyDict::new(py);
-    for format in report::FORMATS {
-        out.set_item(format.name(), report::render_document(cx, doc, format))?;
-    }
-    Ok(out)
+        let doc = report::document(&mut f.model, &d);
+        Ok(formats(&mut f.model.cx, &doc))
+    })
 }
 
 /// `check(text, file, given, samples)`: `lagrange check` in every format
@@ -153,57 +255,56 @@ fn formats<'py>(
 /// `given = (path, text)` a hand derivation step by step.
 #[pyfunction]
 #[pyo3(signature = (text, file, given=None, samples=32))]
-fn check<'py>(
-    py: Python<'py>,
+fn check(
+    py: Python<'_>,
     text: &str,
     file: &str,
     given: Option<(String, String)>,
     samples: usize,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (mut f, d) = derived(py, text, file)?;
-    let hand = match given {
-        Some((path, hand_text)) => {
-            let hand = f
-                .read_hand(&path, &hand_text)
-                .map_err(|e| model_error(py, &e))?;
-            let results = mech::verify::verify(&mut f.model, &d, &hand.steps);
-            Some((hand, results))
-        }
-        None => None,
-    };
-    let r = mech::check(&mut f.model, &d, &Default::default());
-    let definite = if d.frictions.is_empty() {
-        let p = sim::definiteness(&mut f.model, &d, samples)
-            .map_err(|e| LagrangeError::new_err(e.to_string()))?;
-        Some(report::check::Definite {
-            positive: p.positive,
-            checked: p.checked,
-            undefined: p.undefined,
-            radius: p.radius,
-        })
-    } else {
-        None
-    };
-    let derived_dimensions = mech::dimensions::derivation_dimensions(&f.model, &d);
-    let doc = report::check::document(&report::check::Checked {
-        file: &f,
-        report: &r,
-        definite,
-        derived_dimensions: &derived_dimensions,
-        hand: hand.as_ref(),
-    });
-    formats(py, &mut f.model.cx, &doc)
+) -> PyResult<BTreeMap<String, String>> {
+    let (text, file) = (text.to_string(), file.to_string());
+    off_gil(py, move |flag| {
+        let (mut f, d) = derived(&text, &file, &flag)?;
+        let hand = match given {
+            Some((path, hand_text)) => {
+                let hand = f.read_hand(&path, &hand_text)?;
+                let results = mech::verify::verify(&mut f.model, &d, &hand.steps);
+                Some((hand, results))
+            }
+            None => None,
+        };
+        let r = mech::check(&mut f.model, &d, &Default::default());
+        let definite = if d.frictions.is_empty() {
+            let p = sim::definiteness(&mut f.model, &d, samples).map_err(other)?;
+            Some(report::check::Definite {
+                positive: p.positive,
+                checked: p.checked,
+                undefined: p.undefined,
+                radius: p.radius,
+            })
+        } else {
+            None
+        };
+        let derived_dimensions = mech::dimensions::derivation_dimensions(&f.model, &d);
+        let doc = report::check::document(&report::check::Checked {
+            file: &f,
+            report: &r,
+            definite,
+            derived_dimensions: &derived_dimensions,
+            hand: hand.as_ref(),
+        });
+        Ok(formats(&mut f.model.cx, &doc))
+    })
 }
 
 /// Integration options from the keyword arguments, checked as the CLI checks them.
-fn options(
-    py: Python<'_>,
+fn integration(
     t_end: f64,
     dt_out: f64,
     rtol: f64,
     atol: f64,
     method: &str,
-) -> PyResult<sim::Options> {
+) -> pipeline::Integration {
     pipeline::Integration {
         t_end,
         dt_out,
@@ -211,68 +312,63 @@ fn options(
         atol,
         method: method.to_string(),
     }
-    .options()
-    .map_err(|e| pipeline_error(py, e))
 }
 
-/// Runs `work` on a thread of its own with the GIL released, checking for
-/// Ctrl-C every 50 ms; on one, sets the interrupt flag, waits for the run to
-/// stop and raises `KeyboardInterrupt`.
-fn interruptible<T: Send + 'static>(
-    py: Python<'_>,
-    flag: Arc<AtomicBool>,
-    work: impl FnOnce() -> T + Send + 'static,
-) -> PyResult<T> {
-    let (tx, rx) = std::sync::mpsc::channel();
-    let handle = std::thread::spawn(move || {
-        let _ = tx.send(work());
-    });
-    let mut rx = rx;
-    loop {
-        // the receiver moves into the GIL-free closure and back out
-        let (got, back) = py.detach(move || {
-            let got = rx.recv_timeout(std::time::Duration::from_millis(50));
-            (got, rx)
-        });
-        rx = back;
-        match got {
-            Ok(v) => {
-                let _ = handle.join();
-                return Ok(v);
-            }
-            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
-                return Err(LagrangeError::new_err(
-                    "the run's thread ended without a result",
-                ));
-            }
-            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+/// The machine code a run asks for, by name.
+fn backend(name: &str) -> Result<pipeline::Backend, Failure> {
+    match name {
+        "interpreter" => Ok(pipeline::Backend::Interpreter),
+        "jit" => Ok(pipeline::Backend::Jit),
+        "native" => Ok(pipeline::Backend::Native),
+        other => Err(Failure::Value(format!(
+            "backend `{other}`: use interpreter, jit or native"
+        ))),
+    }
+}
+
+/// The samples of a run as one flat array, row after row, grown with
+/// `try_reserve`: a run too long for memory stops with the rows it has.
+#[derive(Default)]
+struct FlatRows {
+    columns: Vec<String>,
+    data: Vec<f64>,
+    out_of_memory: bool,
+}
+
+impl sim::Sink for FlatRows {
+    fn header(&mut self, columns: &[String]) -> Result<(), String> {
+        self.columns = columns.to_vec();
+        Ok(())
+    }
+
+    fn row(&mut self, values: &[f64]) -> Result<(), String> {
+        if self.data.try_reserve(values.len()).is_err() {
+            self.out_of_memory = true;
+            return Err("no memory left for the samples".into());
         }
-        if let Err(e) = py.check_signals() {
-            flag.store(true, Ordering::Relaxed);
-            let _ = py.detach(|| handle.join());
-            return Err(if e.is_instance_of::<PyKeyboardInterrupt>(py) {
-                e
-            } else {
-                PyKeyboardInterrupt::new_err("interrupted")
-            });
-        }
+        self.data.extend_from_slice(values);
+        Ok(())
     }
 }
 
 /// What a simulation run sends back from its thread.
 struct Simulated {
-    columns: Vec<String>,
-    rows: Vec<Vec<f64>>,
+    rows: FlatRows,
     error: Option<(String, f64, Vec<f64>)>,
-    summary: (u64, u64, u64, f64, f64),
+    stats: sim::Stats,
+    energy: f64,
+    t_reached: f64,
+    backend: String,
 }
 
-/// `simulate(text, file, t_end, dt_out, rtol, atol, method, set, init, inputs)`:
-/// `(columns, rows, summary)`; raises `SimulationError` (with `.t`, `.state` and
-/// `.partial = (columns, rows)`) when the run stops early.
+/// `simulate(text, file, t_end, dt_out, rtol, atol, method, set, init, inputs,
+/// backend)`: `{columns, data, summary}` with `data` the samples as native f64
+/// bytes, row after row; raises `SimulationError` (with `.t`, `.state` and
+/// `.partial`, the same dict) when the run stops early, `MemoryError` when its
+/// samples do not fit in memory.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (text, file, t_end, dt_out, rtol, atol, method, set, init, inputs))]
+#[pyo3(signature = (text, file, t_end, dt_out, rtol, atol, method, set, init, inputs, backend="interpreter"))]
 fn simulate<'py>(
     py: Python<'py>,
     text: &str,
@@ -285,58 +381,86 @@ fn simulate<'py>(
     set: Vec<(String, f64)>,
     init: Vec<(String, f64)>,
     inputs: Vec<(String, String)>,
+    backend: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut opts = options(py, t_end, dt_out, rtol, atol, method)?;
-    let flag = Arc::new(AtomicBool::new(false));
-    opts.interrupt = Some(flag.clone());
+    let integration = integration(t_end, dt_out, rtol, atol, method);
+    let mut opts = integration
+        .options()
+        .map_err(|e| raise(py, Failure::Pipeline(e)))?;
+    if let Some(warning) = integration.rows_warning() {
+        let category = py.get_type::<pyo3::exceptions::PyResourceWarning>();
+        PyErr::warn(
+            py,
+            &category,
+            &std::ffi::CString::new(warning).unwrap_or_default(),
+            1,
+        )?;
+    }
+    let machine = self::backend(backend).map_err(|f| raise(py, f))?;
     let (text, file) = (text.to_string(), file.to_string());
-    let result = interruptible(py, flag, move || -> Result<Simulated, pipeline::Error> {
+    let result = off_gil(py, move |flag| {
+        opts.interrupt = Some(flag.clone());
         // the road `lagrange simulate` takes: the same checks, the same system
         let mut f = pipeline::read(&file, &text)?;
         let request = pipeline::Request {
             values: pipeline::Values { set, init, inputs },
+            budget: budget(&flag),
             ..Default::default()
         };
         let mut sys = pipeline::system(&mut f, &request)?.system;
-        let mut sink = sim::VecSink::default();
+        let backend = pipeline::use_backend(&mut sys, machine, Some(&flag));
+        if flag.load(Ordering::Relaxed) {
+            return Err(Failure::Pipeline(pipeline::Error::Interrupted));
+        }
+        let mut rows = FlatRows::default();
         let n = f.model.coordinates.len();
-        let (summary, error) = match sim::simulate(&mut sys, &opts, &mut sink) {
+        let (summary, error) = match sim::simulate(&mut sys, &opts, &mut rows) {
             Ok(s) => (s, None),
             Err(failure) => {
                 let t = failure.summary.t_reached;
-                let state = sink
-                    .rows
-                    .last()
-                    .map(|r| r[1..1 + 2 * n].to_vec())
+                let width = rows.columns.len().max(1);
+                let last = rows.data.len().saturating_sub(width);
+                let state = rows.data[last..]
+                    .get(1..1 + 2 * n)
+                    .map(<[f64]>::to_vec)
                     .unwrap_or_default();
-                let s = failure.summary.clone();
-                (s, Some((failure.error.to_string(), t, state)))
+                if rows.out_of_memory {
+                    return Err(Failure::Memory(format!(
+                        "the samples of the run no longer fit in memory at t = {t}: raise dt_out or shorten t_end"
+                    )));
+                }
+                (
+                    failure.summary.clone(),
+                    Some((failure.error.to_string(), t, state)),
+                )
             }
         };
         Ok(Simulated {
-            columns: sink.columns,
-            rows: sink.rows,
+            rows,
             error,
-            summary: (
-                summary.stats.steps,
-                summary.stats.rejected,
-                summary.stats.evaluations,
-                summary.max_energy_balance_error,
-                summary.t_reached,
-            ),
+            stats: summary.stats,
+            energy: summary.max_energy_balance_error,
+            t_reached: summary.t_reached,
+            backend,
         })
-    })?
-    .map_err(|e| pipeline_error(py, e))?;
+    })?;
+    let data = &result.rows.data;
+    let bytes = PyBytes::new_with(py, data.len() * 8, |buf| {
+        for (chunk, x) in buf.chunks_exact_mut(8).zip(data) {
+            chunk.copy_from_slice(&x.to_ne_bytes());
+        }
+        Ok(())
+    })?;
     let out = PyDict::new(py);
-    out.set_item("columns", result.columns.clone())?;
-    out.set_item("rows", result.rows.clone())?;
-    let (steps, rejected, evaluations, energy, t_reached) = result.summary;
+    out.set_item("columns", result.rows.columns.clone())?;
+    out.set_item("data", bytes)?;
     let summary = PyDict::new(py);
-    summary.set_item("steps", steps)?;
-    summary.set_item("rejected", rejected)?;
-    summary.set_item("evaluations", evaluations)?;
-    summary.set_item("max_energy_balance_error", energy)?;
-    summary.set_item("t_reached", t_reached)?;
+    summary.set_item("steps", result.stats.steps)?;
+    summary.set_item("rejected", result.stats.rejected)?;
+    summary.set_item("evaluations", result.stats.evaluations)?;
+    summary.set_item("max_energy_balance_error", result.energy)?;
+    summary.set_item("t_reached", result.t_reached)?;
+    summary.set_item("backend", result.backend)?;
     out.set_item("summary", summary)?;
     if let Some((message, t, state)) = result.error {
         let err = SimulationError::new_err(message);
@@ -367,41 +491,43 @@ fn sweep_runs<'py>(
     atol: f64,
     method: &str,
 ) -> PyResult<Bound<'py, PyList>> {
-    let mut opts = options(py, t_end, dt_out, rtol, atol, method)?;
-    // the grid's axes from the runs (each run assigns the same names)
-    let mut names = swept;
-    for n in sweep::Runs::names(&runs) {
-        if !names.contains(&n) {
-            names.push(n);
+    let mut opts = integration(t_end, dt_out, rtol, atol, method)
+        .options()
+        .map_err(|e| raise(py, Failure::Pipeline(e)))?;
+    let (text, file) = (text.to_string(), file.to_string());
+    let outcomes = off_gil(py, move |flag| {
+        // the grid's axes from the runs (each run assigns the same names)
+        let mut names = swept;
+        for n in sweep::Runs::names(&runs) {
+            if !names.contains(&n) {
+                names.push(n);
+            }
         }
-    }
-    let mut f = pipeline::read(file, text).map_err(|e| pipeline_error(py, e))?;
-    let free: Vec<String> = names
-        .iter()
-        .filter(|n| {
-            f.model
-                .parameters
-                .iter()
-                .any(|p| f.model.cx.symbol(p.symbol).name == **n)
-        })
-        .cloned()
-        .collect();
-    let request = pipeline::Request {
-        free,
-        ..Default::default()
-    };
-    let compiled = pipeline::system(&mut f, &request)
-        .map_err(|e| pipeline_error(py, e))?
-        .system
-        .compiled()
-        .clone();
-    if let Some(e) = sweep::unknown_name(&compiled, &runs) {
-        return Err(PyValueError::new_err(e));
-    }
-    let flag = Arc::new(AtomicBool::new(false));
-    opts.interrupt = Some(flag.clone());
-    let outcomes = interruptible(py, flag, move || {
-        sweep::run(&compiled, &runs, &opts, &|_| {})
+        let mut f = pipeline::read(&file, &text)?;
+        let free: Vec<String> = names
+            .iter()
+            .filter(|n| {
+                f.model
+                    .parameters
+                    .iter()
+                    .any(|p| f.model.cx.symbol(p.symbol).name == **n)
+            })
+            .cloned()
+            .collect();
+        let request = pipeline::Request {
+            free,
+            budget: budget(&flag),
+            ..Default::default()
+        };
+        let compiled = pipeline::system(&mut f, &request)?
+            .system
+            .compiled()
+            .clone();
+        if let Some(e) = sweep::unknown_name(&compiled, &runs) {
+            return Err(Failure::Value(e));
+        }
+        opts.interrupt = Some(flag);
+        Ok(sweep::run(&compiled, &runs, &opts, &|_| {}))
     })?;
     let out = PyList::empty(py);
     for o in outcomes {
@@ -422,163 +548,103 @@ fn sweep_runs<'py>(
 /// `codegen(text, file, lang)`: `{file name: text}` of the generated module.
 #[pyfunction]
 #[pyo3(name = "codegen")]
-fn generate_code<'py>(
-    py: Python<'py>,
+fn generate_code(
+    py: Python<'_>,
     text: &str,
     file: &str,
     lang: &str,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<BTreeMap<String, String>> {
     let language = ::codegen::Language::from_name(lang).ok_or_else(|| {
         PyValueError::new_err(format!(
             "unknown language `{lang}`: use c, rust, python, julia or matlab"
         ))
     })?;
-    let (mut f, d) = derived(py, text, file)?;
-    let files = ::codegen::generate(&mut f.model, &d, language)
-        .map_err(|e| LagrangeError::new_err(e.to_string()))?;
-    let out = PyDict::new(py);
-    for file in files {
-        out.set_item(file.name, file.text)?;
-    }
-    Ok(out)
+    let (text, file) = (text.to_string(), file.to_string());
+    off_gil(py, move |flag| {
+        let (mut f, d) = derived(&text, &file, &flag)?;
+        let files = ::codegen::generate(&mut f.model, &d, language).map_err(other)?;
+        Ok(files.into_iter().map(|f| (f.name, f.text)).collect())
+    })
 }
 
-/// The parameter values (the model's, with `set` overriding) and the point at
-/// rest at q = 0 with the inputs held at `inputs` (constants), as the CLI's
-/// `--set` and `--input` give them.
-fn values_and_point(
-    py: Python<'_>,
-    f: &mut model::ModelFile,
-    set: &[(String, f64)],
-    inputs: &[(String, String)],
-) -> PyResult<(std::collections::HashMap<sym::SymId, f64>, analysis::Point)> {
-    let mut overrides = Vec::new();
-    for (k, v) in set {
-        let p = f
-            .model
-            .parameters
-            .iter()
-            .find(|p| f.model.cx.symbol(p.symbol).name == *k)
-            .ok_or_else(|| {
-                PyValueError::new_err(format!("`{k}` is not a parameter of the model"))
-            })?;
-        if !v.is_finite() {
-            return Err(PyValueError::new_err(format!(
-                "set: `{k}` = {v}: a parameter's value must be a finite number"
-            )));
-        }
-        overrides.push((p.symbol, f.model.in_si(p.symbol, *v)));
-    }
-    let values = f.model.parameter_values(&overrides);
-    if let Some(broken) = f.model.broken_rule(&values) {
-        return Err(model_error(py, &f.rule_error(&broken, "given in set=")));
-    }
-    let n = f.model.coordinates.len();
-    let zero = f.model.cx.zero();
-    let mut point = analysis::Point::at_rest(&mut f.model, vec![zero; n]);
-    for (k, v) in inputs {
-        let e = f.input_definition(k, v).map_err(PyValueError::new_err)?;
-        let i = f
-            .model
-            .inputs
-            .iter()
-            .position(|i| f.model.cx.symbol(i.symbol).name == *k)
-            .ok_or_else(|| PyValueError::new_err(format!("`{k}` is not an input")))?;
-        point.u[i] = e;
-    }
-    Ok((values, point))
-}
-
-/// `linearize(text, file, about, set, inputs, outputs)`: `lagrange
-/// linearize` in every format (`json` is what `--format json` writes; about: `[(coordinate or rate, value)]`;
-/// empty: the equilibrium nearest the initial configuration).
+/// `linearize(text, file, about, set, inputs, outputs, time)`: `lagrange
+/// linearize` in every format (`json` is what `--format json` writes; about:
+/// `[(coordinate or rate, value)]`; empty: the equilibrium nearest the initial
+/// configuration).
 #[pyfunction]
-fn linearize<'py>(
-    py: Python<'py>,
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (text, file, about, set, inputs, outputs, time=0.0))]
+fn linearize(
+    py: Python<'_>,
     text: &str,
     file: &str,
     about: Vec<(String, String)>,
     set: Vec<(String, f64)>,
     inputs: Vec<(String, String)>,
     outputs: Vec<(String, String)>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (mut f, d) = derived(py, text, file)?;
-    let fail = |e: analysis::AnalysisError| LagrangeError::new_err(e.to_string());
-    analysis::linearizable(&d).map_err(fail)?;
-    let (values, mut point) = values_and_point(py, &mut f, &set, &inputs)?;
-    if about.is_empty() {
-        let options = analysis::Options {
-            ranges: Vec::new(),
-            starts: 0,
-        };
-        let eq = analysis::equilibria(&mut f.model, &d, &point, &values, &options).map_err(fail)?;
-        let e = eq.first().ok_or_else(|| {
-            LagrangeError::new_err("no equilibrium near the initial configuration: give `about`")
-        })?;
-        point.q = e.exact.clone();
-    }
-    for (k, v) in &about {
-        let (i, rate, e) = f
-            .state_value(k, v)
-            .map_err(|e| PyValueError::new_err(format!("about: {e}")))?;
-        if rate {
-            point.qd[i] = e;
-        } else {
-            point.q[i] = e;
-        }
-    }
-    let mut outs = Vec::new();
-    for (name, expr) in &outputs {
-        let e = f
-            .motion_expression(&format!("output {name}"), expr)
-            .map_err(PyValueError::new_err)?;
-        outs.push((name.clone(), e));
-    }
-    let lin = analysis::linearize(&mut f.model, &d, &point, &outs, &values).map_err(fail)?;
-    let modes = analysis::modes(&lin);
-    let doc = analysis::linearization_document(&mut f.model, &lin, &modes);
-    formats(py, &mut f.model.cx, &doc)
+    time: f64,
+) -> PyResult<BTreeMap<String, String>> {
+    let (text, file) = (text.to_string(), file.to_string());
+    off_gil(py, move |flag| {
+        let (mut f, d) = derived(&text, &file, &flag)?;
+        let at = pipeline::PointRequest { set, inputs, time };
+        let about = (!about.is_empty()).then_some(about.as_slice());
+        let lin = pipeline::linearization(&mut f, &d, &at, about, &outputs)?;
+        let doc = analysis::linearization_document(&mut f.model, &lin.linearization, &lin.modes);
+        Ok(formats(&mut f.model.cx, &doc))
+    })
 }
 
-/// `equilibria(text, file, set, inputs, starts)`: `lagrange equilibria` in
-/// every format (`json` is what `--format json` writes).
+/// `equilibria(text, file, set, inputs, starts, ranges, time)`: `lagrange
+/// equilibria` in every format (`json` is what `--format json` writes);
+/// `ranges`: `[(coordinate, low, high)]` in the coordinates' declared units.
 #[pyfunction]
-fn equilibria<'py>(
-    py: Python<'py>,
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (text, file, set, inputs, starts, ranges=Vec::new(), time=0.0))]
+fn equilibria(
+    py: Python<'_>,
     text: &str,
     file: &str,
     set: Vec<(String, f64)>,
     inputs: Vec<(String, String)>,
     starts: usize,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (mut f, d) = derived(py, text, file)?;
-    let fail = |e: analysis::AnalysisError| LagrangeError::new_err(e.to_string());
-    analysis::linearizable(&d).map_err(fail)?;
-    let (values, point) = values_and_point(py, &mut f, &set, &inputs)?;
-    let options = analysis::Options {
-        ranges: Vec::new(),
-        starts,
-    };
-    let found = analysis::equilibria(&mut f.model, &d, &point, &values, &options).map_err(fail)?;
-    let doc = analysis::equilibria_document(&mut f.model, &found);
-    formats(py, &mut f.model.cx, &doc)
+    ranges: Vec<(String, f64, f64)>,
+    time: f64,
+) -> PyResult<BTreeMap<String, String>> {
+    let (text, file) = (text.to_string(), file.to_string());
+    off_gil(py, move |flag| {
+        let (mut f, d) = derived(&text, &file, &flag)?;
+        let at = pipeline::PointRequest { set, inputs, time };
+        let found = pipeline::equilibria(&mut f, &d, &at, &ranges, starts)?;
+        let doc = analysis::equilibria_document(&mut f.model, &found);
+        Ok(formats(&mut f.model.cx, &doc))
+    })
 }
 
 /// `fmu(text, file, path, cc)`: builds the FMU `lagrange fmu` builds, at `path`.
 #[pyfunction]
 fn fmu(py: Python<'_>, text: &str, file: &str, path: &str, cc: &str) -> PyResult<usize> {
-    let fail = |e: &dyn std::fmt::Display| LagrangeError::new_err(e.to_string());
     // the CLI's checks (never the model, a hard link to it included; never a
     // directory; never into a missing one), before any work
-    let out = std::path::Path::new(path);
-    ::codegen::check_fmu_path(std::path::Path::new(file), "path", out).map_err(|e| fail(&e))?;
-    let (mut f, d) = derived(py, text, file)?;
-    let sys = ::codegen::system(&mut f.model, &d).map_err(|e| fail(&e))?;
-    let work = tempfile::tempdir().map_err(|e| fail(&e))?;
-    let bytes = ::codegen::build_fmu(&sys, cc, work.path(), None).map_err(|e| fail(&e))?;
-    // whole or not at all, through a temporary file renamed over `path`
-    ::codegen::replace_file(out, &bytes).map_err(|e| fail(&e))?;
-    Ok(bytes.len())
+    let out = std::path::PathBuf::from(path);
+    ::codegen::check_fmu_path(std::path::Path::new(file), "path", &out)
+        .map_err(|e| LagrangeError::new_err(e.to_string()))?;
+    let (text, file, cc) = (text.to_string(), file.to_string(), cc.to_string());
+    off_gil(py, move |flag| {
+        let (mut f, d) = derived(&text, &file, &flag)?;
+        let sys = ::codegen::system(&mut f.model, &d).map_err(other)?;
+        let work = tempfile::tempdir().map_err(other)?;
+        let bytes =
+            ::codegen::build_fmu(&sys, &cc, work.path(), Some(&flag)).map_err(|e| match e {
+                ::codegen::CodegenError::Interrupted => {
+                    Failure::Pipeline(pipeline::Error::Interrupted)
+                }
+                e => other(e),
+            })?;
+        // whole or not at all, through a temporary file renamed over `path`
+        ::codegen::replace_file(&out, &bytes).map_err(other)?;
+        Ok(bytes.len())
+    })
 }
 
 /// `example_chain(links)`: the model file `lagrange example chain --links N` writes.

@@ -409,3 +409,116 @@ def test_the_derivation_has_every_format_too():
     for fmt in ["text", "latex", "markdown"]:
         assert getattr(d, fmt) == cli("derive", example("cart_pendulum"), "--format", fmt).stdout
     assert "<math display=\"block\">" in d.html
+
+
+def test_every_backend_gives_the_interpreters_numbers():
+    m = lagrange.Model.from_file(example("double_pendulum"))
+    base = m.simulate(2.0, dt_out=0.1)
+    assert base.summary["backend"] == "interpreted"
+    for backend in ("jit", "native"):
+        run = m.simulate(2.0, dt_out=0.1, backend=backend)
+        assert "compiled" in run.summary["backend"], run.summary["backend"]
+        for c in base.columns:
+            # the same operations in another order of rounding at most
+            assert np.allclose(run[c], base[c], rtol=1e-9, atol=1e-12), (backend, c)
+    with pytest.raises(ValueError) as info:
+        m.simulate(1.0, backend="gpu")
+    assert "use interpreter, jit or native" in str(info.value)
+
+
+def test_ctrl_c_during_a_native_build_stops_it_and_leaves_no_files(tmp_path):
+    # a "compiler" that takes a minute: the interrupt must kill it
+    slow = tmp_path / "slowcc"
+    slow.write_text("#!/bin/sh\nsleep 60\n")
+    slow.chmod(0o755)
+    work = tmp_path / "tmp"
+    work.mkdir()
+    script = textwrap.dedent(f"""
+        import lagrange
+        m = lagrange.Model.from_file({example('double_pendulum')!r})
+        print('started', flush=True)
+        try:
+            m.simulate(1.0, backend='native')
+        except KeyboardInterrupt:
+            print('interrupted', flush=True)
+    """)
+    env = dict(os.environ, CC=str(slow), TMPDIR=str(work))
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=env)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(1.5)
+    started = time.time()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
+    assert "interrupted" in out
+    assert time.time() - started < 5
+    assert list(work.iterdir()) == [], "the build left files behind"
+
+
+def test_ctrl_c_stops_a_long_derivation():
+    script = textwrap.dedent("""
+        import lagrange
+        m = lagrange.Model.chain(40)
+        print('started', flush=True)
+        try:
+            m.derive()  # dense Lagrange equations of 40 links: half a minute of symbolic work
+            print('finished', flush=True)
+        except KeyboardInterrupt:
+            print('interrupted', flush=True)
+    """)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(0.5)
+    started = time.time()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=60)
+    assert "interrupted" in out, out
+    assert time.time() - started < 5
+
+
+def test_a_run_of_too_many_samples_warns_before_it_starts():
+    import warnings
+
+    m = lagrange.Model.from_file(example("cart_pendulum"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ResourceWarning) as info:
+            m.simulate(1e9, dt_out=1.0)  # 10⁹ rows
+    assert "rows" in str(info.value), str(info.value)
+
+
+def test_equilibria_ranges_and_time_are_the_clis():
+    import json
+
+    m = lagrange.Model.from_file(example("cart_pendulum"))
+    found = m.equilibria(ranges={"X": (-1, 1)}, starts=32)
+    theirs = json.loads(
+        cli("equilibria", example("cart_pendulum"), "--range", "X=-1:1", "--starts", "32", "--format", "json").stdout
+    )["equilibria"]
+    assert found == theirs
+    for bad, message in (({"X": (1, -1)}, "LOW must be below HIGH"), ({"Y": (0, 1)}, "`Y` is not a coordinate"),
+                         ({"X_dot": (0, 1)}, "is a rate")):
+        with pytest.raises(ValueError) as info:
+            m.equilibria(ranges=bad)
+        assert message in str(info.value), str(info.value)
+    lin = m.linearize(about={"X": 0, "theta": 0}, time=2.0)
+    theirs = json.loads(cli("linearize", example("cart_pendulum"), "--about", "X=0,theta=0", "--time", "2",
+                            "--format", "json").stdout)
+    assert lin.json == theirs
+
+
+def test_samples_that_do_not_fit_in_memory_raise_memory_error():
+    # 1 GiB of address space; 10⁸ rows of 5 columns would need 4 GB
+    script = textwrap.dedent(f"""
+        import resource, warnings
+        resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
+        import lagrange
+        warnings.simplefilter("ignore")
+        m = lagrange.Model.from_file({example('cart_pendulum')!r})
+        try:
+            m.simulate(1e4, dt_out=1e-4)
+            print("finished")
+        except MemoryError as e:
+            print("memory:", e)
+    """)
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert out.stdout.startswith("memory: the samples of the run no longer fit in memory at t = "), (out.stdout, out.stderr)

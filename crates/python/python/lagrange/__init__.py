@@ -115,6 +115,7 @@ class Model:
         method: str = "dopri5",
         rtol: float = 1e-8,
         atol: float = 1e-10,
+        backend: str = "interpreter",
     ) -> "SimulationResult":
         """Integrates from the initial state to ``t_end``, sampling every ``dt_out``.
 
@@ -122,7 +123,12 @@ class Model:
         ``inputs`` defines inputs as expressions of ``t``. The GIL is released
         while integrating; Ctrl-C stops the run. A run that stops early raises
         :class:`SimulationError` with ``.t``, ``.state`` and the samples so far
-        in ``.partial`` (a :class:`SimulationResult`).
+        in ``.partial`` (a :class:`SimulationResult`); samples that no longer
+        fit in memory raise :class:`MemoryError`, and a run asked for more than
+        10⁷ samples warns first (:class:`ResourceWarning`). ``backend`` is
+        ``"interpreter"``, ``"jit"`` (Cranelift, in-process) or ``"native"`` (the
+        system C compiler, falling back to the JIT), as ``--jit`` and
+        ``--native`` choose; what was used is in ``summary["backend"]``.
         """
         try:
             out = _lagrange.simulate(
@@ -136,6 +142,7 @@ class Model:
                 _pairs(set),
                 _pairs(init),
                 [(k, str(v)) for k, v in (inputs or {}).items()],
+                backend,
             )
         except SimulationError as e:
             e.partial = SimulationResult(e.partial)
@@ -160,12 +167,14 @@ class Model:
         set: Mapping[str, float] | None = None,
         inputs: Mapping[str, Any] | None = None,
         outputs: Mapping[str, str] | None = None,
+        time: float = 0.0,
     ) -> "Linearization":
         """M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu about ``about`` (coordinates and rates,
         values or expressions such as ``"pi"``; default: the equilibrium nearest
         the initial configuration), the state space A, B, C, D (``outputs``:
         name -> expression; default the coordinates) and the modes, in every
-        format of ``lagrange linearize``."""
+        format of ``lagrange linearize``; time-dependent terms are taken at
+        ``time``."""
         raw = _lagrange.linearize(
             self.text,
             self.file,
@@ -173,6 +182,7 @@ class Model:
             _pairs(set),
             [(k, str(v)) for k, v in (inputs or {}).items()],
             [(k, str(v)) for k, v in (outputs or {}).items()],
+            float(time),
         )
         return Linearization(raw)
 
@@ -181,12 +191,22 @@ class Model:
         set: Mapping[str, float] | None = None,
         inputs: Mapping[str, Any] | None = None,
         starts: int = 256,
+        ranges: Mapping[str, tuple[float, float]] | None = None,
+        time: float = 0.0,
     ) -> "Equilibria":
         """Every equilibrium found from ``starts`` starting points, each with
         ``q``, ``exact`` (strings), ``stability`` and ``modes``: a list, with
-        the report of ``lagrange equilibria`` in every format beside."""
+        the report of ``lagrange equilibria`` in every format beside.
+        ``ranges`` searches coordinates over ``(low, high)`` in their declared
+        units, as ``--range`` does."""
         raw = _lagrange.equilibria(
-            self.text, self.file, _pairs(set), [(k, str(v)) for k, v in (inputs or {}).items()], int(starts)
+            self.text,
+            self.file,
+            _pairs(set),
+            [(k, str(v)) for k, v in (inputs or {}).items()],
+            int(starts),
+            [(str(k), float(lo), float(hi)) for k, (lo, hi) in (ranges or {}).items()],
+            float(time),
         )
         return Equilibria(raw)
 
@@ -439,7 +459,8 @@ class SimulationResult:
 
     def __init__(self, raw: Mapping[str, Any]) -> None:
         self.columns: list[str] = list(raw["columns"])
-        rows = np.asarray(raw["rows"], dtype=float).reshape(-1, len(self.columns))
+        # the samples arrive as one flat buffer of native f64, row after row
+        rows = np.frombuffer(raw["data"], dtype=np.float64).reshape(-1, max(len(self.columns), 1))
         #: Every column, by name.
         self.data: dict[str, np.ndarray] = {c: rows[:, i].copy() for i, c in enumerate(self.columns)}
         #: Steps, rejections, evaluations, the energy balance error, the time reached.

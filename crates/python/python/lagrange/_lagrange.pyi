@@ -21,7 +21,7 @@ class SimulationError(LagrangeError):
 
 def read(text: str, file: str) -> dict[str, Any]: ...
 def derive(text: str, file: str, independent: list[str] | None = None) -> dict[str, str]: ...
-def check(text: str, file: str, given: tuple[str, str] | None = None, samples: int = 32) -> str: ...
+def check(text: str, file: str, given: tuple[str, str] | None = None, samples: int = 32) -> dict[str, str]: ...
 def simulate(
     text: str,
     file: str,
@@ -33,6 +33,7 @@ def simulate(
     set: list[tuple[str, float]],
     init: list[tuple[str, float]],
     inputs: list[tuple[str, str]],
+    backend: str = "interpreter",
 ) -> dict[str, Any]: ...
 def sweep_runs(
     text: str,
@@ -53,9 +54,16 @@ def linearize(
     set: list[tuple[str, float]],
     inputs: list[tuple[str, str]],
     outputs: list[tuple[str, str]],
-) -> str: ...
+    time: float = 0.0,
+) -> dict[str, str]: ...
 def equilibria(
-    text: str, file: str, set: list[tuple[str, float]], inputs: list[tuple[str, str]], starts: int
-) -> str: ...
+    text: str,
+    file: str,
+    set: list[tuple[str, float]],
+    inputs: list[tuple[str, str]],
+    starts: int,
+    ranges: list[tuple[str, float, float]] = [],
+    time: float = 0.0,
+) -> dict[str, str]: ...
 def fmu(text: str, file: str, path: str, cc: str) -> int: ...
 def example_chain(links: int) -> str: ...
