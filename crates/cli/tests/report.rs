@@ -147,3 +147,41 @@ fn a_failed_run_is_shown_up_to_the_failure_and_exits_3() {
     let html = std::fs::read_to_string(&page).unwrap();
     assert!(html.contains("class=\"failure\">The simulation stopped early"));
 }
+
+#[test]
+fn the_page_of_a_long_chain_shows_its_energies_and_says_why_no_equations() {
+    // a 30-link chain runs on the recursive sweeps without Lagrange's
+    // equations: the page must show what was derived, not fail on what was not
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("chain30.lag");
+    std::fs::write(&model, model::generate::chain(30)).unwrap();
+    let page = dir.path().join("chain.html");
+    let out = lagrange(&[
+        "report",
+        model.to_str().unwrap(),
+        "--t-end",
+        "0.2",
+        "-o",
+        page.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(
+        html.contains("Lagrange&#x27;s equations were not derived")
+            || html.contains("Lagrange's equations were not derived"),
+        "no explanation on the page"
+    );
+    assert!(html.contains("Potential energy"), "V is not shown");
+    let gif = dir.path().join("chain.gif");
+    let out = lagrange(&[
+        "animate",
+        model.to_str().unwrap(),
+        "--t-end",
+        "0.2",
+        "--fps",
+        "5",
+        "-o",
+        gif.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+}

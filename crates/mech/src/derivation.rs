@@ -106,6 +106,25 @@ pub struct Derivation {
     pub minimal: Option<MinimalForm>,
 }
 
+impl Derivation {
+    /// Whether Lagrange's equations were derived: false for the energies alone
+    /// ([`crate::derive_energies`]: the kinematics, V and the generalized
+    /// forces, what the recursive right-hand side of a long tree needs).
+    ///
+    /// ```
+    /// let mut model = mech::Model::new("p");
+    /// let x = model.coordinate("x");
+    /// let zero = model.cx.zero();
+    /// let one = model.cx.one();
+    /// model.add_particle("p", one, [x, zero]);
+    /// assert!(mech::derive(&mut model).unwrap().has_equations());
+    /// assert!(!mech::derive_energies(&mut model).unwrap().has_equations());
+    /// ```
+    pub fn has_equations(&self) -> bool {
+        self.equations.len() == self.generalized_forces.len()
+    }
+}
+
 /// A constraint in the forms the equations and the simulator use.
 #[derive(Clone, Debug)]
 pub struct ConstraintForm {

@@ -359,6 +359,7 @@ struct Simulated {
     energy: f64,
     t_reached: f64,
     backend: String,
+    rhs: String,
 }
 
 /// `simulate(text, file, t_end, dt_out, rtol, atol, method, set, init, inputs,
@@ -408,6 +409,7 @@ fn simulate<'py>(
             ..Default::default()
         };
         let mut sys = pipeline::system(&mut f, &request)?.system;
+        let rhs = sys.rhs_kind().to_string();
         let backend = pipeline::use_backend(&mut sys, machine, Some(&flag));
         if flag.load(Ordering::Relaxed) {
             return Err(Failure::Pipeline(pipeline::Error::Interrupted));
@@ -442,6 +444,7 @@ fn simulate<'py>(
             energy: summary.max_energy_balance_error,
             t_reached: summary.t_reached,
             backend,
+            rhs,
         })
     })?;
     let data = &result.rows.data;
@@ -461,6 +464,7 @@ fn simulate<'py>(
     summary.set_item("max_energy_balance_error", result.energy)?;
     summary.set_item("t_reached", result.t_reached)?;
     summary.set_item("backend", result.backend)?;
+    summary.set_item("rhs", result.rhs)?;
     out.set_item("summary", summary)?;
     if let Some((message, t, state)) = result.error {
         let err = SimulationError::new_err(message);

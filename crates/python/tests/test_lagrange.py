@@ -3,6 +3,7 @@ hand results. Run by .ci/run after `cargo test` (which builds the CLI binary
 these tests compare with): `pytest crates/python/tests`."""
 
 import csv
+import glob
 import io
 import os
 import signal
@@ -110,6 +111,11 @@ def test_check_agrees_for_every_shipped_example_it_can_take():
         r = lagrange.Model.from_file(example(name)).check()
         assert r.passed and bool(r), name
         assert all(e["agrees"] and e["difference"] == "0" for e in r.equations)
+
+
+def read_csv_text(text):
+    rows = list(csv.reader(io.StringIO(text)))
+    return rows[0], rows[1:]
 
 
 def read_csv(text):
@@ -522,3 +528,56 @@ def test_samples_that_do_not_fit_in_memory_raise_memory_error():
     """)
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
     assert out.stdout.startswith("memory: the samples of the run no longer fit in memory at t = "), (out.stdout, out.stderr)
+
+
+def _page_data(path):
+    import json
+
+    html = open(path, encoding="utf-8").read()
+    start = html.index('<script type="application/json" id="data">') + len('<script type="application/json" id="data">')
+    return json.loads(html[start:html.index("</script>", start)].replace("<\\/", "</"))
+
+
+def _door_models(tmp_path):
+    models = sorted(glob.glob(os.path.join(ROOT, "examples", "*.lag")))
+    chain = tmp_path / "chain50.lag"
+    chain.write_text(lagrange.Model.chain(50).text)
+    return models + [str(chain)]
+
+
+def test_every_door_gives_the_same_numbers_bit_for_bit(tmp_path):
+    """Python, `simulate`, `report` and `sweep` build the system the same way
+    (pipeline::system): the same right-hand side and, with the same values, the
+    same numbers to the last bit — compared exactly, as the CSV and the page
+    print every f64 in its shortest round-trip form."""
+    models = _door_models(tmp_path)
+    assert len(models) >= 18, models  # every shipped example and the chain
+    for path in models:
+        name = os.path.basename(path)
+        m = lagrange.Model.from_file(path)
+        ours = m.simulate(0.5, dt_out=0.05)
+        if name == "chain50.lag":
+            assert ours.summary["rhs"] == "recursive", ours.summary
+        header, rows = read_csv(cli("simulate", path, "--t-end", "0.5", "--dt-out", "0.05").stdout)
+        assert ours.columns == header, name
+        for i, c in enumerate(header):
+            assert np.array_equal(ours[c], rows[:, i]), (name, c)
+        page = tmp_path / f"{name}.html"
+        cli("report", path, "--t-end", "0.5", "--dt-out", "0.05", "-o", str(page))
+        data = _page_data(page)
+        assert data["columns"] == header, name
+        assert np.array_equal(np.array(data["rows"], dtype=float), rows), name
+        # a sweep's runs have their values free; `simulate --set` and Python's
+        # set= give them the same way
+        param, value = next(iter(m.parameters.items()))
+        swept = m.simulate(0.5, dt_out=0.05, set={param: value})
+        _, set_rows = read_csv(cli("simulate", path, "--t-end", "0.5", "--dt-out", "0.05",
+                                   "--set", f"{param}={value!r}").stdout)
+        for i, c in enumerate(header):
+            assert np.array_equal(swept[c], set_rows[:, i]), (name, "set", c)
+        sweep_header, sweep_rows = read_csv_text(cli("sweep", path, "--grid", f"{param}={value!r}",
+                                                     "--t-end", "0.5", "--dt-out", "0.05").stdout)
+        assert sweep_rows[0][sweep_header.index("status")] == "ok", (name, sweep_rows)
+        for s in m.states:
+            got = float(sweep_rows[0][sweep_header.index(f"final_{s}")])
+            assert got == swept[s][-1], (name, s, got, swept[s][-1])

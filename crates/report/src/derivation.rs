@@ -60,6 +60,23 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
             Item::Scalar(Label::new("L = T − V", "L = T - V"), l),
         ],
     ));
+    if !d.has_equations() {
+        sections.push(generalized_forces(model, d));
+        sections.push(section(
+            "Equations of motion",
+            vec![Item::Note(format!(
+                "Lagrange's equations were not derived: for a tree of {} coordinates q̈ is computed by the recursive (articulated-body) sweeps over the joints from the kinematics above, V and Q, in O(N) operations, where the dense M(q) q̈ = f grows as N³. `lagrange derive` derives them.",
+                model.coordinates.len()
+            ))],
+        ));
+        return Document {
+            subject: "Kinematics and energies".into(),
+            title: model.name.clone(),
+            method: None,
+            sections,
+            data: crate::derivation_data::build(model, d),
+        };
+    }
     sections.extend(lagrange_terms(model, d));
     sections.push(generalized_forces(model, d));
     sections.push(equations(model, d));

@@ -133,7 +133,10 @@ fn bodies(model: &mut Model, d: &Derivation, planar: bool) -> Data {
                     ("acceleration", vector(model, k.acceleration, planar)),
                     ("angle", e(model, k.angle.unwrap_or(zero))),
                     ("angular_velocity", angular_velocity),
-                    ("kinetic_energy", e(model, d.body_kinetic_energies[b])),
+                    (
+                        "kinetic_energy",
+                        d.body_kinetic_energies.get(b).map(|&t| e(model, t)).into(),
+                    ),
                 ]);
                 if !planar {
                     v.push("inertia_tensor", matrix(model, body.inertia.matrix()));
@@ -155,8 +158,12 @@ fn per_coordinate(model: &mut Model, d: &Derivation) -> [(&'static str, Data); 3
     let mut gforces = Vec::new();
     let mut equations = Vec::new();
     for (i, c) in model.coordinates.clone().iter().enumerate() {
-        let t = d.terms[i].clone();
         let q = model.cx.symbol(c.symbol).name.clone();
+        gforces.push((q.clone(), e(model, d.generalized_forces[i])));
+        // the energies alone (a long tree) have no Lagrange terms
+        let Some(t) = d.terms.get(i).cloned() else {
+            continue;
+        };
         terms.push((
             q.clone(),
             Data::map([
@@ -165,7 +172,6 @@ fn per_coordinate(model: &mut Model, d: &Derivation) -> [(&'static str, Data); 3
                 ("dL_dq", e(model, t.coordinate_derivative)),
             ]),
         ));
-        gforces.push((q.clone(), e(model, d.generalized_forces[i])));
         let lhs = model.cx.sub(t.momentum_rate, t.coordinate_derivative);
         equations.push(Data::map([
             ("coordinate", q.into()),

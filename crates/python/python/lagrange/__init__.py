@@ -463,7 +463,9 @@ class SimulationResult:
         rows = np.frombuffer(raw["data"], dtype=np.float64).reshape(-1, max(len(self.columns), 1))
         #: Every column, by name.
         self.data: dict[str, np.ndarray] = {c: rows[:, i].copy() for i, c in enumerate(self.columns)}
-        #: Steps, rejections, evaluations, the energy balance error, the time reached.
+        #: Steps, rejections, evaluations, the energy balance error, the time
+        #: reached, the machine code used (``backend``) and how q̈ was computed
+        #: (``rhs``: ``dense``, ``recursive`` or ``constrained``).
         self.summary: dict[str, Any] = dict(raw["summary"])
 
     def __getitem__(self, column: str) -> np.ndarray:

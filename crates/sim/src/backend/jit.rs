@@ -56,6 +56,43 @@ extern "C" fn powf(x: f64, k: f64) -> f64 {
     x.powf(k)
 }
 
+/// The helpers of one f64 argument the compiled code calls, by name, in the
+/// order `Function` maps to them (`Sin` = 0 … `Sign` = 5).
+const UNARY_HELPERS: [(&str, extern "C" fn(f64) -> f64); 6] = [
+    ("lg_sin", sin),
+    ("lg_cos", cos),
+    ("lg_tan", tan),
+    ("lg_exp", exp),
+    ("lg_ln", ln),
+    ("lg_sign", sign),
+];
+
+/// A JIT module for this machine's ISA, optimizing for speed, with the
+/// math helpers the compiled code calls registered.
+fn jit_module() -> Result<JITModule, String> {
+    let mut flags = settings::builder();
+    for (k, v) in [
+        ("opt_level", "speed"),
+        ("is_pic", "false"),
+        ("use_colocated_libcalls", "false"),
+    ] {
+        flags
+            .set(k, v)
+            .map_err(|e| format!("cranelift setting {k}: {e}"))?;
+    }
+    let isa = cranelift_native::builder()
+        .map_err(|e| format!("no JIT for this machine: {e}"))?
+        .finish(settings::Flags::new(flags))
+        .map_err(|e| format!("no JIT for this machine: {e}"))?;
+    let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
+    for (name, f) in UNARY_HELPERS {
+        jb.symbol(name, f as *const u8);
+    }
+    jb.symbol("lg_powi", powi as *const u8);
+    jb.symbol("lg_powf", powf as *const u8);
+    Ok(JITModule::new(jb))
+}
+
 impl JitProgram {
     /// Compiles every output of `program`.
     ///
@@ -72,35 +109,8 @@ impl JitProgram {
     /// ```
     pub fn build(program: &Program) -> Result<JitProgram, String> {
         let t0 = Instant::now();
-        let mut flags = settings::builder();
-        for (k, v) in [
-            ("opt_level", "speed"),
-            ("is_pic", "false"),
-            ("use_colocated_libcalls", "false"),
-        ] {
-            flags
-                .set(k, v)
-                .map_err(|e| format!("cranelift setting {k}: {e}"))?;
-        }
-        let isa = cranelift_native::builder()
-            .map_err(|e| format!("no JIT for this machine: {e}"))?
-            .finish(settings::Flags::new(flags))
-            .map_err(|e| format!("no JIT for this machine: {e}"))?;
-        let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
-        let unary: [(&str, *const u8); 6] = [
-            ("lg_sin", sin as *const u8),
-            ("lg_cos", cos as *const u8),
-            ("lg_tan", tan as *const u8),
-            ("lg_exp", exp as *const u8),
-            ("lg_ln", ln as *const u8),
-            ("lg_sign", sign as *const u8),
-        ];
-        for (name, f) in unary {
-            jb.symbol(name, f);
-        }
-        jb.symbol("lg_powi", powi as *const u8);
-        jb.symbol("lg_powf", powf as *const u8);
-        let mut module = JITModule::new(jb);
+        let unary = UNARY_HELPERS;
+        let mut module = jit_module()?;
         let ptr = module.target_config().pointer_type();
         let fail = |e: cranelift_module::ModuleError| format!("the JIT failed: {e}");
 
