@@ -75,6 +75,10 @@ pub struct Integration {
     /// radau5 (stiff).
     #[arg(long, default_value = "dopri5")]
     pub method: String,
+    /// Most steps the run may take (default: 10⁸, checked from the pace of the
+    /// steps so that a run that cannot finish stops early and says so).
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<u64>,
 }
 
 impl Integration {
@@ -86,6 +90,7 @@ impl Integration {
             rtol: self.rtol,
             atol: self.atol,
             method: self.method.clone(),
+            max_steps: self.max_steps,
         }
     }
 }

@@ -482,3 +482,90 @@ fn runs_that_ask_for_very_many_rows_are_warned_about() {
         stderr(&o)
     );
 }
+
+#[test]
+fn a_long_smooth_run_is_told_its_step_budget_not_a_stall() {
+    // the seed case to t = 2e6 at its natural ~56 steps per second needs about
+    // 1.1e8 steps: more than the default budget of 1e8, found out early; the
+    // message says so, with the numbers and the way to lift it, instead of
+    // calling a steady run stalled (and advising ros2, which is slower)
+    let o = lagrange(&[
+        "simulate",
+        "examples/cart_pendulum.lag",
+        "--t-end",
+        "2e6",
+        "--dt-out",
+        "1000",
+        "-o",
+        "/dev/null",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(!err.contains("stalls"), "{err}");
+    assert!(err.contains("the steps average 1.7"), "{err}");
+    assert!(
+        err.contains("reaching t_end = 2000000 would take about 1.1")
+            && err.contains("over the limit of 1e8"),
+        "{err}"
+    );
+    assert!(err.contains("--max-steps raises the limit"), "{err}");
+    // --max-steps is the limit itself
+    let o = lagrange(&[
+        "simulate",
+        "examples/cart_pendulum.lag",
+        "--t-end",
+        "2e6",
+        "--max-steps",
+        "500",
+        "-o",
+        "/dev/null",
+    ]);
+    assert_eq!(o.status.code(), Some(3));
+    assert!(
+        stderr(&o).contains("stopped after 500 steps"),
+        "{}",
+        stderr(&o)
+    );
+    let o = lagrange(&[
+        "simulate",
+        "examples/cart_pendulum.lag",
+        "--t-end",
+        "1",
+        "--max-steps",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--max-steps must be at least 1"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_model_without_units_is_not_failed_on_dimensions() {
+    // no `unit` anywhere: the model is in units of its own, `exp(-t)` and
+    // `sin(w*t)` included; `check` passes and says the dimensions were not
+    // checked (it failed on "a function's argument `-t` is s")
+    let model = "parameter m = 1\nparameter w = 3\ncoordinate x = 0 rate 0\n\
+                 particle p mass m at (x, 0)\nspring stiffness 4 on x\n\
+                 force (2*sin(w*t), 0) on p at (x, 0)\nforce (exp(-t), 0) on p at (x, 0)\n";
+    let dir = with_model(model);
+    let o = run(dir.path(), &["check", "model.lag"]);
+    let out = String::from_utf8_lossy(&o.stdout).to_string() + &stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    assert!(
+        out.contains("dimensions not checked: the model declares no `unit`"),
+        "{out}"
+    );
+    assert!(
+        !out.contains("not dimensionless") && !out.contains("instead of"),
+        "{out}"
+    );
+    // one declared unit and the same force is judged: t is in seconds
+    let dir = with_model(&model.replace("parameter m = 1", "parameter m = 1 unit kg"));
+    let o = run(dir.path(), &["check", "model.lag"]);
+    let out = String::from_utf8_lossy(&o.stdout).to_string() + &stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{out}");
+    assert!(out.contains("1 instead of N"), "{out}");
+}

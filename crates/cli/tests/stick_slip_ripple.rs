@@ -94,7 +94,10 @@ fn the_reference_itself_agrees_with_a_fine_fixed_step_integration() {
         }
         let (e, xr) = reference(w);
         assert_eq!(events, e, "w = {w}");
-        assert!((x - xr).abs() < 1e-3 * xr.abs().max(1e-6), "w = {w}: {x} against {xr}");
+        assert!(
+            (x - xr).abs() < 1e-3 * xr.abs().max(1e-6),
+            "w = {w}: {x} against {xr}"
+        );
     }
 }
 

@@ -352,6 +352,14 @@ impl Model {
         values
     }
 
+    /// Whether any parameter, coordinate or input declares a unit (else no
+    /// dimension is known, time's included).
+    pub fn declares_units(&self) -> bool {
+        self.parameters.iter().any(|p| p.dimension.is_some())
+            || self.coordinates.iter().any(|c| c.dimension.is_some())
+            || self.inputs.iter().any(|i| i.dimension.is_some())
+    }
+
     /// The dimension of a symbol of the model, from the units declared: a
     /// parameter's, a coordinate's (its rate's and acceleration's per second and
     /// per second squared), an input's, time's, a constant `let`'s from its
@@ -359,7 +367,9 @@ impl Model {
     pub fn symbol_dimension(&self, s: SymId) -> Option<sym::Dimension> {
         use sym::{Dimension, Exponent};
         if s == self.cx.time() {
-            return Some(Dimension::time());
+            // in a model that declares no unit at all, time is as unknown as
+            // the rest: `exp(-t)` there is written in units of its own
+            return self.declares_units().then(Dimension::time);
         }
         match self.cx.symbol(s).kind {
             sym::SymbolKind::Derivative { of, order } => {

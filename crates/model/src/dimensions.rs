@@ -359,7 +359,9 @@ fn constant_exponent(e: &sym::Ast) -> Option<Exponent> {
 }
 
 /// Checks the dimensions of every statement of a model against what the
-/// statement says it is.
+/// statement says it is. A model that declares no unit at all is written in
+/// units of its own (`exp(-t)` with t in its time unit): nothing is judged,
+/// every name is reported as of unknown dimension.
 pub(crate) fn check_model(decls: &[Decl], scope: &Scope, model: &Model) -> DimensionReport {
     let mut dims = Dims::new(scope, model);
     let (mass, length) = (Dimension::mass(), Dimension::length());
@@ -656,7 +658,11 @@ pub(crate) fn check_model(decls: &[Decl], scope: &Scope, model: &Model) -> Dimen
             }
         }
     }
-    dims.report()
+    let mut report = dims.report();
+    if !model.declares_units() {
+        report.problems.clear();
+    }
+    report
 }
 
 fn rotation(dims: &mut Dims, r: &RotationSpec) {

@@ -17,6 +17,8 @@ pub struct Integration {
     pub atol: f64,
     /// `dopri5`, `dop853`, `ros2`, `radau5`, ….
     pub method: String,
+    /// Most steps the run may take (`None`: 10⁸, foreseen from the steps' pace).
+    pub max_steps: Option<u64>,
 }
 
 impl Default for Integration {
@@ -28,6 +30,7 @@ impl Default for Integration {
             rtol: o.rtol,
             atol: o.atol,
             method: "dopri5".into(),
+            max_steps: None,
         }
     }
 }
@@ -61,6 +64,9 @@ impl Integration {
                 return Err(Error::invalid(option, format!("must be positive, got {v}")));
             }
         }
+        if self.max_steps == Some(0) {
+            return Err(Error::invalid("max_steps", "must be at least 1"));
+        }
         for (option, v) in [("rtol", self.rtol), ("atol", self.atol)] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(Error::invalid(
@@ -81,6 +87,7 @@ impl Integration {
             rtol: self.rtol,
             atol: self.atol,
             method,
+            max_steps: self.max_steps,
             ..sim::Options::default()
         })
     }

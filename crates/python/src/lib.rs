@@ -304,6 +304,7 @@ fn integration(
     rtol: f64,
     atol: f64,
     method: &str,
+    max_steps: Option<u64>,
 ) -> pipeline::Integration {
     pipeline::Integration {
         t_end,
@@ -311,6 +312,7 @@ fn integration(
         rtol,
         atol,
         method: method.to_string(),
+        max_steps,
     }
 }
 
@@ -369,7 +371,7 @@ struct Simulated {
 /// samples do not fit in memory.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (text, file, t_end, dt_out, rtol, atol, method, set, init, inputs, backend="interpreter"))]
+#[pyo3(signature = (text, file, t_end, dt_out, rtol, atol, method, set, init, inputs, backend="interpreter", max_steps=None))]
 fn simulate<'py>(
     py: Python<'py>,
     text: &str,
@@ -383,8 +385,9 @@ fn simulate<'py>(
     init: Vec<(String, f64)>,
     inputs: Vec<(String, String)>,
     backend: &str,
+    max_steps: Option<u64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let integration = integration(t_end, dt_out, rtol, atol, method);
+    let integration = integration(t_end, dt_out, rtol, atol, method, max_steps);
     let mut opts = integration
         .options()
         .map_err(|e| raise(py, Failure::Pipeline(e)))?;
@@ -495,7 +498,7 @@ fn sweep_runs<'py>(
     atol: f64,
     method: &str,
 ) -> PyResult<Bound<'py, PyList>> {
-    let mut opts = integration(t_end, dt_out, rtol, atol, method)
+    let mut opts = integration(t_end, dt_out, rtol, atol, method, None)
         .options()
         .map_err(|e| raise(py, Failure::Pipeline(e)))?;
     let (text, file) = (text.to_string(), file.to_string());

@@ -581,3 +581,13 @@ def test_every_door_gives_the_same_numbers_bit_for_bit(tmp_path):
         for s in m.states:
             got = float(sweep_rows[0][sweep_header.index(f"final_{s}")])
             assert got == swept[s][-1], (name, s, got, swept[s][-1])
+
+
+def test_max_steps_limits_a_run_as_the_cli_does():
+    m = lagrange.Model.from_file(example("cart_pendulum"))
+    with pytest.raises(lagrange.SimulationError) as info:
+        m.simulate(100.0, max_steps=50)
+    assert "stopped after 50 steps" in str(info.value)
+    with pytest.raises(ValueError) as info:
+        m.simulate(1.0, max_steps=0)
+    assert "must be at least 1" in str(info.value)

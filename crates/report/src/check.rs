@@ -257,6 +257,18 @@ fn dimensions(c: &Checked) -> Vec<Item> {
     let file = c.file;
     let statements = &file.dimensions;
     let mut items = Vec::new();
+    if !file.model.declares_units() {
+        // nothing to judge: not a failure, and not "consistent" either
+        items.push(fact(
+            0,
+            vec![
+                words("dimensions not checked: the model declares no "),
+                Inline::Code("unit".into()),
+                words(" (a model in units of its own)"),
+            ],
+        ));
+        return items;
+    }
     if statements.problems.is_empty() && c.derived_dimensions.is_empty() {
         items.push(fact(0, vec![words("dimensions consistent")]));
     }

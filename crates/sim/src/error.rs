@@ -69,6 +69,14 @@ fn advice(stiff_solver: bool) -> &'static str {
     }
 }
 
+fn budget_advice(stiff_solver: bool) -> &'static str {
+    if stiff_solver {
+        ""
+    } else {
+        "; if the problem is stiff, --method radau5 takes longer steps"
+    }
+}
+
 fn stall_cause(switch: &Option<String>, stiff_solver: bool) -> String {
     match switch {
         Some(s) => format!(
@@ -131,6 +139,23 @@ pub enum SimError {
         advance: f64,
         /// The discontinuous term that switches back and forth, when one does.
         switch: Option<String>,
+        /// Was the method already the stiff solver?
+        stiff_solver: bool,
+    },
+    /// A smooth run whose steps, as long as they have been, would take it past
+    /// its step budget before the end time.
+    #[error("at t = {t} the steps average {mean_step:.3e}: reaching t_end = {t_end} would take about {needed:.2e} more steps, over the limit of {limit:.0e}; --max-steps raises the limit (or a shorter --t-end){}", budget_advice(*.stiff_solver))]
+    StepBudget {
+        /// Time.
+        t: f64,
+        /// The mean step of the last window.
+        mean_step: f64,
+        /// Steps still needed at that pace.
+        needed: f64,
+        /// The steps allowed.
+        limit: f64,
+        /// The end time asked for.
+        t_end: f64,
         /// Was the method already the stiff solver?
         stiff_solver: bool,
     },

@@ -241,7 +241,7 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
     let next_out = |k: u64| opts.t_start + k as f64 * opts.dt_out;
     let mut ye = vec![0.0; dim];
     let mut g_start = vec![0.0; run.sys.guard_count()];
-    let mut stall = StallWatch::new(t, opts.t_end, run.sys.switch_labels().len());
+    let mut stall = StallWatch::new(t, opts.t_end, run.sys.switch_labels().len(), opts.max_steps);
     loop {
         let remaining = opts.t_end - t;
         if remaining <= 1e-14 * t.abs().max(1.0) {
@@ -403,6 +403,10 @@ const STALL_STEPS: f64 = 1e8;
 /// abs(…) argument changes sign between steps, to name the one that chatters.
 struct StallWatch {
     t_end: f64,
+    /// The steps a run may take ([`STALL_STEPS`], or `--max-steps`).
+    limit: f64,
+    /// The longest mean step of any window so far.
+    longest_mean_step: f64,
     window_t: f64,
     steps: u64,
     armed: bool,
@@ -412,9 +416,11 @@ struct StallWatch {
 }
 
 impl StallWatch {
-    fn new(t: f64, t_end: f64, switches: usize) -> StallWatch {
+    fn new(t: f64, t_end: f64, switches: usize, max_steps: Option<u64>) -> StallWatch {
         StallWatch {
             t_end,
+            limit: max_steps.map_or(STALL_STEPS, |m| m as f64),
+            longest_mean_step: 0.0,
             window_t: t,
             steps: 0,
             armed: false,
@@ -446,7 +452,9 @@ impl StallWatch {
             return Ok(());
         }
         let advance = t - self.window_t;
-        let stalled = (self.t_end - t) * self.steps as f64 > STALL_STEPS * advance;
+        let mean_step = advance / self.steps as f64;
+        self.longest_mean_step = self.longest_mean_step.max(mean_step);
+        let stalled = (self.t_end - t) * self.steps as f64 > self.limit * advance;
         if stalled && self.armed {
             let switch = self
                 .flips
@@ -455,6 +463,18 @@ impl StallWatch {
                 .max_by_key(|&(_, &f)| f)
                 .filter(|&(_, &f)| f >= STALL_WINDOW / 10)
                 .map(|(i, _)| sys.switch_labels()[i].clone());
+            // steps as long as they have been, nothing chattering: not a
+            // stall, a run longer than its step budget
+            if switch.is_none() && mean_step >= 1e-3 * self.longest_mean_step {
+                return Err(SimError::StepBudget {
+                    t,
+                    mean_step,
+                    needed: (self.t_end - t) / mean_step,
+                    limit: self.limit,
+                    t_end: self.t_end,
+                    stiff_solver: opts.method.is_stiff(),
+                });
+            }
             return Err(SimError::Stalled {
                 t,
                 steps: self.steps,

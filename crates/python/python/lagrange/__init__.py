@@ -116,6 +116,7 @@ class Model:
         rtol: float = 1e-8,
         atol: float = 1e-10,
         backend: str = "interpreter",
+        max_steps: int | None = None,
     ) -> "SimulationResult":
         """Integrates from the initial state to ``t_end``, sampling every ``dt_out``.
 
@@ -129,6 +130,7 @@ class Model:
         ``"interpreter"``, ``"jit"`` (Cranelift, in-process) or ``"native"`` (the
         system C compiler, falling back to the JIT), as ``--jit`` and
         ``--native`` choose; what was used is in ``summary["backend"]``.
+        ``max_steps`` raises (or lowers) the 10⁸ steps a run may take.
         """
         try:
             out = _lagrange.simulate(
@@ -143,6 +145,7 @@ class Model:
                 _pairs(init),
                 [(k, str(v)) for k, v in (inputs or {}).items()],
                 backend,
+                None if max_steps is None else int(max_steps),
             )
         except SimulationError as e:
             e.partial = SimulationResult(e.partial)

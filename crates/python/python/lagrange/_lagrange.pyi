@@ -34,6 +34,7 @@ def simulate(
     init: list[tuple[str, float]],
     inputs: list[tuple[str, str]],
     backend: str = "interpreter",
+    max_steps: int | None = None,
 ) -> dict[str, Any]: ...
 def sweep_runs(
     text: str,
