@@ -289,6 +289,9 @@ pub fn options(args: &Integration) -> Result<Options, Failure> {
             w.replace("t_end", "--t-end").replace("dt_out", "--dt-out")
         );
     }
+    if let Some(n) = integration.method_note() {
+        eprintln!("note: {}", n.replace("rtol", "--rtol"));
+    }
     Ok(options)
 }
 

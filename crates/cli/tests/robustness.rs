@@ -569,3 +569,41 @@ fn a_model_without_units_is_not_failed_on_dimensions() {
     assert_eq!(o.status.code(), Some(1), "{out}");
     assert!(out.contains("1 instead of N"), "{out}");
 }
+
+#[test]
+fn ros2_at_tight_tolerances_says_it_is_slow_and_what_to_use() {
+    let o = lagrange(&[
+        "simulate",
+        "examples/pendulum_cartesian.lag",
+        "--t-end",
+        "0.2",
+        "--method",
+        "ros2",
+        "-o",
+        "/dev/null",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("note: ros2 is of order 2: at --rtol 1e-8"),
+        "{err}"
+    );
+    assert!(
+        err.contains("radau5 is the stiff method for tight tolerances"),
+        "{err}"
+    );
+    let o = lagrange(&[
+        "simulate",
+        "examples/pendulum_cartesian.lag",
+        "--t-end",
+        "0.2",
+        "--method",
+        "ros2",
+        "--rtol",
+        "1e-3",
+        "-o",
+        "/dev/null",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("order 2"), "{}", stderr(&o));
+}

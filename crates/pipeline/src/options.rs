@@ -92,6 +92,25 @@ impl Integration {
         })
     }
 
+    /// A note when the method is a poor fit for the tolerances: ROS2 is of
+    /// order 2, so at tight ones it takes hundreds of times the steps of
+    /// DOPRI5 or Radau IIA 5.
+    ///
+    /// ```
+    /// let ros2 = pipeline::Integration { method: "ros2".into(), ..Default::default() };
+    /// assert!(ros2.method_note().unwrap().contains("radau5"));
+    /// let loose = pipeline::Integration { rtol: 1e-3, ..ros2.clone() };
+    /// assert!(loose.method_note().is_none());
+    /// ```
+    pub fn method_note(&self) -> Option<String> {
+        (self.method == "ros2" && self.rtol < 1e-4).then(|| {
+            format!(
+                "ros2 is of order 2: at rtol {:e} it takes very many steps (on the constrained examples 100–1000 times dopri5's); radau5 is the stiff method for tight tolerances, ros2 suits rtol of 1e-4 and above",
+                self.rtol
+            )
+        })
+    }
+
     /// Rows the run will write; a warning when they are very many.
     pub fn rows_warning(&self) -> Option<String> {
         let rows = self.t_end / self.dt_out;

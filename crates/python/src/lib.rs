@@ -400,6 +400,10 @@ fn simulate<'py>(
             1,
         )?;
     }
+    if let Some(note) = integration.method_note() {
+        let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+        PyErr::warn(py, &category, &std::ffi::CString::new(note).unwrap_or_default(), 1)?;
+    }
     let machine = self::backend(backend).map_err(|f| raise(py, f))?;
     let (text, file) = (text.to_string(), file.to_string());
     let result = off_gil(py, move |flag| {

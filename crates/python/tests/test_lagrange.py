@@ -591,3 +591,9 @@ def test_max_steps_limits_a_run_as_the_cli_does():
     with pytest.raises(ValueError) as info:
         m.simulate(1.0, max_steps=0)
     assert "must be at least 1" in str(info.value)
+
+
+def test_ros2_at_tight_tolerances_warns_as_the_cli_notes():
+    m = lagrange.Model.from_file(example("pendulum_cartesian"))
+    with pytest.warns(UserWarning, match="radau5 is the stiff method for tight tolerances"):
+        m.simulate(0.05, method="ros2")
