@@ -402,7 +402,12 @@ fn simulate<'py>(
     }
     if let Some(note) = integration.method_note() {
         let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
-        PyErr::warn(py, &category, &std::ffi::CString::new(note).unwrap_or_default(), 1)?;
+        PyErr::warn(
+            py,
+            &category,
+            &std::ffi::CString::new(note).unwrap_or_default(),
+            1,
+        )?;
     }
     let machine = self::backend(backend).map_err(|f| raise(py, f))?;
     let (text, file) = (text.to_string(), file.to_string());
