@@ -243,6 +243,14 @@ fn compile_constraints(
         .map(|(i, _)| i)
         .collect();
     exprs.extend(holonomic.iter().map(|&i| d.constraints[i].expression));
+    let zero = model.cx.zero();
+    let working: Vec<usize> = d
+        .constraints
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.velocity_rest != zero)
+        .map(|(i, _)| i)
+        .collect();
     let coupled = !coupling.is_empty();
     exprs.extend(coupling.iter().flatten().copied());
     let program = binder.compile(model, "the constraints", exprs, vec![])?;
@@ -250,6 +258,7 @@ fn compile_constraints(
         d.constraints.iter().map(|c| c.name.clone()).collect(),
         d.constraints.iter().map(|c| c.origin).collect(),
         holonomic,
+        working,
         program,
         slots,
         coupled,

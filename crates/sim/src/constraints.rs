@@ -19,6 +19,9 @@ pub(crate) struct ConstraintSet {
     pub origins: Vec<Option<mech::Origin>>,
     /// Which are holonomic (g(q, t) = 0), by index.
     pub holonomic: Vec<usize>,
+    /// Which change with time (b = ∂g/∂t not identically 0), by index: only
+    /// their forces do work on the motion.
+    working: Vec<usize>,
     /// Outputs: A (m × n, rows first), c (m), the velocity forms A q̇ + b (m), g of
     /// the holonomic ones, and L (n × m) when the forcing depends on λ.
     program: Program,
@@ -38,6 +41,7 @@ impl ConstraintSet {
         names: Vec<String>,
         origins: Vec<Option<mech::Origin>>,
         holonomic: Vec<usize>,
+        working: Vec<usize>,
         program: Program,
         slots: &crate::slots::Slots,
         coupled: bool,
@@ -46,6 +50,7 @@ impl ConstraintSet {
             names,
             origins,
             holonomic,
+            working,
             program,
             coupled,
             n: slots.coordinates,
@@ -65,6 +70,7 @@ impl ConstraintSet {
             n,
             m,
             holonomic: self.holonomic.clone(),
+            working: self.working.clone(),
             coupling: self.coupled.then(|| m * (n + 2) + self.holonomic.len()),
             regs: self.program.registers(),
             out: vec![0.0; self.program.output_count()],
@@ -96,6 +102,7 @@ pub(crate) struct ConstraintScratch {
     n: usize,
     m: usize,
     holonomic: Vec<usize>,
+    working: Vec<usize>,
     /// Where L (n × m, rows first) starts in `out`, when the forcing depends on λ.
     coupling: Option<usize>,
     regs: Vec<f64>,
@@ -276,11 +283,13 @@ impl ConstraintScratch {
         None
     }
 
-    /// The power of the constraint forces −Aᵀ λ at the rates `qd`: −λ·(A q̇)
-    /// (zero unless a constraint changes with time).
+    /// The power of the constraint forces −Aᵀ λ at the rates `qd`: −λ·(A q̇) over
+    /// the constraints that change with time. A scleronomic one (b ≡ 0) has
+    /// A q̇ = 0 on the motion, so its force does no work: it is left out rather
+    /// than its round-off integrated into W_nc.
     pub fn power(&self, qd: &[f64]) -> f64 {
         let mut p = 0.0;
-        for k in 0..self.m {
+        for &k in &self.working {
             let aq: f64 = (0..self.n).map(|i| self.a(k, i) * qd[i]).sum();
             p -= self.lambda[k] * aq;
         }

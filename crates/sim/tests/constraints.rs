@@ -458,3 +458,28 @@ fn the_minimal_equations_are_those_in_the_independent_coordinates() {
         assert!((mv - j).abs() < 1e-8 * j, "θ₂ = {t2}: M_u = {mv}, J = {j}");
     }
 }
+
+#[test]
+fn constraints_that_do_not_change_with_time_do_no_work() {
+    // A scleronomic constraint (A q̇ = 0 on the constraint, no ∂g/∂t) exerts
+    // −Aᵀλ, whose power −λ·A q̇ vanishes on the motion: W_nc is exactly 0, not the
+    // integral of the round-off in A q̇.
+    for name in ["pendulum_cartesian", "rolling_disk"] {
+        let (s, _) = simulate(&example(name), 5.0, 0.01);
+        let w = col(&s, "W_nc");
+        assert!(
+            w.iter().all(|&v| v == 0.0),
+            "{name}: W_nc reaches {:e}",
+            w.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+        );
+    }
+    // a constraint that changes with time still works: the bob of a pendulum on a
+    // rod whose length is driven, l(t) = 1 + t/10, receives the rod's work
+    let text = example("pendulum_cartesian")
+        .replace("sqrt(x^2 + y^2) = l", "sqrt(x^2 + y^2) = l + t/10")
+        .replace("guess -1       rate 0", "guess -1");
+    let (s, summary) = simulate(&text, 2.0, 0.01);
+    assert!(summary.max_energy_balance_error < 1e-8);
+    let w = col(&s, "W_nc");
+    assert!(w.last().unwrap().abs() > 1e-3, "W_nc = {:?}", w.last());
+}
