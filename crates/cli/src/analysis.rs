@@ -82,11 +82,9 @@ fn pair<'a>(s: &'a str, flag: &str) -> Result<(&'a str, &'a str), Failure> {
         .ok_or_else(|| Failure::Input(format!("{flag} expects NAME=VALUE, got `{s}`")))
 }
 
+/// A number or a constant expression (`pi/2`).
 fn number(s: &str, flag: &str) -> Result<f64, Failure> {
-    s.parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite())
-        .ok_or_else(|| Failure::Input(format!("{flag}: `{s}` is not a number")))
+    Ok(pipeline::constant(flag, s)?)
 }
 
 /// Splits `a=1,b=f(x, y)` at the commas outside parentheses.
@@ -113,7 +111,7 @@ fn point_request(args: &PointArgs) -> Result<pipeline::PointRequest, Failure> {
     let mut set = Vec::new();
     for s in &args.set {
         let (k, v) = pair(s, "--set")?;
-        set.push((k.to_string(), number(v, "--set")?));
+        set.push((k.to_string(), number(v, &format!("--set {k}"))?));
     }
     let mut inputs = Vec::new();
     for s in &args.input {
@@ -211,11 +209,8 @@ pub fn equilibria(args: EquilibriaArgs) -> Result<ExitCode, Failure> {
         let (lo, hi) = v
             .split_once(':')
             .ok_or_else(|| Failure::Input(format!("--range expects Q=LOW:HIGH, got `{r}`")))?;
-        ranges.push((
-            k.to_string(),
-            number(lo, "--range")?,
-            number(hi, "--range")?,
-        ));
+        let flag = format!("--range {k}");
+        ranges.push((k.to_string(), number(lo, &flag)?, number(hi, &flag)?));
     }
     let found = pipeline::equilibria(&mut file, &d, &at, &ranges, args.starts)?;
     let doc = analysis::equilibria_document(&mut file.model, &found);

@@ -269,11 +269,9 @@ fn pair(spec: &str, flag: &str) -> Result<(String, String), Failure> {
         .ok_or_else(|| Failure::Input(format!("{flag} expects NAME=VALUE, got `{spec}`")))
 }
 
+/// A number or a constant expression (`5*pi/36`).
 fn number(text: &str, flag: &str) -> Result<f64, Failure> {
-    text.parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite())
-        .ok_or_else(|| Failure::Input(format!("{flag}: `{text}` is not a number")))
+    Ok(pipeline::constant(flag, text)?)
 }
 
 /// The integration options, each value checked on its own (a warning when they
@@ -301,11 +299,13 @@ impl Values {
         let mut v = pipeline::Values::default();
         for s in &self.set {
             let (k, x) = pair(s, "--set")?;
-            v.set.push((k, number(&x, "--set")?));
+            let x = number(&x, &format!("--set {k}"))?;
+            v.set.push((k, x));
         }
         for s in &self.init {
             let (k, x) = pair(s, "--init")?;
-            v.init.push((k, number(&x, "--init")?));
+            let x = number(&x, &format!("--init {k}"))?;
+            v.init.push((k, x));
         }
         for s in &self.input {
             v.inputs.push(pair(s, "--input")?);

@@ -64,7 +64,7 @@ fn bad_grids_are_errors_and_failed_runs_are_rows() {
         ("k=1:2:0", "the step must be positive"),
         ("k", "write NAME=LOW:HIGH:STEP"),
         ("kk=1,2", "`kk` is neither a parameter"),
-        ("k=1,x", "`x` is not a finite number"),
+        ("k=1,x", "`x` is not a constant"),
     ] {
         let o = lagrange(&[
             "sweep",

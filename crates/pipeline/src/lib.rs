@@ -34,4 +34,4 @@ pub use error::Error;
 pub use options::{Integration, MANY_ROWS};
 pub use point::{operating_point, place};
 pub use system::{prefers_tree, system, use_backend, Backend, Built, Request};
-pub use values::Values;
+pub use values::{constant, Values};

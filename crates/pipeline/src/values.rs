@@ -45,3 +45,31 @@ impl Values {
         Ok(settings)
     }
 }
+
+/// A value given at run time for `option` (`--set alpha`, `set`), written as a
+/// number or a constant expression (`5*pi/36`), evaluated exactly and rounded
+/// once; a name other than `pi` is refused, with its column.
+///
+/// ```
+/// assert_eq!(pipeline::constant("--set alpha", "5*pi/36").unwrap(), 5.0 * std::f64::consts::PI / 36.0);
+/// let e = pipeline::constant("--set alpha", "5*k/36").unwrap_err().to_string();
+/// assert!(e.starts_with("--set alpha: `5*k/36`: `k` is not a constant (at column 3"), "{e}");
+/// ```
+pub fn constant(option: &str, text: &str) -> Result<f64, Error> {
+    sym::constant_value(text).map_err(|e| {
+        let hint = e
+            .hint
+            .as_deref()
+            .map(|h| format!("; {h}"))
+            .unwrap_or_default();
+        Error::invalid(
+            option,
+            format!(
+                "`{}`: {} (at column {}{hint})",
+                text,
+                e.message,
+                e.column(text)
+            ),
+        )
+    })
+}

@@ -672,6 +672,13 @@ fn example_chain(links: usize) -> PyResult<String> {
     Ok(model::generate::chain(links))
 }
 
+/// `constant(option, text)`: a value written as a constant expression
+/// (`5*pi/36`), as `--set` reads it; a ValueError names what is not constant.
+#[pyfunction]
+fn constant(option: &str, text: &str) -> PyResult<f64> {
+    pipeline::constant(option, text).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
 /// The native module.
 #[pymodule]
 fn _lagrange(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -680,6 +687,7 @@ fn _lagrange(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DerivationError", m.py().get_type::<DerivationError>())?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add_function(wrap_pyfunction!(read, m)?)?;
+    m.add_function(wrap_pyfunction!(constant, m)?)?;
     m.add_function(wrap_pyfunction!(derive, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;

@@ -597,3 +597,19 @@ def test_ros2_at_tight_tolerances_warns_as_the_cli_notes():
     m = lagrange.Model.from_file(example("pendulum_cartesian"))
     with pytest.warns(UserWarning, match="radau5 is the stiff method for tight tolerances"):
         m.simulate(0.05, method="ros2")
+
+
+def test_set_init_and_grids_take_constant_expressions_as_the_cli_does():
+    m = lagrange.Model.from_file(example("block_on_incline"))
+    # 5π/36 = 0.4363323129985824 (math.pi)
+    a = m.simulate(0.5, set={"alpha": "5*pi/36"}, init={"s_dot": "3/2 + 1/4"})
+    b = m.simulate(0.5, set={"alpha": 0.4363323129985824}, init={"s_dot": 1.75})
+    assert np.allclose(a["s"], b["s"], rtol=1e-12, atol=0)
+    frame = lagrange.sweep(m, {"alpha": ["pi/36", "5*pi/36"]}, t_end=0.5)
+    assert list(frame["alpha"]) == pytest.approx([0.08726646259971647, 0.4363323129985824], rel=1e-15)
+    with pytest.raises(ValueError) as info:
+        m.simulate(0.5, set={"alpha": "5*g/36"})
+    assert "set alpha: `5*g/36`: `g` is not a constant (at column 3" in str(info.value), str(info.value)
+    with pytest.raises(ValueError) as info:
+        lagrange.sweep(m, {"alpha": ["pi/t"]}, t_end=0.5)
+    assert "`t` is not a constant (at column 4" in str(info.value), str(info.value)

@@ -41,13 +41,16 @@ pub struct Axis {
 
 impl Axis {
     /// `name=lo:hi:step` (from lo to hi inclusive, in steps), `name=lo:hi/n` (n
-    /// values evenly spaced, ends included) or `name=v1,v2,…`.
+    /// values evenly spaced, ends included) or `name=v1,v2,…`; each value a
+    /// number or a constant expression (`pi/4`; in `lo:hi/n` a `hi` with a
+    /// division is written in parentheses, `0:(pi/2)/5`).
     ///
     /// ```
     /// let a = sweep::Axis::parse("k=10:30:10").unwrap();
     /// assert_eq!(a.values, vec![10.0, 20.0, 30.0]);
     /// assert_eq!(sweep::Axis::parse("c=0:1/5").unwrap().values, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
     /// assert_eq!(sweep::Axis::parse("m=1,2").unwrap().values, vec![1.0, 2.0]);
+    /// assert_eq!(sweep::Axis::parse("th=0,pi/2").unwrap().values, vec![0.0, std::f64::consts::FRAC_PI_2]);
     /// assert!(sweep::Axis::parse("k=1:2:0").is_err());
     /// assert!(sweep::Axis::parse("k=1:2:1e-20").unwrap_err().to_string().contains("too many"));
     /// assert!(sweep::Axis::parse("k=1:100/18446744073709551615").is_err());
@@ -65,22 +68,32 @@ impl Axis {
             return Err(fail("the name is missing".into()));
         }
         let number = |s: &str| -> Result<f64, GridError> {
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| fail(format!("`{}` is not a finite number", s.trim())))
+            sym::constant_value(s.trim()).map_err(|e| {
+                let hint = e
+                    .hint
+                    .as_deref()
+                    .map(|h| format!("; {h}"))
+                    .unwrap_or_default();
+                let column = e.column(s.trim());
+                fail(format!(
+                    "`{}`: {} (at column {column}{hint})",
+                    s.trim(),
+                    e.message
+                ))
+            })
         };
         let values = if let Some((lo, rest)) = spec.split_once(':') {
             let lo = number(lo)?;
-            if let Some((hi, count)) = rest.split_once('/') {
+            if let Some((hi, count)) =
+                split_outside_parentheses(rest, '/').filter(|_| !rest.contains(':'))
+            {
                 let hi = number(hi)?;
-                let count: usize = count
-                    .trim()
-                    .parse()
-                    .ok()
-                    .filter(|&c| c >= 2)
-                    .ok_or_else(|| fail("the count after `/` is a whole number ≥ 2".into()))?;
+                let count: usize = count.trim().parse().ok().filter(|&c| c >= 2).ok_or_else(|| {
+                    fail(format!(
+                        "the count after `/` is a whole number ≥ 2, not `{}` (a HIGH with a division is written in parentheses: 0:(pi/2)/5)",
+                        count.trim()
+                    ))
+                })?;
                 if count > MAX_VALUES {
                     return Err(fail(format!(
                         "{count} values are too many (at most {MAX_VALUES})"
@@ -109,10 +122,39 @@ impl Axis {
                 (0..count as usize).map(|i| lo + step * i as f64).collect()
             }
         } else {
-            spec.split(',').map(number).collect::<Result<Vec<_>, _>>()?
+            split_all_outside_parentheses(spec, ',')
+                .into_iter()
+                .map(number)
+                .collect::<Result<Vec<_>, _>>()?
         };
         Ok(Axis { name, values })
     }
+}
+
+/// The text before and after the first `sep` outside parentheses.
+fn split_outside_parentheses(s: &str, sep: char) -> Option<(&str, &str)> {
+    let mut depth = 0i32;
+    for (i, c) in s.char_indices() {
+        match c {
+            '(' => depth += 1,
+            ')' => depth -= 1,
+            c if c == sep && depth == 0 => return Some((&s[..i], &s[i + c.len_utf8()..])),
+            _ => {}
+        }
+    }
+    None
+}
+
+/// The pieces of `s` between the `sep`s outside parentheses.
+fn split_all_outside_parentheses(s: &str, sep: char) -> Vec<&str> {
+    let mut out = Vec::new();
+    let mut rest = s;
+    while let Some((a, b)) = split_outside_parentheses(rest, sep) {
+        out.push(a);
+        rest = b;
+    }
+    out.push(rest);
+    out
 }
 
 /// Every combination of the axes' values, the last axis varying fastest.

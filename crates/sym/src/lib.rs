@@ -35,6 +35,7 @@
 //! ```
 
 mod collect;
+mod constant;
 mod context;
 mod cse;
 mod diff;
@@ -55,6 +56,7 @@ mod together;
 mod trig;
 mod unit;
 
+pub use constant::constant_value;
 pub use context::{Budget, Context, StopReason};
 pub use cse::Cse;
 pub use dimension::{Dimension, DimensionError, Exponent};

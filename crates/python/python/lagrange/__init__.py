@@ -109,8 +109,8 @@ class Model:
         self,
         t_end: float,
         dt_out: float = 0.01,
-        set: Mapping[str, float] | None = None,
-        init: Mapping[str, float] | None = None,
+        set: Mapping[str, float | str] | None = None,
+        init: Mapping[str, float | str] | None = None,
         inputs: Mapping[str, str] | None = None,
         method: str = "dopri5",
         rtol: float = 1e-8,
@@ -120,7 +120,8 @@ class Model:
     ) -> "SimulationResult":
         """Integrates from the initial state to ``t_end``, sampling every ``dt_out``.
 
-        ``set`` overrides parameters, ``init`` initial coordinates or rates,
+        ``set`` overrides parameters, ``init`` initial coordinates or rates
+        (each a number or a constant expression as text, ``"5*pi/36"``),
         ``inputs`` defines inputs as expressions of ``t``. The GIL is released
         while integrating; Ctrl-C stops the run. A run that stops early raises
         :class:`SimulationError` with ``.t``, ``.state`` and the samples so far
@@ -142,7 +143,7 @@ class Model:
                 float(atol),
                 method,
                 _pairs(set),
-                _pairs(init),
+                _pairs(init, "init"),
                 [(k, str(v)) for k, v in (inputs or {}).items()],
                 backend,
                 None if max_steps is None else int(max_steps),
@@ -167,7 +168,7 @@ class Model:
     def linearize(
         self,
         about: Mapping[str, Any] | None = None,
-        set: Mapping[str, float] | None = None,
+        set: Mapping[str, float | str] | None = None,
         inputs: Mapping[str, Any] | None = None,
         outputs: Mapping[str, str] | None = None,
         time: float = 0.0,
@@ -191,7 +192,7 @@ class Model:
 
     def equilibria(
         self,
-        set: Mapping[str, float] | None = None,
+        set: Mapping[str, float | str] | None = None,
         inputs: Mapping[str, Any] | None = None,
         starts: int = 256,
         ranges: Mapping[str, tuple[float, float]] | None = None,
@@ -214,8 +215,13 @@ class Model:
         return Equilibria(raw)
 
 
-def _pairs(values: Mapping[str, float] | None) -> list[tuple[str, float]]:
-    return [(str(k), float(v)) for k, v in (values or {}).items()]
+def _value(option: str, v: float | str) -> float:
+    """A number, or a constant expression as text (``"5*pi/36"``) read as ``--set`` reads it."""
+    return _lagrange.constant(option, v) if isinstance(v, str) else float(v)
+
+
+def _pairs(values: Mapping[str, float | str] | None, option: str = "set") -> list[tuple[str, float]]:
+    return [(str(k), _value(f"{option} {k}", v)) for k, v in (values or {}).items()]
 
 
 class Derivation:
@@ -492,11 +498,11 @@ def _runs(grid: Mapping[str, Iterable[float]] | None, samples: Any) -> list[list
         raise ValueError("give exactly one of grid (name -> values) or samples (rows of name -> value)")
     if grid is not None:
         names = list(grid)
-        values = [list(map(float, grid[n])) for n in names]
+        values = [[_value(f"grid {n}", v) for v in grid[n]] for n in names]
         return [list(zip(names, combo)) for combo in itertools.product(*values)]
     if hasattr(samples, "to_dict"):  # a pandas DataFrame
         samples = samples.to_dict("records")
-    return [[(str(k), float(v)) for k, v in row.items()] for row in samples]
+    return [[(str(k), _value(f"samples {k}", v)) for k, v in row.items()] for row in samples]
 
 
 def _swept(runs: list[list[tuple[str, float]]]) -> list[str]:
