@@ -325,13 +325,25 @@ fn equilibrium_fact(model: &mut mech::Model, k: usize, e: &Equilibrium) -> Item 
             text.push(Inline::text(", "));
         }
         let q = model.cx.sym(c.symbol);
-        text.extend([
-            Inline::Math(q),
-            Inline::text(" = "),
-            Inline::Math(e.exact[i]),
-        ]);
+        if e.free.contains(&i) {
+            text.extend([Inline::Math(q), Inline::text(" any")]);
+        } else {
+            text.extend([
+                Inline::Math(q),
+                Inline::text(" = "),
+                Inline::Math(e.exact[i]),
+            ]);
+        }
     }
-    text.push(Inline::text(format!(": {}", e.stability().describe())));
+    let across = if e.free.is_empty() {
+        ""
+    } else {
+        " across the family"
+    };
+    text.push(Inline::text(format!(
+        ": {}{across}",
+        e.stability().describe()
+    )));
     let w: Vec<String> = e
         .modes
         .undamped
@@ -369,16 +381,32 @@ fn equilibrium_fact(model: &mut mech::Model, k: usize, e: &Equilibrium) -> Item 
 /// assert!(text.contains("  1. th = 0: stable"), "{text}");
 /// ```
 pub fn equilibria(model: &mut mech::Model, found: &[Equilibrium]) -> Document {
-    let items = found
-        .iter()
-        .enumerate()
-        .map(|(k, e)| equilibrium_fact(model, k, e))
-        .collect();
     let names: Vec<String> = model
         .coordinates
         .iter()
         .map(|c| model.cx.symbol(c.symbol).name.clone())
         .collect();
+    let named = |idx: &[usize]| -> Vec<String> { idx.iter().map(|&i| names[i].clone()).collect() };
+    let cyclic = found.first().map(|e| named(&e.cyclic)).unwrap_or_default();
+    let mut items: Vec<Item> = Vec::new();
+    if !cyclic.is_empty() {
+        let mut text = vec![Inline::text(
+            "Cyclic (the equations do not depend on them): ",
+        )];
+        for (k, &i) in found[0].cyclic.iter().enumerate() {
+            if k > 0 {
+                text.push(Inline::text(", "));
+            }
+            text.push(Inline::Math(model.cx.sym(model.coordinates[i].symbol)));
+        }
+        items.push(Item::Fact { level: 0, text });
+    }
+    items.extend(
+        found
+            .iter()
+            .enumerate()
+            .map(|(k, e)| equilibrium_fact(model, k, e)),
+    );
     let list = found
         .iter()
         .map(|e| {
@@ -388,6 +416,7 @@ pub fn equilibria(model: &mut mech::Model, found: &[Equilibrium]) -> Document {
                     Data::List(e.q.iter().map(|&x| Data::Number(x)).collect()),
                 ),
                 ("exact", Data::exprs(&e.exact)),
+                ("free", named(&e.free).into()),
                 (
                     "stability",
                     format!("{:?}", e.stability()).to_lowercase().into(),
@@ -406,7 +435,8 @@ pub fn equilibria(model: &mut mech::Model, found: &[Equilibrium]) -> Document {
         }],
         data: Data::map([
             ("model", model.name.clone().into()),
-            ("coordinates", names.into()),
+            ("coordinates", names.clone().into()),
+            ("cyclic", cyclic.into()),
             ("equilibria", Data::List(list)),
         ]),
     }

@@ -5,7 +5,7 @@
 
 use crate::error::AnalysisError;
 use crate::linearize::{linearizable, linearize, Linearization, Point};
-use crate::modes::{modes, Modes, Stability};
+use crate::modes::{Modes, Stability};
 use mech::{Derivation, Model};
 use nalgebra::{DMatrix, DVector};
 use sim::{Binding, Program};
@@ -42,8 +42,15 @@ pub struct Equilibrium {
     pub exact: Vec<Id>,
     /// The linearization there.
     pub linearization: Linearization,
-    /// Its modes and stability.
+    /// Its modes and stability (for a family, across it: the family's own
+    /// neutral directions left out).
     pub modes: Modes,
+    /// The coordinates it holds for any value of (a family: `θ = 0, X any`),
+    /// by index; `q` and the linearization take them at their initial values.
+    pub free: Vec<usize>,
+    /// The model's cyclic coordinates (the equations do not depend on them), by
+    /// index.
+    pub cyclic: Vec<usize>,
 }
 
 impl Equilibrium {
@@ -58,6 +65,7 @@ fn ranges(
     model: &mut Model,
     values: &HashMap<SymId, f64>,
     options: &Options,
+    periodic: &[bool],
 ) -> Vec<(f64, f64, bool)> {
     let initial = model.initial_values();
     model
@@ -67,9 +75,9 @@ fn ranges(
         .enumerate()
         .map(|(i, c)| {
             if let Some(&(_, lo, hi)) = options.ranges.iter().find(|r| r.0 == i) {
-                return (lo, hi, false);
+                return (lo, hi, periodic[i]);
             }
-            if c.dimension.is_some_and(|d| d.is_angle()) {
+            if periodic[i] {
                 return (-PI, PI, true);
             }
             // a length (or other): ten times the largest parameter of its
@@ -117,8 +125,112 @@ fn exact_value(model: &mut Model, x: f64, periodic: bool) -> Id {
     model.cx.num(q)
 }
 
+/// What the equations at rest say about each coordinate.
+struct Structure {
+    /// E(q, 0, 0, u, t) per equation, with the definitions expanded.
+    rest: Vec<Id>,
+    /// The equations that are not identically 0 at rest.
+    active: Vec<usize>,
+    /// The coordinates the equations at rest depend on (solved for).
+    solved: Vec<usize>,
+    /// The coordinates they do not depend on: every equilibrium is a family in them.
+    free: Vec<usize>,
+    /// The coordinates no equation depends on.
+    cyclic: Vec<usize>,
+    /// Per coordinate: an angle (by its unit, or because it occurs only inside
+    /// sin and cos of whole multiples of it), searched over one period and
+    /// merged modulo 2π.
+    periodic: Vec<bool>,
+}
+
+impl Structure {
+    fn of(model: &mut Model, d: &Derivation) -> Structure {
+        let coords = model.coordinates.clone();
+        let e: Vec<Id> = d
+            .equations
+            .iter()
+            .map(|&x| model.expand_definitions(x))
+            .collect();
+        let zero = model.cx.zero();
+        let at_rest: Vec<(SymId, Id)> = coords
+            .iter()
+            .flat_map(|c| [(c.velocity, zero), (c.acceleration, zero)])
+            .collect();
+        let rest: Vec<Id> = e
+            .iter()
+            .map(|&x| {
+                let x = model.cx.substitute(x, &at_rest);
+                model.cx.simplify(x)
+            })
+            .collect();
+        let active: Vec<usize> = (0..rest.len())
+            .filter(|&i| !model.cx.is_zero(rest[i]))
+            .collect();
+        let in_any =
+            |cx: &sym::Context, xs: &[Id], s: SymId| xs.iter().any(|&x| cx.depends_on(x, s));
+        let active_rest: Vec<Id> = active.iter().map(|&i| rest[i]).collect();
+        let (solved, free): (Vec<usize>, Vec<usize>) =
+            (0..coords.len()).partition(|&i| in_any(&model.cx, &active_rest, coords[i].symbol));
+        let cyclic = (0..coords.len())
+            .filter(|&i| !in_any(&model.cx, &e, coords[i].symbol))
+            .collect();
+        let periodic = coords
+            .iter()
+            .map(|c| {
+                c.dimension.is_some_and(|d| d.is_angle())
+                    || (in_any(&model.cx, &e, c.symbol)
+                        && e.iter()
+                            .all(|&x| only_in_sin_cos(&mut model.cx, x, c.symbol)))
+            })
+            .collect();
+        Structure {
+            rest,
+            active,
+            solved,
+            free,
+            cyclic,
+            periodic,
+        }
+    }
+
+    /// Can the equations at rest be solved by Newton (as many as the
+    /// coordinates they depend on)? Otherwise the full square system is.
+    fn square(&self) -> bool {
+        self.active.len() == self.solved.len()
+    }
+}
+
+/// Does `s` occur in `e` only inside sin or cos of arguments that change by a
+/// whole multiple of `s` (so that `e` has period 2π in `s`)?
+fn only_in_sin_cos(cx: &mut sym::Context, e: Id, s: SymId) -> bool {
+    let mut stack = vec![e];
+    let mut seen = std::collections::HashSet::new();
+    while let Some(x) = stack.pop() {
+        if !seen.insert(x) || !cx.depends_on(x, s) {
+            continue;
+        }
+        match cx.node(x).clone() {
+            sym::Node::Sym(_) => return false,
+            sym::Node::Fun(sym::Func::Sin | sym::Func::Cos, arg) => {
+                let k = cx.diff(arg, s);
+                let k = cx.simplify(k);
+                let whole = cx.as_number(k).is_some_and(|q| q.to_i64().is_some());
+                if !whole {
+                    return false;
+                }
+            }
+            _ => stack.extend(cx.children(x)),
+        }
+    }
+    true
+}
+
 /// The equilibria of `d` with the inputs held at `point.u` and time at `point.t`
-/// (the configuration in `point` is ignored), sorted by configuration.
+/// (the configuration in `point` is ignored), sorted by configuration. Where
+/// the equations at rest do not depend on some coordinates (a free cart carrying
+/// a pendulum: X), each equilibrium is a family in them, found in the others and
+/// classified across the family; a family where the mass matrix is singular
+/// (the coordinates are: a spherical pendulum at its bottom) is left out.
 pub fn equilibria(
     model: &mut Model,
     d: &Derivation,
@@ -129,42 +241,48 @@ pub fn equilibria(
     linearizable(d)?;
     let n = model.coordinates.len();
     let coords = model.coordinates.clone();
-    // E(q, 0, 0, u₀, t₀) and its Jacobian ∂E/∂q, compiled in q
+    let st = Structure::of(model, d);
+    let initial = model.initial_values();
+    let q_initial: Vec<f64> = coords
+        .iter()
+        .map(|c| initial.get(&c.symbol).copied().unwrap_or(0.0))
+        .collect();
+    // the system solved: the equations at rest in the coordinates they depend on,
+    // or (not square) all of them in every coordinate
+    let (rows, unknowns, free): (Vec<usize>, Vec<usize>, Vec<usize>) = if st.square() {
+        (st.active.clone(), st.solved.clone(), st.free.clone())
+    } else {
+        ((0..n).collect(), (0..n).collect(), Vec::new())
+    };
+    // E(q, 0, 0, u₀, t₀) and its Jacobian, compiled in the unknowns
     let mut bind_values: HashMap<SymId, f64> = values.clone();
-    for c in &coords {
-        bind_values.insert(c.velocity, 0.0);
-        bind_values.insert(c.acceleration, 0.0);
+    for &i in &free {
+        bind_values.insert(coords[i].symbol, q_initial[i]);
     }
-    let inputs: Vec<SymId> = model.inputs.iter().map(|i| i.symbol).collect();
-    for (k, &u) in inputs.iter().enumerate() {
+    for (k, u) in model.inputs.clone().iter().enumerate() {
         let v = point
             .u
             .get(k)
             .map(|&e| model.cx.eval(e, &|s| values.get(&s).copied()))
             .unwrap_or(0.0);
-        bind_values.insert(u, v);
-        if let Some(du) = model.cx.derivative_symbol_of(u) {
+        bind_values.insert(u.symbol, v);
+        if let Some(du) = model.cx.derivative_symbol_of(u.symbol) {
             bind_values.insert(du, 0.0);
         }
     }
     let t0 = model.cx.eval(point.t, &|s| values.get(&s).copied());
     bind_values.insert(model.cx.time(), t0);
-    let e: Vec<Id> = d
-        .equations
-        .iter()
-        .map(|&x| model.expand_definitions(x))
-        .collect();
-    let mut exprs = e.clone();
-    for &ei in &e {
-        for c in &coords {
-            let j = model.cx.diff(ei, c.symbol);
-            exprs.push(model.cx.simplify(j));
+    let mut exprs: Vec<Id> = rows.iter().map(|&i| st.rest[i]).collect();
+    for &i in &rows {
+        for &j in &unknowns {
+            let jac = model.cx.diff(st.rest[i], coords[j].symbol);
+            exprs.push(model.cx.simplify(jac));
         }
     }
-    let slots: HashMap<SymId, usize> = coords
+    let slots: HashMap<SymId, usize> = unknowns
         .iter()
         .enumerate()
-        .map(|(i, c)| (c.symbol, i))
+        .map(|(k, &i)| (coords[i].symbol, k))
         .collect();
     let program = Program::compile(&model.cx, &exprs, &|s| {
         if let Some(&i) = slots.get(&s) {
@@ -174,34 +292,84 @@ pub fn equilibria(
         }
     })
     .map_err(|err| AnalysisError::Missing(format!("equilibria: {err}")))?;
+    let m = unknowns.len();
     let mut regs = program.registers();
     let mut out = vec![0.0; program.output_count()];
     let mut evaluate = |q: &[f64], out: &mut Vec<f64>| -> (DVector<f64>, DMatrix<f64>) {
         program.eval(q, &mut regs, out);
-        let r = DVector::from_fn(n, |i, _| out[i]);
-        let j = DMatrix::from_fn(n, n, |i, k| out[n + i * n + k]);
+        let r = DVector::from_fn(m, |i, _| out[i]);
+        let j = DMatrix::from_fn(m, m, |i, k| out[m + i * m + k]);
         (r, j)
     };
-    let ranges = ranges(model, values, options);
-    // starting points: the initial configuration, then a grid (few coordinates)
-    // or a scattering (many)
-    let initial = model.initial_values();
-    let mut starts: Vec<Vec<f64>> = vec![coords
-        .iter()
-        .map(|c| initial.get(&c.symbol).copied().unwrap_or(0.0))
-        .collect()];
-    let per = (options.starts as f64)
-        .powf(1.0 / n as f64)
-        .floor()
-        .max(2.0) as usize;
-    if options.starts == 0 {
+    let all_ranges = ranges(model, values, options, &st.periodic);
+    let ranges: Vec<(f64, f64, bool)> = unknowns.iter().map(|&i| all_ranges[i]).collect();
+    let initial_unknowns: Vec<f64> = unknowns.iter().map(|&i| q_initial[i]).collect();
+    let found = if m == 0 {
+        // nothing to solve: every configuration is at rest
+        vec![Vec::new()]
+    } else {
+        search(
+            &mut evaluate,
+            &mut out,
+            &ranges,
+            initial_unknowns,
+            options.starts,
+        )
+    };
+    let mut out_list = Vec::new();
+    for solved in found {
+        let mut q = q_initial.clone();
+        for (k, &i) in unknowns.iter().enumerate() {
+            q[i] = solved[k];
+        }
+        let exact: Vec<Id> = (0..n)
+            .map(|i| exact_value(model, q[i], all_ranges[i].2))
+            .collect();
+        let mut p = point.clone();
+        p.q = exact.clone();
+        let zero = model.cx.zero();
+        p.qd = vec![zero; n];
+        let lin = match linearize(model, d, &p, &[], values) {
+            Ok(lin) => lin,
+            // where the coordinates themselves are singular (a spherical
+            // pendulum's bottom, every azimuth) there is no linearization in them
+            Err(AnalysisError::SingularMass) if !free.is_empty() => continue,
+            Err(e) => return Err(e),
+        };
+        let m = crate::modes::modes_across(&lin, free.len());
+        out_list.push(Equilibrium {
+            q,
+            exact,
+            linearization: lin,
+            modes: m,
+            free: free.clone(),
+            cyclic: st.cyclic.clone(),
+        });
+    }
+    Ok(out_list)
+}
+
+/// The roots of E from the initial configuration and from a grid (few unknowns)
+/// or a scattering (many) over `ranges`, periodic ones wrapped and merged modulo
+/// 2π, sorted.
+fn search(
+    evaluate: &mut Evaluate,
+    out: &mut Vec<f64>,
+    ranges: &[(f64, f64, bool)],
+    initial: Vec<f64>,
+    count: usize,
+) -> Vec<Vec<f64>> {
+    let n = ranges.len();
+    let mut starts: Vec<Vec<f64>> = vec![initial];
+    let per = (count as f64).powf(1.0 / n as f64).floor().max(2.0) as usize;
+    if count == 0 {
         // only the initial configuration
-    } else if per.pow(n as u32) <= options.starts.max(4) && n <= 8 {
+    } else if per.pow(n as u32) <= count.max(4) && n <= 8 {
         let total = per.pow(n as u32);
         for k in 0..total {
             let mut idx = k;
             let mut s = Vec::with_capacity(n);
-            for &(lo, hi, _) in &ranges {
+            for &(lo, hi, _) in ranges {
                 let j = idx % per;
                 idx /= per;
                 s.push(lo + (hi - lo) * (j as f64 + 0.5) / per as f64);
@@ -210,7 +378,7 @@ pub fn equilibria(
         }
     } else {
         let mut rng = sim::Rng(0x9e37_79b9_7f4a_7c15);
-        for _ in 0..options.starts {
+        for _ in 0..count {
             starts.push(
                 ranges
                     .iter()
@@ -221,18 +389,18 @@ pub fn equilibria(
     }
     let mut found: Vec<Vec<f64>> = Vec::new();
     for s in starts {
-        let Some(q) = newton(&mut evaluate, &mut out, s) else {
+        let Some(q) = newton(evaluate, out, s) else {
             continue;
         };
         let q: Vec<f64> = q
             .iter()
-            .zip(&ranges)
+            .zip(ranges)
             .map(|(&x, &(_, _, periodic))| if periodic { wrap(x) } else { x })
             .collect();
         let same = |a: &[f64], b: &[f64]| {
             a.iter()
                 .zip(b)
-                .zip(&ranges)
+                .zip(ranges)
                 .all(|((x, y), &(_, _, periodic))| {
                     let d = if periodic {
                         wrap(x - y).abs()
@@ -253,27 +421,7 @@ pub fn equilibria(
             .find(|o| o.is_ne())
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    let mut out_list = Vec::new();
-    for q in found {
-        let exact: Vec<Id> = q
-            .iter()
-            .zip(&ranges)
-            .map(|(&x, &(_, _, periodic))| exact_value(model, x, periodic))
-            .collect();
-        let mut p = point.clone();
-        p.q = exact.clone();
-        let zero = model.cx.zero();
-        p.qd = vec![zero; n];
-        let lin = linearize(model, d, &p, &[], values)?;
-        let m = modes(&lin);
-        out_list.push(Equilibrium {
-            q,
-            exact,
-            linearization: lin,
-            modes: m,
-        });
-    }
-    Ok(out_list)
+    found
 }
 
 /// x in (−π, π].

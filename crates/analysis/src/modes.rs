@@ -92,6 +92,14 @@ pub struct Modes {
 
 /// The modes of `lin`.
 pub fn modes(lin: &Linearization) -> Modes {
+    modes_across(lin, 0)
+}
+
+/// The modes of `lin` at a point of a family of equilibria with `neutral`
+/// free coordinates: their `neutral` zero frequencies (and up to twice as many
+/// zero eigenvalues of A) are the motions along the family, left out; the
+/// stability is that across it.
+pub(crate) fn modes_across(lin: &Linearization, neutral: usize) -> Modes {
     let n = lin.numeric.mass.len();
     let m = DMatrix::from_fn(n, n, |i, j| lin.numeric.mass[i][j]);
     let k = DMatrix::from_fn(n, n, |i, j| lin.numeric.stiffness[i][j]);
@@ -154,6 +162,13 @@ pub fn modes(lin: &Linearization) -> Modes {
     let scale = eigenvalues
         .iter()
         .fold(1e-300f64, |s, e| s.max(e.natural()));
+    drop_smallest(
+        &mut undamped,
+        neutral,
+        |m| m.omega_squared.abs(),
+        1e-9 * scale * scale,
+    );
+    drop_smallest(&mut eigenvalues, 2 * neutral, |e| e.natural(), 1e-6 * scale);
     let tol = 1e-9 * scale;
     let undamped_system = c.amax() == 0.0;
     let stability = if eigenvalues.iter().any(|e| e.re > tol) {
@@ -180,5 +195,21 @@ pub fn modes(lin: &Linearization) -> Modes {
         eigenvalues,
         stability,
         symmetric: chol.is_some() && sym_k,
+    }
+}
+
+/// Removes up to `count` entries of `xs` whose `size` is at most `tol`, the
+/// smallest first, keeping the order of the rest.
+fn drop_smallest<T>(xs: &mut Vec<T>, count: usize, size: impl Fn(&T) -> f64, tol: f64) {
+    for _ in 0..count {
+        let smallest = (0..xs.len())
+            .filter(|&i| size(&xs[i]) <= tol)
+            .min_by(|&a, &b| size(&xs[a]).total_cmp(&size(&xs[b])));
+        match smallest {
+            Some(i) => {
+                xs.remove(i);
+            }
+            None => break,
+        }
     }
 }

@@ -178,3 +178,79 @@ fn the_chain_eigenvalues_are_those_of_the_simulators_jacobian() {
         }
     }
 }
+
+fn equilibria_text(text: &str) -> (Vec<analysis::Equilibrium>, String, String) {
+    let (mut f, d) = read(text);
+    let values = f.model.parameter_values(&[]);
+    let zero = f.model.cx.zero();
+    let n = f.model.coordinates.len();
+    let point = analysis::Point::at_rest(&mut f.model, vec![zero; n]);
+    let found = analysis::equilibria(&mut f.model, &d, &point, &values, &Default::default())
+        .expect("equilibria");
+    let doc = analysis::equilibria_document(&mut f.model, &found);
+    let shown = report::render_document(&mut f.model.cx, &doc, report::Format::Text);
+    let json = report::render_document(&mut f.model.cx, &doc, report::Format::Json);
+    (found, shown, json)
+}
+
+#[test]
+fn a_free_cart_carrying_a_pendulum_rests_in_two_families_with_their_stability() {
+    // Without the spring X is cyclic: every X is at rest with θ = 0 or θ = π.
+    // Across the family (δX free), det(K₀ − ω² M₀) = 0 with M₀ = [[M + m, ml/2],
+    // [ml/2, ml²/3]] and K₀ = diag(0, ±mgl/2) gives ω² = ±6g(M + m)/(l(4M + m))
+    // (SymPy): 24.525 s⁻² for M = 2, m = 1, l = 0.8, g = 9.81.
+    let free = example("cart_pendulum").replace("spring stiffness k on X", "");
+    let (found, shown, json) = equilibria_text(&free);
+    assert_eq!(found.len(), 2, "{shown}");
+    let w2 = 6.0 * 9.81 * 3.0 / (0.8 * 9.0);
+    for (e, theta, sign) in [
+        (&found[0], 0.0, 1.0),
+        (&found[1], std::f64::consts::PI, -1.0),
+    ] {
+        assert_eq!(e.free, vec![0], "{shown}");
+        assert!((e.q[1] - theta).abs() < 1e-12, "{:?}", e.q);
+        assert_eq!(e.modes.undamped.len(), 1, "{shown}");
+        let got = e.modes.undamped[0].omega_squared;
+        assert!(
+            (got - sign * w2).abs() < 1e-9 * w2,
+            "{got} vs {}",
+            sign * w2
+        );
+    }
+    assert_eq!(found[0].stability(), analysis::Stability::Stable);
+    assert_eq!(found[1].stability(), analysis::Stability::Unstable);
+    assert!(
+        shown.contains("Cyclic (the equations do not depend on them): X"),
+        "{shown}"
+    );
+    assert!(
+        shown.contains("1. X any, θ = 0: stable (undamped oscillations) across the family (modes: 4.95227 rad/s)"),
+        "{shown}"
+    );
+    assert!(
+        shown.contains("2. X any, θ = π: unstable across the family"),
+        "{shown}"
+    );
+    assert!(json.contains("\"cyclic\": [\n    \"X\"\n  ]"), "{json}");
+    assert!(
+        json.contains("\"free\": [\n        \"X\"\n      ]"),
+        "{json}"
+    );
+}
+
+#[test]
+fn an_angle_without_a_unit_is_periodic_when_it_occurs_only_in_sin_and_cos() {
+    // θ with no `unit rad` still enters only through sin θ, cos θ: its roots
+    // are merged modulo 2π, so the seed case has its two equilibria (θ = 0, π),
+    // not nine copies of them over a length's range.
+    let text = example("cart_pendulum").replace(" unit rad", "");
+    let (found, shown, _) = equilibria_text(&text);
+    assert_eq!(found.len(), 2, "{shown}");
+    assert!(shown.contains("1. X = 0, θ = 0: stable"), "{shown}");
+    assert!(shown.contains("2. X = 0, θ = π: unstable"), "{shown}");
+    // an angle under a spring k θ² is no longer periodic: searched as before
+    let spring = format!("{text}\nspring stiffness k on theta\n");
+    let (found, shown, _) = equilibria_text(&spring);
+    assert!(found.iter().all(|e| e.free.is_empty()), "{shown}");
+    assert!(found.iter().any(|e| e.q[1] == 0.0), "{shown}");
+}
