@@ -3,7 +3,7 @@
 //! equilibria` write, and the Python package returns) all come from them.
 
 use crate::equilibria::Equilibrium;
-use crate::linearize::Linearization;
+use crate::linear::Linearization;
 use crate::modes::{Eigenvalue, Modes};
 use report::{number, Data, Document, Inline, Item, Label, Section};
 use sym::Id;
@@ -217,9 +217,16 @@ fn label(t: &str, l: &str) -> Label {
 
 /// M₀, C₀, K₀, B₀: symbolic at an exact equilibrium, then with the values.
 fn linearized_equations(model: &mut mech::Model, lin: &Linearization) -> Section {
-    let mut items = vec![Item::Note(
-        "M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu, with M₀ = ∂E/∂q̈, C₀ = ∂E/∂q̇, K₀ = ∂E/∂q, B₀ = −∂E/∂u at the point (E = 0 the equations of motion), rows and columns in the order of the coordinates:".into(),
-    )];
+    let n = lin.numeric.mass.len();
+    let note = if n < model.coordinates.len() {
+        format!(
+            "M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu in the independent coordinates ({}; the others follow from the constraints), with M₀ = ∂E/∂q̈, C₀ = ∂E/∂q̇, K₀ = ∂E/∂q along the constraints, B₀ = −∂E/∂u at the point (E = 0 the minimal equations of motion), rows and columns in that order:",
+            lin.states[..n].join(", ")
+        )
+    } else {
+        "M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu, with M₀ = ∂E/∂q̈, C₀ = ∂E/∂q̇, K₀ = ∂E/∂q, B₀ = −∂E/∂u at the point (E = 0 the equations of motion), rows and columns in the order of the coordinates:".into()
+    };
+    let mut items = vec![Item::Note(note)];
     if let Some(s) = &lin.symbolic {
         let parts = [
             ("M₀", "M_0", &s.mass),

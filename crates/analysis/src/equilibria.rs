@@ -4,7 +4,8 @@
 //! classified by its linearization.
 
 use crate::error::AnalysisError;
-use crate::linearize::{linearizable, linearize, Linearization, Point};
+use crate::linear::{Linearization, Point};
+use crate::linearize::{linearizable, linearize};
 use crate::modes::{Modes, Stability};
 use mech::{Derivation, Model};
 use nalgebra::{DMatrix, DVector};
@@ -239,6 +240,9 @@ pub fn equilibria(
     options: &Options,
 ) -> Result<Vec<Equilibrium>, AnalysisError> {
     linearizable(d)?;
+    if !d.constraints.is_empty() {
+        return Err(AnalysisError::Constraints);
+    }
     let n = model.coordinates.len();
     let coords = model.coordinates.clone();
     let st = Structure::of(model, d);

@@ -21,14 +21,17 @@
 //! assert!((modes.undamped[0].omega - 9.81f64.sqrt()).abs() < 1e-12);
 //! ```
 
+mod constrained;
 mod document;
 mod equilibria;
 mod error;
+mod linear;
 mod linearize;
 mod modes;
 
 pub use document::{equilibria as equilibria_document, linearization as linearization_document};
 pub use equilibria::{equilibria, Equilibrium, Options};
 pub use error::AnalysisError;
-pub use linearize::{linearizable, linearize, Linearization, Matrices, Point};
+pub use linear::{Linearization, Matrices, Point};
+pub use linearize::{linearizable, linearize};
 pub use modes::{modes, Eigenvalue, Mode, Modes, Stability};

@@ -3,7 +3,7 @@
 //! eigenproblem), and with damping the eigenvalues of A with their damping
 //! ratios; the stability that follows.
 
-use crate::linearize::Linearization;
+use crate::linear::Linearization;
 use nalgebra::DMatrix;
 
 /// One undamped mode.

@@ -254,3 +254,104 @@ fn an_angle_without_a_unit_is_periodic_when_it_occurs_only_in_sin_and_cos() {
     assert!(found.iter().all(|e| e.free.is_empty()), "{shown}");
     assert!(found.iter().any(|e| e.q[1] == 0.0), "{shown}");
 }
+
+#[test]
+fn the_cartesian_pendulum_linearized_about_the_bottom_swings_at_the_root_of_g_over_l() {
+    // x independent (y follows from x² + y² = l²): M₀ = m, K₀ = m g / l, so
+    // ω² = g/l = 9.81 s⁻² (the small-angle pendulum, by hand)
+    let (mut f, d) = read(&example("pendulum_cartesian"));
+    let values = f.model.parameter_values(&[]);
+    let zero = f.model.cx.zero();
+    let minus_l = f.model.cx.parse("-l").unwrap();
+    let point = analysis::Point::at_rest(&mut f.model, vec![zero, minus_l]);
+    let lin = analysis::linearize(&mut f.model, &d, &point, &[], &values).unwrap();
+    assert!(lin.equilibrium);
+    assert_eq!(lin.states, ["x", "x_dot"]);
+    let modes = analysis::modes(&lin);
+    assert_eq!(modes.undamped.len(), 1);
+    assert!(
+        (modes.undamped[0].omega_squared - 9.81).abs() < 1e-12,
+        "{modes:?}"
+    );
+    assert_eq!(modes.stability, analysis::Stability::Stable);
+    // off the constraint it says which one
+    let point = analysis::Point::at_rest(&mut f.model, vec![zero, zero]);
+    let e = analysis::linearize(&mut f.model, &d, &point, &[], &values).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("the operating point is not on the constraint `rod`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_rolling_disc_linearized_about_upright_rolling_has_the_simulators_jacobian() {
+    // upright (θ = 0), heading ψ = 0, spinning at φ̇ = W: the centre rolls along
+    // x at ẋ = r W. The minimal equations in (ψ, θ, φ) linearized there must
+    // have the Jacobian of the simulator's right-hand side, by central
+    // differences, with the contact rates ẋ, ẏ solved from the constraints.
+    let (r, w) = (0.2, 12.0);
+    let text = example("rolling_disk");
+    let (mut f, d) = read(&text);
+    let values = f.model.parameter_values(&[]);
+    let cx = &mut f.model.cx;
+    let zero = cx.zero();
+    let spin = cx.parse("12").unwrap();
+    let along = cx.parse("12/5").unwrap();
+    let mut point = analysis::Point::at_rest(&mut f.model, vec![zero; 5]);
+    point.qd = vec![along, zero, zero, zero, spin];
+    let lin = analysis::linearize(&mut f.model, &d, &point, &[], &values).unwrap();
+    assert_eq!(
+        lin.states,
+        ["psi", "theta", "phi", "psi_dot", "theta_dot", "phi_dot"]
+    );
+    // the simulator: ẏ for the reduced state z = (ψ, θ, φ, ψ̇, θ̇, φ̇)
+    let names = lin.states.clone();
+    let rhs = |z: &[f64]| -> Vec<f64> {
+        let mut f = model::read_model("m.lag", &text).unwrap();
+        let d = mech::derive(&mut f.model).unwrap();
+        let settings = sim::Settings {
+            initial: names.iter().cloned().zip(z.iter().copied()).collect(),
+            ..Default::default()
+        };
+        let mut sys = sim::System::compile(&mut f.model, &d, &settings).unwrap();
+        // (x, y, ψ, θ, φ, their rates) and W_nc
+        let mut y = sys.initial().to_vec();
+        y.push(0.0);
+        let mut dy = vec![0.0; y.len()];
+        sys.rhs(0.0, &y, &mut dy).unwrap();
+        [2, 3, 4, 7, 8, 9].iter().map(|&i| dy[i]).collect()
+    };
+    let z0 = [0.0, 0.0, 0.0, 0.0, 0.0, w];
+    let h = 1e-6;
+    let mut jac = DMatrix::zeros(6, 6);
+    for k in 0..6 {
+        let (mut up, mut down) = (z0, z0);
+        up[k] += h;
+        down[k] -= h;
+        let (a, b) = (rhs(&up), rhs(&down));
+        for i in 0..6 {
+            jac[(i, k)] = (a[i] - b[i]) / (2.0 * h);
+        }
+    }
+    let diff = (&lin.a - &jac).amax();
+    assert!(diff < 1e-6 * (1.0 + jac.amax()), "A = {}\nJ = {jac}", lin.a);
+    // the lean oscillates (upright rolling at 12 rad/s is above the critical
+    // speed) and the eigenvalues agree
+    let ours = analysis::modes(&lin).eigenvalues;
+    let theirs = jac.complex_eigenvalues();
+    let largest = |v: &mut Vec<f64>| {
+        v.sort_by(|a, b| b.total_cmp(a));
+        v[0]
+    };
+    let a = largest(&mut ours.iter().map(|e| e.im).collect());
+    let b = largest(&mut theirs.iter().map(|e| e.im).collect());
+    assert!(a > 1.0 && (a - b).abs() < 1e-6 * a, "{a} vs {b}");
+    assert!(ours.iter().all(|e| e.re.abs() < 1e-6 * a), "{ours:?}");
+    // and by hand: the lean of a thin disc (I = m r²/4 about a diameter, m r²/2
+    // about its axis) rolling upright at spin W obeys
+    // (5/4) m r² θ̈ + (3 m r² W² − m g r) θ = 0 once ψ̇ = 2 W θ is integrated
+    // from (m r²/4) ψ̈ = (m r²/2) W θ̇: ω² = (12 W² r − 4 g)/(5 r)
+    let hand = ((12.0 * w * w * r - 4.0 * 9.81) / (5.0 * r)).sqrt();
+    assert!((a - hand).abs() < 1e-9 * hand, "{a} vs {hand}");
+}

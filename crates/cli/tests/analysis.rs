@@ -181,3 +181,44 @@ fn what_cannot_be_linearized_is_said_so() {
         stderr(&o)
     );
 }
+
+#[test]
+fn a_constrained_model_is_linearized_in_its_independent_coordinates() {
+    // the Cartesian pendulum about the bottom: ω = √(g/l) = √9.81 = 3.13209 rad/s
+    let o = lagrange(&[
+        "linearize",
+        "examples/pendulum_cartesian.lag",
+        "--about",
+        "x=0,y=-l",
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        out.contains("in the independent coordinates (x; the others follow from the constraints)"),
+        "{out}"
+    );
+    assert!(out.contains("Mode 1: ω = 3.13209 rad/s"), "{out}");
+    assert!(
+        out.contains("The operating point is stable (undamped oscillations)."),
+        "{out}"
+    );
+    // a point off the rod, and no point at all
+    let o = lagrange(&[
+        "linearize",
+        "examples/pendulum_cartesian.lag",
+        "--about",
+        "x=0,y=0",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("the operating point is not on the constraint `rod`"),
+        "{}",
+        stderr(&o)
+    );
+    let o = lagrange(&["linearize", "examples/pendulum_cartesian.lag"]);
+    assert!(
+        stderr(&o).contains("linearize it about a point on its constraints with --about"),
+        "{}",
+        stderr(&o)
+    );
+}
