@@ -145,3 +145,19 @@ fn a_pin_cannot_close_a_loop_in_space() {
     let o = run_on(text, &["derive", "model.lag"]);
     assert_spanned(&o, 6, "a pin closes a loop only in a planar model");
 }
+
+#[test]
+fn a_rolling_contact_reports_its_normal_force_in_derive_and_in_the_csv() {
+    // Newton's law on the disc along the vertical, z_G = r cos θ (by hand):
+    // N = m g + m z̈_G = m g − m r (sin θ θ̈ + cos θ θ̇²)
+    let o = lagrange(&["derive", "examples/rolling_disk.lag"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("N_contact = g·m − m·r·sin θ·θ̈ − m·r·cos θ·θ̇²"),
+        "{out}"
+    );
+    let o = lagrange(&["simulate", "examples/rolling_disk.lag", "--t-end", "0.1"]);
+    let csv = String::from_utf8_lossy(&o.stdout);
+    let header = csv.lines().next().unwrap_or_default();
+    assert!(header.split(',').any(|c| c == "N_contact"), "{header}");
+}

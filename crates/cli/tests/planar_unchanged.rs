@@ -23,11 +23,13 @@ fn planar_examples_derive_the_same_equations_as_before() {
         ]);
         assert_eq!(o.status.code(), Some(0), "{name}");
         let mut now: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        // added since, not part of these equations: a flag and an empty list
+        // added since, not part of these equations: a flag and empty lists
         assert_eq!(now["planar"], serde_json::Value::Bool(true), "{name}");
         assert_eq!(now["constraints"], serde_json::json!([]), "{name}");
-        now.as_object_mut().unwrap().remove("planar");
-        now.as_object_mut().unwrap().remove("constraints");
+        assert_eq!(now["normal_forces"], serde_json::json!([]), "{name}");
+        for key in ["planar", "constraints", "normal_forces"] {
+            now.as_object_mut().unwrap().remove(key);
+        }
         // units added to the examples since (dimensionless coefficients: "1")
         let mut before = before;
         for doc in [&mut now, &mut before] {

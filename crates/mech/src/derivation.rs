@@ -104,6 +104,20 @@ pub struct Derivation {
     /// The equations in independent coordinates, the multipliers eliminated,
     /// when asked for ([`crate::constraints::eliminate_dependent`]).
     pub minimal: Option<MinimalForm>,
+    /// The normal force of each rolling contact whose wheel carries no other
+    /// contact and hangs from no joint, by Newton's law on the wheel's subtree.
+    pub normals: Vec<RollingNormal>,
+}
+
+/// The ground's force on a rolling wheel along the plane's normal (its part in
+/// the plane is the contact's multipliers): N = n·(Σ m a − Σ F), over the
+/// wheel and the bodies it carries, in (q, q̇, q̈, t).
+#[derive(Clone, Debug)]
+pub struct RollingNormal {
+    /// The rolling contact, by index into `Model::rolling`.
+    pub rolling: usize,
+    /// N.
+    pub force: Id,
 }
 
 impl Derivation {

@@ -76,6 +76,7 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
             model.joints[j].origin,
         )?;
     }
+    let normals = crate::reactions::rolling_normals(model, &kin, &all);
     let q = nonconservative_work(model, &kin, &contributions);
     let frictions = friction_modes(model, &kin, &reaction_forces);
     let generalized_forces: Vec<Id> = q
@@ -159,6 +160,7 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
         symmetric,
         constraints,
         minimal: None,
+        normals,
     })
 }
 
@@ -262,5 +264,6 @@ pub fn derive_energies(model: &mut Model) -> Result<Derivation, DeriveError> {
         symmetric: true,
         constraints: Vec::new(),
         minimal: None,
+        normals: Vec::new(),
     })
 }

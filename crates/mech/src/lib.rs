@@ -71,7 +71,7 @@ pub use check::{check, CheckOptions, CheckReport, EquationCheck, Perturbation};
 pub use constraints::{
     Constraint, ConstraintForce, ConstraintForm, ConstraintKind, MinimalForm, Rolling,
 };
-pub use derivation::{Derivation, FrictionMode, Holding, LagrangeTerms, Reaction};
+pub use derivation::{Derivation, FrictionMode, Holding, LagrangeTerms, Reaction, RollingNormal};
 pub use derive::{derive, derive_energies, eliminate_accelerations};
 pub use element::{Anchor, Element, Load};
 pub use error::DeriveError;

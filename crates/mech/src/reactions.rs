@@ -45,3 +45,53 @@ pub fn joint_reactions(model: &mut Model, kin: &[BodyKinematics], loads: &[Load]
         })
         .collect()
 }
+
+/// The normal force of every rolling contact whose wheel hangs from no joint
+/// and carries no other contact: Newton's law on the wheel's subtree along the
+/// plane's normal, N = n·(Σ m a − Σ F) (the contact's own force in the plane,
+/// among `loads`, has no part along n).
+pub fn rolling_normals(
+    model: &mut Model,
+    kin: &[BodyKinematics],
+    loads: &[Load],
+) -> Vec<crate::derivation::RollingNormal> {
+    let mut out = Vec::new();
+    for (k, r) in model.rolling.clone().iter().enumerate() {
+        let hangs = model
+            .joints
+            .iter()
+            .any(|j| j.closure.is_none() && j.child == r.body);
+        let subtree = model.subtree(r.body);
+        let others = model
+            .rolling
+            .iter()
+            .enumerate()
+            .any(|(i, o)| i != k && subtree.contains(&o.body));
+        if hangs || others {
+            continue;
+        }
+        let cx = &mut model.cx;
+        let mut parts: Vec<sym::Id> = Vec::new();
+        for &b in &subtree {
+            let ma = vector::scale(cx, model.bodies[b].mass, kin[b].acceleration);
+            parts.push(vector::dot(cx, r.normal, ma));
+        }
+        for l in loads {
+            if let Load::Force {
+                body: Some(Attachment::Body(b)),
+                force,
+                ..
+            } = l
+            {
+                if subtree.contains(b) {
+                    let f = vector::dot(cx, r.normal, *force);
+                    parts.push(cx.neg(f));
+                }
+            }
+        }
+        let sum = cx.add(&parts);
+        let force = cx.simplify(sum);
+        out.push(crate::derivation::RollingNormal { rolling: k, force });
+    }
+    out
+}

@@ -466,6 +466,18 @@ fn constraint_force_items(model: &mut Model, d: &Derivation) -> Vec<Item> {
         items.push(Item::Vector(body_label("C", "C", &label), point));
         let force = shown(model, total);
         items.push(Item::Vector(body_label("F", "\\mathbf{F}", &label), force));
+        let normal = d
+            .normals
+            .iter()
+            .find(|n| model.rolling[n.rolling].name == label)
+            .map(|n| n.force);
+        if let Some(normal) = normal {
+            items.push(Item::Note(format!(
+                "Its force along the plane's normal, by Newton's law on {body} and what it carries, N = n·(Σ m a − Σ F):"
+            )));
+            let shown_normal = show(model, normal);
+            items.push(Item::Scalar(body_label("N", "N", &label), shown_normal));
+        }
     }
     items
 }

@@ -208,6 +208,22 @@ fn reactions(model: &mut Model, d: &Derivation, planar: bool) -> Data {
     )
 }
 
+fn normal_forces(model: &mut Model, d: &Derivation) -> Data {
+    Data::List(
+        d.normals
+            .iter()
+            .map(|n| {
+                let r = model.rolling[n.rolling].clone();
+                Data::map([
+                    ("contact", r.name.clone().into()),
+                    ("body", model.bodies[r.body].name.clone().into()),
+                    ("force", e(model, n.force)),
+                ])
+            })
+            .collect(),
+    )
+}
+
 fn frictions(model: &mut Model, d: &Derivation) -> Data {
     Data::List(
         d.frictions
@@ -329,6 +345,7 @@ pub fn build(model: &mut Model, d: &Derivation) -> Data {
     out.push("frictions", frictions(model, d));
     out.push("planar", planar.into());
     out.push("constraints", constraints(model, d, planar));
+    out.push("normal_forces", normal_forces(model, d));
     if let Some(m) = &d.minimal {
         out.push("minimal", minimal(model, m));
     }

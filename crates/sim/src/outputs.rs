@@ -17,6 +17,10 @@ pub(crate) struct Outputs {
     pub power: Program,
     /// Per joint its reaction's components.
     pub reactions: Program,
+    /// The normal force of each rolling contact that has one (`N_<name>`).
+    pub normals: Program,
+    /// Those contacts' names.
+    pub rolling: Vec<String>,
     /// x, y, z of every body's mass centre.
     pub positions: Program,
     /// The arguments of the sign(…) and abs(…) terms of M and f.
@@ -39,6 +43,7 @@ pub(crate) struct OutputScratch {
     pub energy: Vec<f64>,
     pub power: Vec<f64>,
     pub reactions: Vec<f64>,
+    pub normals: Vec<f64>,
     pub positions: Vec<f64>,
     pub switches: Vec<f64>,
     /// The force through each body's joint (reactions from the sweeps).
@@ -79,6 +84,17 @@ impl Outputs {
                 .collect(),
             vec![],
         )?;
+        let normals = binder.compile(
+            model,
+            "the rolling contacts' normal forces",
+            d.normals.iter().map(|n| n.force).collect(),
+            vec![],
+        )?;
+        let rolling = d
+            .normals
+            .iter()
+            .map(|n| model.rolling[n.rolling].name.clone())
+            .collect();
         let placements: Vec<Id> = model.bodies.iter().flat_map(|b| b.position).collect();
         let positions = binder.compile(model, "the body positions", placements, vec![])?;
         let switch_nodes = discontinuities(&model.cx, mf);
@@ -96,6 +112,8 @@ impl Outputs {
             energy,
             power,
             reactions,
+            normals,
+            rolling,
             positions,
             switches,
             switch_labels,
@@ -116,6 +134,7 @@ impl Outputs {
             energy: self.energy.registers(),
             power: self.power.registers(),
             reactions: self.reactions.registers(),
+            normals: self.normals.registers(),
             positions: self.positions.registers(),
             switches: self.switches.registers(),
             body_forces: vec![[0.0; 3]; self.body_count()],

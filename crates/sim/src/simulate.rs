@@ -138,6 +138,7 @@ pub fn columns(sys: &System) -> Vec<String> {
             c.push(format!("R_{j}_{axis}"));
         }
     }
+    c.extend(sys.rolling_contacts().iter().map(|r| format!("N_{r}")));
     for name in sys.constraint_names() {
         c.push(format!("lambda_{name}"));
         c.push(format!("g_{name}"));
@@ -173,6 +174,9 @@ impl Run<'_> {
         self.sys.reaction_forces(t, y, &mut r);
         self.row.extend_from_slice(&r);
         self.reactions = r;
+        let k = self.row.len();
+        self.row.resize(k + self.sys.rolling_contacts().len(), 0.0);
+        self.sys.normal_forces(t, y, &mut self.row[k..]);
         self.sys.constraint_values(t, y, &mut self.row);
         for j in 0..self.sys.friction_joints().len() {
             self.row.push(self.sys.mode(j).value());

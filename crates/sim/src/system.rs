@@ -108,6 +108,11 @@ impl System {
         &self.compiled.outputs.joints
     }
 
+    /// The rolling contacts with a normal force (one `N_<name>` each).
+    pub fn rolling_contacts(&self) -> &[String] {
+        &self.compiled.outputs.rolling
+    }
+
     /// Components of each reaction: 2 (x, y) in a planar model, 3 otherwise.
     pub fn reaction_components(&self) -> usize {
         self.compiled.outputs.reaction_components
@@ -206,6 +211,12 @@ impl System {
     /// Joint reactions for the last solved q̈ at (t, y).
     pub fn reaction_forces(&mut self, t: f64, y: &[f64], out: &mut [f64]) {
         self.work.reaction_forces(&self.compiled, t, y, out)
+    }
+
+    /// The rolling contacts' normal forces (in [`System::rolling_contacts`]'
+    /// order) for the last solved q̈ at (t, y).
+    pub fn normal_forces(&mut self, t: f64, y: &[f64], out: &mut [f64]) {
+        self.work.normal_forces(&self.compiled, t, y, out)
     }
 
     /// x, y and z of every body's mass centre at configuration `q`, time `t`.

@@ -345,6 +345,15 @@ impl Workspace {
             .eval(&self.inputs, &mut self.outputs.reactions, out);
     }
 
+    /// The rolling contacts' normal forces for the last solved q̈ at (t, y).
+    pub fn normal_forces(&mut self, c: &CompiledSystem, t: f64, y: &[f64], out: &mut [f64]) {
+        self.load_state(c, t, y);
+        self.inputs[c.slots.accelerations()].copy_from_slice(&self.qdd);
+        c.outputs
+            .normals
+            .eval(&self.inputs, &mut self.outputs.normals, out);
+    }
+
     /// x, y and z of every body's mass centre at configuration `q`, time `t`.
     pub fn body_positions(&mut self, c: &CompiledSystem, t: f64, q: &[f64], out: &mut [f64]) {
         let n = c.n();

@@ -483,3 +483,28 @@ fn constraints_that_do_not_change_with_time_do_no_work() {
     let w = col(&s, "W_nc");
     assert!(w.last().unwrap().abs() > 1e-3, "W_nc = {:?}", w.last());
 }
+
+#[test]
+fn a_rolling_disc_reports_its_normal_force_as_newtons_law_gives_it() {
+    // Newton's law on the disc along the vertical: N − m g = m z̈_G with
+    // z_G = r cos θ, so N = m (g − r (θ̈ sin θ + θ̇² cos θ)); θ̈ from the rows by
+    // central differences of θ̇. The example's motion (lean 0.3, heading rate 2,
+    // spin −12) is not steady, so N varies.
+    let (m, r, g) = (1.0, 0.2, 9.81);
+    let dt = 1e-3;
+    let (s, _) = simulate(&example("rolling_disk"), 1.0, dt);
+    let n = col(&s, "N_contact");
+    let (th, thd) = (col(&s, "theta"), col(&s, "theta_dot"));
+    let mut spread = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 1..n.len() - 1 {
+        let thdd = (thd[i + 1] - thd[i - 1]) / (2.0 * dt);
+        let newton = m * (g - r * (thdd * th[i].sin() + thd[i].powi(2) * th[i].cos()));
+        assert!(
+            (n[i] - newton).abs() < 1e-5 * m * g,
+            "row {i}: N = {} vs {newton}",
+            n[i]
+        );
+        spread = (spread.0.min(n[i]), spread.1.max(n[i]));
+    }
+    assert!(spread.1 - spread.0 > 0.1, "N hardly varies: {spread:?}");
+}
