@@ -3,7 +3,7 @@
 //! equilibria` write, and the Python package returns) all come from them.
 
 use crate::equilibria::Equilibrium;
-use crate::linearize::Linearization;
+use crate::linear::Linearization;
 use crate::modes::{Eigenvalue, Modes};
 use report::{number, Data, Document, Inline, Item, Label, Section};
 use sym::Id;
@@ -217,9 +217,16 @@ fn label(t: &str, l: &str) -> Label {
 
 /// M₀, C₀, K₀, B₀: symbolic at an exact equilibrium, then with the values.
 fn linearized_equations(model: &mut mech::Model, lin: &Linearization) -> Section {
-    let mut items = vec![Item::Note(
-        "M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu, with M₀ = ∂E/∂q̈, C₀ = ∂E/∂q̇, K₀ = ∂E/∂q, B₀ = −∂E/∂u at the point (E = 0 the equations of motion), rows and columns in the order of the coordinates:".into(),
-    )];
+    let n = lin.numeric.mass.len();
+    let note = if n < model.coordinates.len() {
+        format!(
+            "M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu in the independent coordinates ({}; the others follow from the constraints), with M₀ = ∂E/∂q̈, C₀ = ∂E/∂q̇, K₀ = ∂E/∂q along the constraints, B₀ = −∂E/∂u at the point (E = 0 the minimal equations of motion), rows and columns in that order:",
+            lin.states[..n].join(", ")
+        )
+    } else {
+        "M₀ δq̈ + C₀ δq̇ + K₀ δq = B₀ δu, with M₀ = ∂E/∂q̈, C₀ = ∂E/∂q̇, K₀ = ∂E/∂q, B₀ = −∂E/∂u at the point (E = 0 the equations of motion), rows and columns in the order of the coordinates:".into()
+    };
+    let mut items = vec![Item::Note(note)];
     if let Some(s) = &lin.symbolic {
         let parts = [
             ("M₀", "M_0", &s.mass),
@@ -325,13 +332,25 @@ fn equilibrium_fact(model: &mut mech::Model, k: usize, e: &Equilibrium) -> Item 
             text.push(Inline::text(", "));
         }
         let q = model.cx.sym(c.symbol);
-        text.extend([
-            Inline::Math(q),
-            Inline::text(" = "),
-            Inline::Math(e.exact[i]),
-        ]);
+        if e.free.contains(&i) {
+            text.extend([Inline::Math(q), Inline::text(" any")]);
+        } else {
+            text.extend([
+                Inline::Math(q),
+                Inline::text(" = "),
+                Inline::Math(e.exact[i]),
+            ]);
+        }
     }
-    text.push(Inline::text(format!(": {}", e.stability().describe())));
+    let across = if e.free.is_empty() {
+        ""
+    } else {
+        " across the family"
+    };
+    text.push(Inline::text(format!(
+        ": {}{across}",
+        e.stability().describe()
+    )));
     let w: Vec<String> = e
         .modes
         .undamped
@@ -369,16 +388,32 @@ fn equilibrium_fact(model: &mut mech::Model, k: usize, e: &Equilibrium) -> Item 
 /// assert!(text.contains("  1. th = 0: stable"), "{text}");
 /// ```
 pub fn equilibria(model: &mut mech::Model, found: &[Equilibrium]) -> Document {
-    let items = found
-        .iter()
-        .enumerate()
-        .map(|(k, e)| equilibrium_fact(model, k, e))
-        .collect();
     let names: Vec<String> = model
         .coordinates
         .iter()
         .map(|c| model.cx.symbol(c.symbol).name.clone())
         .collect();
+    let named = |idx: &[usize]| -> Vec<String> { idx.iter().map(|&i| names[i].clone()).collect() };
+    let cyclic = found.first().map(|e| named(&e.cyclic)).unwrap_or_default();
+    let mut items: Vec<Item> = Vec::new();
+    if !cyclic.is_empty() {
+        let mut text = vec![Inline::text(
+            "Cyclic (the equations do not depend on them): ",
+        )];
+        for (k, &i) in found[0].cyclic.iter().enumerate() {
+            if k > 0 {
+                text.push(Inline::text(", "));
+            }
+            text.push(Inline::Math(model.cx.sym(model.coordinates[i].symbol)));
+        }
+        items.push(Item::Fact { level: 0, text });
+    }
+    items.extend(
+        found
+            .iter()
+            .enumerate()
+            .map(|(k, e)| equilibrium_fact(model, k, e)),
+    );
     let list = found
         .iter()
         .map(|e| {
@@ -388,6 +423,7 @@ pub fn equilibria(model: &mut mech::Model, found: &[Equilibrium]) -> Document {
                     Data::List(e.q.iter().map(|&x| Data::Number(x)).collect()),
                 ),
                 ("exact", Data::exprs(&e.exact)),
+                ("free", named(&e.free).into()),
                 (
                     "stability",
                     format!("{:?}", e.stability()).to_lowercase().into(),
@@ -406,7 +442,8 @@ pub fn equilibria(model: &mut mech::Model, found: &[Equilibrium]) -> Document {
         }],
         data: Data::map([
             ("model", model.name.clone().into()),
-            ("coordinates", names.into()),
+            ("coordinates", names.clone().into()),
+            ("cyclic", cyclic.into()),
             ("equilibria", Data::List(list)),
         ]),
     }

@@ -458,3 +458,53 @@ fn the_minimal_equations_are_those_in_the_independent_coordinates() {
         assert!((mv - j).abs() < 1e-8 * j, "θ₂ = {t2}: M_u = {mv}, J = {j}");
     }
 }
+
+#[test]
+fn constraints_that_do_not_change_with_time_do_no_work() {
+    // A scleronomic constraint (A q̇ = 0 on the constraint, no ∂g/∂t) exerts
+    // −Aᵀλ, whose power −λ·A q̇ vanishes on the motion: W_nc is exactly 0, not the
+    // integral of the round-off in A q̇.
+    for name in ["pendulum_cartesian", "rolling_disk"] {
+        let (s, _) = simulate(&example(name), 5.0, 0.01);
+        let w = col(&s, "W_nc");
+        assert!(
+            w.iter().all(|&v| v == 0.0),
+            "{name}: W_nc reaches {:e}",
+            w.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+        );
+    }
+    // a constraint that changes with time still works: the bob of a pendulum on a
+    // rod whose length is driven, l(t) = 1 + t/10, receives the rod's work
+    let text = example("pendulum_cartesian")
+        .replace("sqrt(x^2 + y^2) = l", "sqrt(x^2 + y^2) = l + t/10")
+        .replace("guess -1       rate 0", "guess -1");
+    let (s, summary) = simulate(&text, 2.0, 0.01);
+    assert!(summary.max_energy_balance_error < 1e-8);
+    let w = col(&s, "W_nc");
+    assert!(w.last().unwrap().abs() > 1e-3, "W_nc = {:?}", w.last());
+}
+
+#[test]
+fn a_rolling_disc_reports_its_normal_force_as_newtons_law_gives_it() {
+    // Newton's law on the disc along the vertical: N − m g = m z̈_G with
+    // z_G = r cos θ, so N = m (g − r (θ̈ sin θ + θ̇² cos θ)); θ̈ from the rows by
+    // central differences of θ̇. The example's motion (lean 0.3, heading rate 2,
+    // spin −12) is not steady, so N varies.
+    let (m, r, g) = (1.0, 0.2, 9.81);
+    let dt = 1e-3;
+    let (s, _) = simulate(&example("rolling_disk"), 1.0, dt);
+    let n = col(&s, "N_contact");
+    let (th, thd) = (col(&s, "theta"), col(&s, "theta_dot"));
+    let mut spread = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 1..n.len() - 1 {
+        let thdd = (thd[i + 1] - thd[i - 1]) / (2.0 * dt);
+        let newton = m * (g - r * (thdd * th[i].sin() + thd[i].powi(2) * th[i].cos()));
+        assert!(
+            (n[i] - newton).abs() < 1e-5 * m * g,
+            "row {i}: N = {} vs {newton}",
+            n[i]
+        );
+        spread = (spread.0.min(n[i]), spread.1.max(n[i]));
+    }
+    assert!(spread.1 - spread.0 > 0.1, "N hardly varies: {spread:?}");
+}
