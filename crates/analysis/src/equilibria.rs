@@ -445,12 +445,14 @@ type Evaluate<'a> = dyn FnMut(&[f64], &mut Vec<f64>) -> (DVector<f64>, DMatrix<f
 fn newton(evaluate: &mut Evaluate, out: &mut Vec<f64>, start: Vec<f64>) -> Option<Vec<f64>> {
     let mut q = DVector::from_vec(start);
     let (mut r, mut j) = evaluate(q.as_slice(), out);
-    let scale = 1.0 + r.amax();
+    // each equation judged on its own scale: a far start (X = 1e12 with a
+    // spring on X) must not loosen the test of the others
+    let scale: Vec<f64> = r.iter().map(|v| 1.0 + v.abs()).collect();
     for _ in 0..100 {
         if !r.iter().all(|v| v.is_finite()) {
             return None;
         }
-        if r.amax() <= 1e-12 * scale {
+        if r.iter().zip(&scale).all(|(v, s)| v.abs() <= 1e-12 * s) {
             // a last step to round-off
             if let Some(step) = j.clone().lu().solve(&r) {
                 let q2 = &q - step;

@@ -222,3 +222,22 @@ fn a_constrained_model_is_linearized_in_its_independent_coordinates() {
         stderr(&o)
     );
 }
+
+#[test]
+fn a_huge_search_range_finds_only_the_true_equilibria() {
+    // X = ±1e12 starts put k·X = 5e13 in the cart's equation; the pendulum's
+    // must still be judged on its own scale (there were 14 "equilibria" with
+    // sin θ ≈ 0.05); by hand: X = 0 with θ = 0 or π
+    let o = lagrange(&[
+        "equilibria",
+        "examples/cart_pendulum.lag",
+        "--range",
+        "X=-1e12:1e12",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let found = v["equilibria"].as_array().unwrap();
+    assert_eq!(found.len(), 2, "{found:?}");
+}
