@@ -105,6 +105,18 @@ pub enum DeriveError {
         /// Why not.
         detail: String,
     },
+    /// The model has no Hamiltonian form here.
+    #[error("no Hamiltonian form: {reason}")]
+    NoHamiltonianForm {
+        /// Why not.
+        reason: String,
+    },
+    /// Routh's reduction cannot be made as asked.
+    #[error("cannot reduce by Routh's method: {detail}")]
+    Routh {
+        /// Why not.
+        detail: String,
+    },
     /// An element's contribution is undefined (a division by zero).
     #[error("{what} is undefined (a division by zero)")]
     Undefined {

@@ -40,9 +40,13 @@
 //!    `reactions`, `mass_matrix`, `friction`, `newton_euler` (with its options),
 //!    `dimensions`;
 //! 9. `tree` (the tree the joints make, for the recursive right-hand side);
-//! 10. the pipelines: `derive`, `check`, `verify`.
+//! 10. the pipelines: `derive`, `check`, `verify`;
+//! 11. Hamilton's side on a derivation: `hamilton` (momenta, H, Hamilton's
+//!     equations), `conserved` (cyclic momenta, the Jacobi integral), `routh`
+//!     (the Routhian, the reduced equations, the effective potential).
 
 mod check;
+mod conserved;
 pub mod constraints;
 mod derivation;
 mod derive;
@@ -52,6 +56,7 @@ pub mod elements;
 mod error;
 mod friction;
 pub mod geometry;
+mod hamilton;
 pub mod joints;
 mod kinematics;
 mod lagrange;
@@ -62,12 +67,16 @@ mod motion;
 mod newton_euler;
 mod parts;
 mod reactions;
+mod routh;
 mod rules;
 mod tree;
 mod validate;
 pub mod verify;
 
 pub use check::{check, CheckOptions, CheckReport, EquationCheck, Perturbation};
+pub use conserved::{
+    conserved, Conserved, ConservedQuantity, Energy, Jacobi, NotConserved, NotCyclic, Reason,
+};
 pub use constraints::{
     Constraint, ConstraintForce, ConstraintForm, ConstraintKind, MinimalForm, Rolling,
 };
@@ -76,6 +85,10 @@ pub use derive::{derive, derive_energies, eliminate_accelerations};
 pub use element::{Anchor, Element, Load};
 pub use error::DeriveError;
 pub use geometry::{Mat3, Rotation, Vec3};
+pub use hamilton::{
+    hamiltonian, hamiltonian_form_blocked, momentum_form, momentum_symbol, Hamiltonian, Inverted,
+    MAX_INVERTED_SIZE,
+};
 pub use kinematics::{body_kinematics, BodyKinematics};
 pub use model::Model;
 pub use motion::Scene;
@@ -84,6 +97,7 @@ pub use parts::{
     Attachment, Body, Closure, Coordinate, Definition, Friction, Inertia, Input, Joint, JointKind,
     JointMotion, NormalForce, Origin, Parameter, Placement, Point,
 };
+pub use routh::{routhian, Routhian};
 pub use rules::{Bound, BrokenRule, ValueRule};
 pub use tree::{
     tree_form, tree_form_probed, tree_reading, LocalTurn, LocalVector, NodeForce, NodeMoment,
