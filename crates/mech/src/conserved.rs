@@ -76,6 +76,11 @@ pub enum NotConserved {
         /// The constraint's name.
         name: String,
     },
+    /// Coulomb friction in a joint dissipates energy while it slides.
+    Friction {
+        /// The joint's name.
+        joint: String,
+    },
 }
 
 /// The Jacobi integral of a derivation, whether conserved or not.
@@ -100,6 +105,8 @@ pub enum NotCyclic {
     Force(Id),
     /// A constraint's force acts along it.
     Constraint(String),
+    /// The Coulomb friction in this joint acts along it.
+    Friction(String),
 }
 
 /// What the derivation conserves, with the proofs.
@@ -133,6 +140,13 @@ fn not_cyclic(model: &mut Model, d: &Derivation, i: usize) -> Option<NotCyclic> 
     let q = model.expand_definitions(d.generalized_forces[i]);
     if !model.cx.is_zero(q) {
         return Some(NotCyclic::Force(d.generalized_forces[i]));
+    }
+    if let Some(f) = d
+        .frictions
+        .iter()
+        .find(|f| !model.cx.is_zero(f.generalized_force[i]))
+    {
+        return Some(NotCyclic::Friction(model.joints[f.joint].name.clone()));
     }
     d.constraints
         .iter()
@@ -204,6 +218,11 @@ fn obstruction(model: &mut Model, d: &Derivation) -> Option<NotConserved> {
         let dt = model.cx.diff(d.lagrangian, t);
         return Some(NotConserved::ExplicitTime {
             rate: model.cx.simplify(dt),
+        });
+    }
+    if let Some(f) = d.frictions.first() {
+        return Some(NotConserved::Friction {
+            joint: model.joints[f.joint].name.clone(),
         });
     }
     let power: Vec<Id> = model

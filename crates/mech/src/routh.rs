@@ -62,6 +62,9 @@ fn not_cyclic_reason(model: &Model, i: usize, why: &NotCyclic) -> String {
             "`{q}` is not cyclic: its generalized force Q_{q} = {} is not 0",
             model.cx.to_plain(*e)
         ),
+        NotCyclic::Friction(j) => {
+            format!("`{q}` is not cyclic: the friction in joint `{j}` acts along it")
+        }
         NotCyclic::Constraint(c) => {
             format!("`{q}` is not cyclic: the force of constraint `{c}` acts along it")
         }

@@ -559,3 +559,24 @@ fn constraints_have_no_hamiltonian_form() {
         "{err}"
     );
 }
+
+/// Coulomb friction in the pivot of case (d) spoils the Jacobi integral (and
+/// the Hamiltonian form), said with the joint's name.
+#[test]
+fn friction_spoils_the_jacobi_integral() {
+    let text = include_str!("../../../examples/cart_pendulum_coulomb.lag");
+    let mut m = model::read_model("cart_pendulum_coulomb.lag", text)
+        .unwrap()
+        .model;
+    let d = mech::derive(&mut m).unwrap();
+    let c = mech::conserved(&mut m, &d);
+    assert!(c.quantities.is_empty());
+    assert_eq!(
+        c.jacobi.obstruction,
+        Some(mech::NotConserved::Friction {
+            joint: "pivot".into()
+        })
+    );
+    let err = mech::hamiltonian(&mut m, &d).unwrap_err().to_string();
+    assert!(err.contains("joint `pivot` has Coulomb friction"), "{err}");
+}
