@@ -232,14 +232,64 @@ pub fn hamiltonian(model: &mut Model, d: &Derivation) -> Result<Hamiltonian, Der
     Ok(h)
 }
 
-/// Hamilton's equations in (q, p, t) with M inverted by Cramer's rule, for at
-/// most [`linsolve::MAX_SYMBOLIC_SOLVE`] coordinates and a Hamiltonian of at
-/// most [`MAX_INVERTED_SIZE`] nodes; `None` otherwise.
+/// The coordinates in groups that M does not couple (no nonzero entry between
+/// two groups), each in increasing order, the groups by their first member.
+#[allow(clippy::needless_range_loop)] // entries (i, j) and (j, i) of one matrix
+fn uncoupled_blocks(model: &mut Model, mass: &[Vec<Id>]) -> Vec<Vec<usize>> {
+    let n = mass.len();
+    let mut group: Vec<usize> = (0..n).collect();
+    fn root(group: &mut [usize], mut i: usize) -> usize {
+        while group[i] != i {
+            group[i] = group[group[i]];
+            i = group[i];
+        }
+        i
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            if !model.cx.is_zero(mass[i][j]) || !model.cx.is_zero(mass[j][i]) {
+                let (a, b) = (root(&mut group, i), root(&mut group, j));
+                group[a.max(b)] = a.min(b);
+            }
+        }
+    }
+    let mut blocks: Vec<Vec<usize>> = Vec::new();
+    for i in 0..n {
+        let r = root(&mut group, i);
+        match blocks.iter_mut().find(|b| b[0] == r) {
+            Some(b) => b.push(i),
+            None => blocks.push(vec![i]),
+        }
+    }
+    blocks
+}
+
+/// x with M x = r, solved block by block of M (so that an uncoupled
+/// coordinate's rate is not divided by the others' determinant); `None` when a
+/// block has more than [`linsolve::MAX_SYMBOLIC_SOLVE`] coordinates or is
+/// singular.
+fn solve_by_blocks(model: &mut Model, mass: &[Vec<Id>], r: &[Id]) -> Option<Vec<Id>> {
+    let mut x = vec![model.cx.zero(); r.len()];
+    for block in uncoupled_blocks(model, mass) {
+        let a: Vec<Vec<Id>> = block
+            .iter()
+            .map(|&i| block.iter().map(|&j| mass[i][j]).collect())
+            .collect();
+        let b: Vec<Id> = block.iter().map(|&i| r[i]).collect();
+        let part = linsolve::solve(&mut model.cx, &a, &b)?;
+        for (&i, v) in block.iter().zip(part) {
+            x[i] = v;
+        }
+    }
+    Some(x)
+}
+
+/// Hamilton's equations in (q, p, t) with M inverted by Cramer's rule on each
+/// block of coordinates M couples, for blocks of at most
+/// [`linsolve::MAX_SYMBOLIC_SOLVE`] coordinates and a Hamiltonian of at most
+/// [`MAX_INVERTED_SIZE`] nodes; `None` otherwise.
 fn invert(model: &mut Model, h: &Hamiltonian) -> Result<Option<Inverted>, DeriveError> {
     let n = h.momenta.len();
-    if n > linsolve::MAX_SYMBOLIC_SOLVE {
-        return Ok(None);
-    }
     // p − b
     let relative: Vec<Id> = (0..n)
         .map(|i| {
@@ -247,7 +297,7 @@ fn invert(model: &mut Model, h: &Hamiltonian) -> Result<Option<Inverted>, Derive
             model.cx.sub(p, h.offset[i])
         })
         .collect();
-    let Some(velocities) = linsolve::solve(&mut model.cx, &h.mass_matrix, &relative) else {
+    let Some(velocities) = solve_by_blocks(model, &h.mass_matrix, &relative) else {
         return Ok(None);
     };
     let velocities: Vec<Id> = velocities.iter().map(|&v| model.cx.simplify(v)).collect();
