@@ -71,6 +71,16 @@ enum Command {
         /// (implies --eliminate), e.g. `--independent th2`.
         #[arg(long, value_name = "COORDINATES")]
         independent: Option<String>,
+        /// Also Hamilton's side: the momenta p = ∂L/∂q̇, H by the Legendre
+        /// transform, Hamilton's equations and the conserved quantities with
+        /// their reasons.
+        #[arg(long)]
+        hamiltonian: bool,
+        /// Routh's reduction for these cyclic coordinates, comma-separated
+        /// (`--routh phi,psi`): the Routhian, the reduced equations and the
+        /// effective potential, with the conserved quantities.
+        #[arg(long, value_name = "COORDINATES")]
+        routh: Option<String>,
         #[command(flatten)]
         budget: load::BudgetArgs,
     },
@@ -141,6 +151,8 @@ fn main() -> ExitCode {
             out,
             eliminate,
             independent,
+            hamiltonian,
+            routh,
             budget,
         } => derive::run(
             &model,
@@ -150,6 +162,7 @@ fn main() -> ExitCode {
                 wanted: eliminate || independent.is_some(),
                 independent,
             },
+            derive::Hamilton { hamiltonian, routh },
             budget,
         ),
         Command::Check {

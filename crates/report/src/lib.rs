@@ -31,6 +31,7 @@ mod render;
 mod derivation;
 mod derivation_data;
 mod drawing;
+mod hamiltonian;
 pub mod html;
 mod json;
 pub mod tex;
@@ -42,6 +43,7 @@ pub use data::Data;
 pub use derivation_data::SCHEMA;
 pub use document::{Document, Inline, Item, Label, Mark, Section};
 pub use drawing::{Drawing, Marker, MarkerKind, Shape};
+pub use hamiltonian::HamiltonSide;
 pub use inline::line_column;
 pub use json::to_value as json_value;
 pub use render::{
@@ -116,6 +118,33 @@ pub fn render_document(cx: &mut sym::Context, doc: &Document, format: Format) ->
 pub fn document(model: &mut mech::Model, d: &mech::Derivation) -> Document {
     let d = with_eliminated_reactions(model, d);
     derivation::build(model, &d)
+}
+
+/// The derivation's document with Hamilton's side after it (`derive
+/// --hamiltonian`, `--routh`): the momenta, the Legendre transform, H,
+/// Hamilton's equations, the conserved quantities with their reasons and
+/// Routh's reduction, each as far as `side` has it; the JSON gains the keys
+/// `hamiltonian`, `conserved` and `routhian`.
+///
+/// ```
+/// let mut f = model::read_model("p.lag", "parameter m\nparameter l\nparameter g\ncoordinate th\n\
+///     particle bob mass m at (l*sin(th), -l*cos(th))\ngravity g").unwrap();
+/// let d = mech::derive(&mut f.model).unwrap();
+/// let h = mech::hamiltonian(&mut f.model, &d).unwrap();
+/// let c = mech::conserved(&mut f.model, &d);
+/// let side = report::HamiltonSide { hamiltonian: Some(&h), conserved: Some(&c), routhian: None };
+/// let doc = report::hamilton_document(&mut f.model, &d, side);
+/// let text = report::render_document(&mut f.model.cx, &doc, report::Format::Text);
+/// assert!(text.contains("Hamilton's equations"));
+/// assert!(text.contains("h is conserved"));
+/// ```
+pub fn hamilton_document(
+    model: &mut mech::Model,
+    d: &mech::Derivation,
+    side: HamiltonSide,
+) -> Document {
+    let doc = document(model, d);
+    hamiltonian::extend(model, doc, side)
 }
 
 fn with_eliminated_reactions(model: &mut mech::Model, d: &mech::Derivation) -> mech::Derivation {
