@@ -4,6 +4,7 @@
 //! [`crate::Workspace`], its `Data`).
 
 use crate::bind::{Binder, Settings};
+use crate::canonical::Canonical;
 use crate::constraints::ConstraintSet;
 use crate::dynamics::dense::{Dense, MAX_UNROLLED_SOLVE};
 use crate::dynamics::{
@@ -53,6 +54,8 @@ pub struct CompiledSystem {
     pub(crate) friction: Option<JointFriction>,
     pub(crate) constraints: Option<ConstraintSet>,
     pub(crate) outputs: Outputs,
+    /// Hamilton's form, for the methods symplectic in (q, p).
+    pub(crate) canonical: Option<Canonical>,
     pub(crate) prologue: Prologue,
     /// Leave the initial state off the constraints (sampling M, not simulating).
     pub(crate) unconstrained_start: bool,
@@ -78,6 +81,7 @@ impl CompiledSystem {
         // M and f first: their errors (a parameter without a value) are the ones to tell
         let dense = compile_dense(model, d, &binder, mf.clone(), power, tree_only)?;
         let outputs = Outputs::compile(model, d, &binder, power, tree_only, &mf)?;
+        let canonical = Canonical::compile(model, d, &binder, power, tree_only)?;
         let friction = JointFriction::compile(model, d, &binder)?;
         let constraints = compile_constraints(model, d, &binder, &coupling, &slots)?;
         let (dynamics, choice) = choose(model, d, &binder, settings.rhs, tree_only, dense)?;
@@ -114,6 +118,7 @@ impl CompiledSystem {
             friction,
             constraints,
             outputs,
+            canonical,
             prologue,
             unconstrained_start: settings.unconstrained_start,
         })

@@ -24,6 +24,7 @@
 
 mod backend;
 mod bind;
+mod canonical;
 mod compiled;
 mod constraints;
 mod definiteness;
@@ -56,7 +57,7 @@ pub use dynamics::{Choice, NotPositiveDefinite, Recursive, RhsChoice, RhsKind, T
 pub use error::{SetupError, SimError};
 pub use events::{Event, EventKind, Hybrid};
 pub use friction::Mode;
-pub use integrate::{Method, OdeRhs, Stats, Stepper, StopReason};
+pub use integrate::{CanonicalRhs, Method, OdeRhs, Stats, Stepper, StopReason};
 pub use linalg::{cholesky_solve, lu_solve, Singular};
 pub use program::{Binding, CompileError, Function, Instruction, Operand, Program};
 pub use simulate::{simulate, Failure, Options, Sink, Summary, VecSink};

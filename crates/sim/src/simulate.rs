@@ -5,7 +5,7 @@
 
 use crate::error::SimError;
 use crate::events::{chattering, locate, Event, Hybrid};
-use crate::integrate::{Method, OdeRhs, Stats, Stepper, StopReason};
+use crate::integrate::{CanonicalRhs, Method, OdeRhs, Stats, Stepper, StopReason};
 use crate::system::System;
 use std::time::{Duration, Instant};
 
@@ -125,6 +125,31 @@ impl OdeRhs for Rhs<'_> {
     fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError> {
         self.sys.rhs(t, y, dy)
     }
+
+    fn canonical(&mut self) -> Option<&mut dyn CanonicalRhs> {
+        if self.sys.has_canonical() {
+            Some(self)
+        } else {
+            None
+        }
+    }
+}
+
+impl CanonicalRhs for Rhs<'_> {
+    fn momenta(&mut self, t: f64, y: &[f64], p: &mut [f64]) {
+        self.sys.momenta(t, y, p);
+    }
+
+    fn rates(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        qd: &mut [f64],
+        pdot: &mut [f64],
+    ) -> Result<f64, SimError> {
+        self.sys.canonical_rates(t, q, p, qd, pdot)
+    }
 }
 
 /// The column names of the output.
@@ -239,6 +264,8 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
     }
     let dim = 2 * n + 1;
     let mut stepper = Stepper::new(opts.method, dim, opts.rtol, opts.atol, opts.h_min);
+    // a fixed-step method steps by the sample spacing
+    stepper.fix_step(opts.dt_out);
     let span = opts.t_end - t;
     stepper.start(&mut Rhs { sys: run.sys }, t, y, span)?;
     let mut k_out = 1u64;

@@ -203,6 +203,30 @@ impl System {
         self.work.rhs(&self.compiled, t, y, dy)
     }
 
+    /// Has the system Hamilton's form, for the methods symplectic in (q, p)
+    /// (no constraints, no friction, dense equations)?
+    pub fn has_canonical(&self) -> bool {
+        self.work.has_canonical()
+    }
+
+    /// p = ∂L/∂q̇ at (t, y = (q, q̇, …)); false without Hamilton's form.
+    pub fn momenta(&mut self, t: f64, y: &[f64], p: &mut [f64]) -> bool {
+        self.work.momenta(&self.compiled, t, y, p)
+    }
+
+    /// Hamilton's equations at (t, q, p): q̇ = M⁻¹ (p − b) and ṗ = ∂L/∂q + Q
+    /// written into `qd` and `pdot`; the nonconservative power returned.
+    pub fn canonical_rates(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        qd: &mut [f64],
+        pdot: &mut [f64],
+    ) -> Result<f64, SimError> {
+        self.work.canonical_rates(&self.compiled, t, q, p, qd, pdot)
+    }
+
     /// T and V at (t, y).
     pub fn energies(&mut self, t: f64, y: &[f64]) -> (f64, f64) {
         self.work.energies(&self.compiled, t, y)

@@ -3,6 +3,7 @@
 //! the counters (Pinocchio's `Data`). A run owns one; a sweep has one per thread
 //! and run over a single shared compiled system.
 
+use crate::canonical::CanonicalScratch;
 use crate::compiled::CompiledSystem;
 use crate::constraints::ConstraintScratch;
 use crate::dynamics::augmented::{self, AugmentedScratch, Locks};
@@ -25,6 +26,7 @@ pub struct Workspace {
     pub(crate) constraints: Option<ConstraintScratch>,
     pub(crate) friction: FrictionState,
     outputs: OutputScratch,
+    canonical: Option<CanonicalScratch>,
     /// q̈ of the last evaluation.
     pub(crate) qdd: Vec<f64>,
     /// The run's initial state (q, q̇), consistent with the constraints.
@@ -103,6 +105,7 @@ impl Workspace {
                 .as_ref()
                 .map_or_else(FrictionState::none, |f| f.state(&start.capacities)),
             outputs: c.outputs.scratch(),
+            canonical: c.canonical.as_ref().map(|k| k.scratch()),
             qdd: vec![0.0; n],
             initial: Vec::new(),
             evaluations: 0,
@@ -115,6 +118,59 @@ impl Workspace {
         }
         w.initial = initial;
         Ok(w)
+    }
+
+    /// Has the system Hamilton's form (no constraints, no friction, dense
+    /// equations)?
+    pub fn has_canonical(&self) -> bool {
+        self.canonical.is_some()
+    }
+
+    /// p = ∂L/∂q̇ at (t, y = (q, q̇, …)); false without Hamilton's form.
+    pub fn momenta(&mut self, c: &CompiledSystem, t: f64, y: &[f64], p: &mut [f64]) -> bool {
+        let (Some(k), Some(s)) = (&c.canonical, &mut self.canonical) else {
+            return false;
+        };
+        self.inputs[Slots::TIME] = t;
+        self.inputs[c.slots.state()].copy_from_slice(&y[..2 * c.n()]);
+        k.momenta(s, &self.inputs, p);
+        true
+    }
+
+    /// q̇ = M⁻¹ (p − b), ṗ = ∂L/∂q + Q and the nonconservative power at
+    /// (t, q, p).
+    pub fn canonical_rates(
+        &mut self,
+        c: &CompiledSystem,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        qd: &mut [f64],
+        pdot: &mut [f64],
+    ) -> Result<f64, SimError> {
+        let singular = |qd: &[f64]| {
+            let mut y = q.to_vec();
+            y.extend_from_slice(qd);
+            SimError::SingularMassMatrix {
+                t,
+                state: describe_state(c, &y),
+            }
+        };
+        let (Some(k), Some(s)) = (&c.canonical, &mut self.canonical) else {
+            return Err(singular(qd));
+        };
+        self.evaluations += 1;
+        self.inputs[Slots::TIME] = t;
+        for (i, &x) in q.iter().enumerate() {
+            self.inputs[c.slots.q(i)] = x;
+        }
+        let power = k.rates(s, &mut self.inputs, p, qd, pdot);
+        match power {
+            Some(w) if w.is_finite() && pdot.iter().chain(qd.iter()).all(|x| x.is_finite()) => {
+                Ok(w)
+            }
+            _ => Err(singular(qd)),
+        }
     }
 
     /// The run's initial state (q, q̇).

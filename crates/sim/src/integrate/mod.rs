@@ -9,8 +9,10 @@
 
 mod dop853;
 mod dopri5;
+mod gauss;
 mod radau5;
 mod ros2;
+mod verlet;
 
 use crate::error::SimError;
 
@@ -18,6 +20,31 @@ use crate::error::SimError;
 pub trait OdeRhs {
     /// Writes f(t, y) into `dy`.
     fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError>;
+
+    /// Hamilton's form of the same equations, for y = (q, q̇, extras), when the
+    /// system has one.
+    fn canonical(&mut self) -> Option<&mut dyn CanonicalRhs> {
+        None
+    }
+}
+
+/// Hamilton's form of a mechanical system whose state is y = (q, q̇, w), w the
+/// work of the nonconservative forces: the methods symplectic in (q, p) step in
+/// these variables.
+pub trait CanonicalRhs {
+    /// p = ∂L/∂q̇ at (t, y).
+    fn momenta(&mut self, t: f64, y: &[f64], p: &mut [f64]);
+
+    /// q̇ and ṗ at (t, q, p) into `qd` and `pdot`; the nonconservative power
+    /// (the rate of w) returned.
+    fn rates(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        qd: &mut [f64],
+        pdot: &mut [f64],
+    ) -> Result<f64, SimError>;
 }
 
 /// Counters of the work done.
@@ -111,6 +138,12 @@ pub(crate) trait Scheme: Send {
     /// Forgets what it holds about the current point (the state or the
     /// right-hand side changed discontinuously, at an event or a projection).
     fn reset(&mut self);
+
+    /// Does it take a fixed step (no error estimate; the [`Stepper`] keeps the
+    /// step it was given by [`Stepper::fix_step`])?
+    fn fixed(&self) -> bool {
+        false
+    }
 }
 
 /// A method's entry in [`REGISTRY`].
@@ -130,6 +163,10 @@ pub const REGISTRY: &[&Registration] = &[
     &dop853::REGISTRATION,
     &ros2::REGISTRATION,
     &radau5::REGISTRATION,
+    &gauss::GAUSS2,
+    &gauss::GAUSS4,
+    &gauss::GAUSS6,
+    &verlet::REGISTRATION,
 ];
 
 /// An integration method (an entry of [`REGISTRY`]).
@@ -145,6 +182,14 @@ impl Method {
     pub const ROS2: Method = Method(&ros2::REGISTRATION);
     /// Radau IIA of order 5, implicit and L-stable, for stiff models.
     pub const RADAU5: Method = Method(&radau5::REGISTRATION);
+    /// Gauss–Legendre of 1 stage, order 2 (the implicit midpoint rule), fixed step.
+    pub const GAUSS2: Method = Method(&gauss::GAUSS2);
+    /// Gauss–Legendre of 2 stages, order 4, fixed step.
+    pub const GAUSS4: Method = Method(&gauss::GAUSS4);
+    /// Gauss–Legendre of 3 stages, order 6, fixed step.
+    pub const GAUSS6: Method = Method(&gauss::GAUSS6);
+    /// Störmer–Verlet (leapfrog), order 2, fixed step.
+    pub const VERLET: Method = Method(&verlet::REGISTRATION);
 
     /// The method named `name` (`dopri5`, `dop853`, `ros2`, `radau5`, or an alias).
     ///
@@ -178,6 +223,16 @@ impl Method {
     /// Is it meant for stiff problems?
     pub fn is_stiff(self) -> bool {
         self.0.stiff
+    }
+
+    /// Does it take a fixed step (`--dt-out`) instead of controlling it?
+    ///
+    /// ```
+    /// assert!(sim::Method::GAUSS4.is_fixed_step());
+    /// assert!(!sim::Method::DOPRI5.is_fixed_step());
+    /// ```
+    pub fn is_fixed_step(self) -> bool {
+        (self.0.make)(1, 1e-6, 1e-6).fixed()
     }
 
     /// The stiff methods' names, for advice.
@@ -233,6 +288,8 @@ pub struct Stepper {
     h: f64,
     /// The smallest step size, relative to max(1, |t|).
     h_min: f64,
+    /// The step of a fixed-step method.
+    fixed: Option<f64>,
     /// Work counters.
     pub stats: Stats,
 }
@@ -247,6 +304,7 @@ impl Stepper {
             atol,
             h: 0.0,
             h_min,
+            fixed: None,
             stats: Stats::default(),
         }
     }
@@ -254,6 +312,16 @@ impl Stepper {
     /// The method.
     pub fn method(&self) -> Method {
         self.method
+    }
+
+    /// Makes a fixed-step method step by `h` (shorter only where a step limit
+    /// asks, at the end of the run or before an event; after a stage iteration
+    /// that did not settle, halved for that step). Nothing for the others.
+    pub fn fix_step(&mut self, h: f64) {
+        if self.scheme.fixed() {
+            self.fixed = Some(h);
+            self.h = h;
+        }
     }
 
     /// Chooses the first step size for a run over `span` from (t, y) (Hairer's
@@ -296,6 +364,9 @@ impl Stepper {
             (0.01 / d1.max(d2)).powf(1.0 / order)
         };
         self.h = (100.0 * h0).min(h1).min(span.abs());
+        if let Some(h) = self.fixed {
+            self.h = h;
+        }
         Ok(())
     }
 
@@ -311,7 +382,11 @@ impl Stepper {
     ) -> Result<f64, StopReason> {
         let floor = self.h_min * t.abs().max(1.0);
         loop {
-            let h = self.h.min(h_limit);
+            let mut h = self.h.min(h_limit);
+            // a fixed step takes the sliver of rounding left before a limit with it
+            if self.fixed.is_some() && h_limit > h && h_limit - h <= 1e-9 * h {
+                h = h_limit;
+            }
             if h < floor {
                 return Err(StopReason::StepSizeTooSmall { t, h });
             }
@@ -347,7 +422,7 @@ impl Stepper {
             self.scheme
                 .accept(f, t, y, h, &mut self.stats)
                 .map_err(StopReason::Failed)?;
-            self.h = next;
+            self.h = self.fixed.unwrap_or(next);
             return Ok(h);
         }
     }
@@ -389,6 +464,18 @@ impl Stepper {
     /// right-hand side changed discontinuously, at an event).
     pub fn reset(&mut self) {
         self.scheme.reset()
+    }
+}
+
+/// The cubic Hermite interpolant at `t` of a step [t0, t0 + h] from its ends
+/// `dense[0]`, `dense[1]` and their slopes times h, `dense[2]`, `dense[3]`.
+pub(crate) fn hermite(dense: &[Vec<f64>], t0: f64, h: f64, t: f64, out: &mut [f64]) {
+    let th = if h == 0.0 { 1.0 } else { (t - t0) / h };
+    let th1 = 1.0 - th;
+    let (h00, h10) = ((1.0 + 2.0 * th) * th1 * th1, th * th1 * th1);
+    let (h01, h11) = (th * th * (3.0 - 2.0 * th), th * th * (th - 1.0));
+    for (i, o) in out.iter_mut().enumerate().take(dense[0].len()) {
+        *o = h00 * dense[0][i] + h10 * dense[2][i] + h01 * dense[1][i] + h11 * dense[3][i];
     }
 }
 

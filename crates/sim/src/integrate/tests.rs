@@ -105,9 +105,82 @@ fn radau5_takes_stiff_problems_in_few_evaluations_and_accurately() {
 #[test]
 fn the_registry_names_every_method_once() {
     let names = Method::names();
-    assert_eq!(names, ["dopri5", "dop853", "ros2", "radau5"]);
+    assert_eq!(
+        names,
+        ["dopri5", "dop853", "ros2", "radau5", "gauss2", "gauss4", "gauss6", "verlet"]
+    );
     for n in &names {
         assert_eq!(Method::from_name(n).unwrap().name(), *n);
     }
     assert_eq!(Method::stiff_names(), ["ros2", "radau5"]);
+}
+
+/// ÿ = −y as ẏ₀ = y₁, ẏ₁ = −y₀: y = (cos t, −sin t).
+struct Oscillator;
+impl OdeRhs for Oscillator {
+    fn eval(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError> {
+        dy[0] = y[1];
+        dy[1] = -y[0];
+        Ok(())
+    }
+}
+
+/// The end state after `t_end` at the fixed step h, and the largest drift of
+/// y₀² + y₁² from 1 on the way.
+fn fixed_run(method: Method, h: f64, t_end: f64) -> ([f64; 2], f64) {
+    let mut s = Stepper::new(method, 2, 1e-6, 1e-6, 1e-14);
+    let mut y = vec![1.0, 0.0];
+    let mut t = 0.0;
+    s.fix_step(h);
+    s.start(&mut Oscillator, t, &y, t_end).unwrap();
+    let mut drift: f64 = 0.0;
+    while t < t_end - 1e-12 {
+        let step = s.step(&mut Oscillator, t, &y, t_end - t).unwrap();
+        t += step;
+        y.copy_from_slice(s.y_new());
+        drift = drift.max((y[0] * y[0] + y[1] * y[1] - 1.0).abs());
+    }
+    ([y[0], y[1]], drift)
+}
+
+#[test]
+fn fixed_step_methods_have_their_order() {
+    // the error at t = 2 against cos, sin; halving h divides it by 2^order
+    for (m, order) in [
+        (Method::GAUSS2, 2.0),
+        (Method::GAUSS4, 4.0),
+        (Method::GAUSS6, 6.0),
+        (Method::VERLET, 2.0),
+    ] {
+        let err = |h: f64| {
+            let (y, _) = fixed_run(m, h, 2.0);
+            ((y[0] - 2f64.cos()).powi(2) + (y[1] + 2f64.sin()).powi(2)).sqrt()
+        };
+        let (coarse, fine) = (err(0.2), err(0.1));
+        let observed = (coarse / fine).log2();
+        assert!(
+            (observed - order).abs() < 0.25,
+            "{m:?}: observed order {observed} ({coarse:e} then {fine:e})"
+        );
+        assert!(m.is_fixed_step());
+    }
+}
+
+#[test]
+fn gauss_legendre_keeps_a_quadratic_invariant_to_rounding() {
+    // Gauss methods conserve every quadratic invariant exactly (Cooper 1987):
+    // y₀² + y₁² over 10⁴ steps, to rounding; the explicit DOPRI5 would lose it
+    for m in [Method::GAUSS2, Method::GAUSS4, Method::GAUSS6] {
+        let (_, drift) = fixed_run(m, 0.1, 1000.0);
+        assert!(drift < 1e-12, "{m:?}: y₀² + y₁² drifted by {drift:e}");
+    }
+    // Störmer–Verlet keeps a nearby invariant: its error bounded by O(h²)
+    let (_, drift) = fixed_run(Method::VERLET, 0.1, 1000.0);
+    assert!(drift < 0.01, "verlet: {drift:e}");
+}
+
+#[test]
+fn the_fixed_step_methods_answer_to_their_aliases() {
+    assert_eq!(Method::from_name("midpoint"), Some(Method::GAUSS2));
+    assert_eq!(Method::from_name("leapfrog"), Some(Method::VERLET));
 }
