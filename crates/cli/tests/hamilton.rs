@@ -134,3 +134,24 @@ fn bad_requests_are_refused_with_the_reason() {
         assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn a_chain_keeps_m_inverse_as_a_matrix() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = lagrange_in(
+        dir.path(),
+        &[],
+        &["example", "chain", "--links", "3", "-o", "chain.lag"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = lagrange_in(dir.path(), &[], &["derive", "chain.lag", "--hamiltonian"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains(
+            "M is too large to invert symbolically: H = ½ (p − b)ᵀ M⁻¹ (p − b) − L(q, 0, t)"
+        ),
+        "{text}"
+    );
+    assert!(text.contains("\nHamiltonian and Hamilton's equations\n"));
+}

@@ -580,3 +580,68 @@ fn friction_spoils_the_jacobi_integral() {
     let err = mech::hamiltonian(&mut m, &d).unwrap_err().to_string();
     assert!(err.contains("joint `pivot` has Coulomb friction"), "{err}");
 }
+
+/// A cart carrying a triple pendulum of point masses, pushed by a force: four
+/// coordinates that M couples all together, too many to invert symbolically.
+const CART_TRIPLE_PENDULUM: &str = "\
+parameter M = 2
+parameter m = 0.5
+parameter l = 0.4
+parameter g = 9.81
+parameter F = 1.5
+coordinate x = 0 rate 0.1
+coordinate a = 0.3 rate 0
+coordinate b = 0.2 rate 0.5
+coordinate c = 0.1 rate -0.2
+particle cart mass M at (x, 0)
+particle p1 mass m at (x + l*sin(a), -l*cos(a))
+particle p2 mass m at (x + l*sin(a) + l*sin(b), -l*cos(a) - l*cos(b))
+particle p3 mass m at (x + l*sin(a) + l*sin(b) + l*sin(c), -l*cos(a) - l*cos(b) - l*cos(c))
+gravity g
+force (F*cos(t), 0) on cart at (x, 0)
+";
+
+/// Beyond three coupled coordinates H keeps M⁻¹ as a matrix; Hamilton's second
+/// equation in the rates, ṗ = ∂L/∂q + Q, must still be d/dt ∂L/∂q̇ along
+/// Lagrange's motion: at random states, with q̈ from M q̈ = f, to 1e-12.
+#[test]
+fn a_large_system_keeps_m_inverse_as_a_matrix() {
+    let mut m = model::read_model("cart_triple_pendulum.lag", CART_TRIPLE_PENDULUM)
+        .unwrap()
+        .model;
+    let d = mech::derive(&mut m).unwrap();
+    let h = mech::hamiltonian(&mut m, &d).unwrap();
+    assert!(h.inverted.is_none());
+    // the force F cos t is a generalized force, not part of L: H has no t
+    assert!(!h.explicit_time);
+    let n = m.coordinates.len();
+    let mut values = m.parameter_values(&[]);
+    let mut rng = Lcg(11);
+    let qdd: Vec<SymId> = m.coordinates.iter().map(|c| c.acceleration).collect();
+    for _ in 0..10 {
+        for c in m.coordinates.clone() {
+            values.insert(c.symbol, rng.next(-1.5, 1.5));
+            values.insert(c.velocity, rng.next(-2.0, 2.0));
+        }
+        values.insert(m.cx.time(), rng.next(0.0, 3.0));
+        let ev = |m: &Model, e: Id, values: &std::collections::HashMap<SymId, f64>| {
+            m.cx.eval(e, &|s| values.get(&s).copied())
+        };
+        let mass: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| ev(&m, d.mass_matrix[i][j], &values))
+                    .collect()
+            })
+            .collect();
+        let forcing: Vec<f64> = (0..n).map(|i| ev(&m, d.forcing[i], &values)).collect();
+        for (s, a) in qdd.iter().zip(solve(mass, forcing)) {
+            values.insert(*s, a);
+        }
+        for i in 0..n {
+            let along = ev(&m, d.terms[i].momentum_rate, &values);
+            let hamilton = ev(&m, h.momentum_rates_in_rates[i], &values);
+            close(hamilton, along, 1e-12, &format!("ṗ_{i}"));
+        }
+    }
+}
