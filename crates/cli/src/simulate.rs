@@ -33,6 +33,11 @@ pub struct Args {
     /// compiler needed, milliseconds to build.
     #[arg(long, conflicts_with = "native")]
     pub jit: bool,
+    /// Also write the generalized momenta p = ∂L/∂q̇ as the last columns,
+    /// `p_<q>` (SI), for a model with Hamilton's form (no constraints, no
+    /// friction).
+    #[arg(long)]
+    pub momenta: bool,
     #[command(flatten)]
     pub budget: BudgetArgs,
 }
@@ -72,7 +77,8 @@ pub struct Integration {
     #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
     pub atol: f64,
     /// Integration method: dopri5 (default), dop853 (tight tolerances), ros2 or
-    /// radau5 (stiff).
+    /// radau5 (stiff); gauss2, gauss4, gauss6 (Gauss–Legendre, symplectic) or
+    /// verlet (Störmer–Verlet) at the fixed step --dt-out.
     #[arg(long, default_value = "dopri5")]
     pub method: String,
     /// Most steps the run may take (default: 10⁸, checked from the pace of the
@@ -359,6 +365,12 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     // equations would take minutes to derive and are not needed to simulate it
     let request = args.values.request(args.budget)?;
     let mut system = pipeline::system(&mut file, &request)?.system;
+    if args.momenta && !system.write_momenta() {
+        return Err(Failure::Input(format!(
+            "{}: --momenta: the model has no Hamiltonian form here (constraints or Coulomb friction, or a tree simulated without its dense equations)",
+            file.file
+        )));
+    }
     if args.native || args.jit {
         if args.native {
             if system.rhs_kind() == sim::RhsKind::Recursive {

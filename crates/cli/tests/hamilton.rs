@@ -155,3 +155,38 @@ fn a_chain_keeps_m_inverse_as_a_matrix() {
     );
     assert!(text.contains("\nHamiltonian and Hamilton's equations\n"));
 }
+
+#[test]
+fn simulate_writes_the_momenta_on_request() {
+    let o = lagrange(&[
+        "simulate",
+        "examples/spherical_pendulum.lag",
+        "--t-end",
+        "5",
+        "--dt-out",
+        "0.5",
+        "--momenta",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = stdout(&o);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[header.len() - 2..], ["p_phi", "p_theta"]);
+    // p_φ = m l² sin²θ φ̇, by hand at the start (m = 1, l = 1.2, θ = 0.6,
+    // φ̇ = 1.5), and conserved: φ is cyclic
+    let want = 1.44 * 0.6f64.sin().powi(2) * 1.5;
+    for line in lines {
+        let row: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let p_phi = row[row.len() - 2];
+        assert!((p_phi - want).abs() < 1e-7, "p_phi = {p_phi}, want {want}");
+    }
+    let o = lagrange(&[
+        "simulate",
+        "examples/pendulum_cartesian.lag",
+        "--t-end",
+        "1",
+        "--momenta",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--momenta: the model has no Hamiltonian form here"));
+}

@@ -173,6 +173,9 @@ pub fn columns(sys: &System) -> Vec<String> {
         c.push(format!("N_{f}"));
         c.push(format!("tau_{f}"));
     }
+    if sys.writes_momenta() {
+        c.extend(sys.coordinates().iter().map(|q| format!("p_{q}")));
+    }
     c
 }
 
@@ -182,6 +185,7 @@ struct Run<'a> {
     summary: Summary,
     row: Vec<f64>,
     reactions: Vec<f64>,
+    momenta: Vec<f64>,
 }
 
 impl Run<'_> {
@@ -208,6 +212,10 @@ impl Run<'_> {
             self.row.push(self.sys.normal_force(j));
             self.row.push(self.sys.holding_effort(j));
         }
+        if self.sys.writes_momenta() {
+            self.sys.momenta(t, y, &mut self.momenta);
+            self.row.extend_from_slice(&self.momenta);
+        }
         let balance = (tk + v - self.summary.initial_energy - w).abs();
         let worst = &mut self.summary.max_energy_balance_error;
         // a NaN stays: `max` would hide it
@@ -231,12 +239,14 @@ pub fn simulate(
     let mut y = sys.initial().to_vec();
     y.push(0.0);
     let reactions = vec![0.0; sys.reaction_components() * sys.joints().len()];
+    let momenta = vec![0.0; sys.n()];
     let mut run = Run {
         sys,
         sink,
         summary: Summary::default(),
         row: Vec::new(),
         reactions,
+        momenta,
     };
     let result = drive(&mut run, opts, &mut y);
     run.summary.wall = started.elapsed();

@@ -209,6 +209,19 @@ impl System {
         self.work.has_canonical()
     }
 
+    /// Makes the runs write the generalized momenta p = ∂L/∂q̇ as the last
+    /// columns, `p_<q>` (SI); false, and nothing changed, without Hamilton's
+    /// form (constraints or friction).
+    pub fn write_momenta(&mut self) -> bool {
+        self.work.momentum_columns = self.has_canonical();
+        self.work.momentum_columns
+    }
+
+    /// Does a run write the momenta?
+    pub fn writes_momenta(&self) -> bool {
+        self.work.momentum_columns
+    }
+
     /// p = ∂L/∂q̇ at (t, y = (q, q̇, …)); false without Hamilton's form.
     pub fn momenta(&mut self, t: f64, y: &[f64], p: &mut [f64]) -> bool {
         self.work.momenta(&self.compiled, t, y, p)

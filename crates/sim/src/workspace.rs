@@ -27,6 +27,8 @@ pub struct Workspace {
     pub(crate) friction: FrictionState,
     outputs: OutputScratch,
     canonical: Option<CanonicalScratch>,
+    /// Does a run write the momenta p_<q> (CSV columns on request)?
+    pub(crate) momentum_columns: bool,
     /// q̈ of the last evaluation.
     pub(crate) qdd: Vec<f64>,
     /// The run's initial state (q, q̇), consistent with the constraints.
@@ -106,6 +108,7 @@ impl Workspace {
                 .map_or_else(FrictionState::none, |f| f.state(&start.capacities)),
             outputs: c.outputs.scratch(),
             canonical: c.canonical.as_ref().map(|k| k.scratch()),
+            momentum_columns: false,
             qdd: vec![0.0; n],
             initial: Vec::new(),
             evaluations: 0,
