@@ -107,6 +107,15 @@ pub fn momentum_symbol(model: &mut Model, i: usize) -> SymId {
 /// Refuses what has no Hamiltonian form here: constraints (their multipliers
 /// are unknowns of the equations, not functions of q and p) and joint
 /// friction (its forces depend on the accelerations through the reactions).
+///
+/// ```
+/// let mut model = mech::Model::new("free");
+/// model.coordinate("x");
+/// let (x, y, m) = (model.cx.parse("x").unwrap(), model.cx.zero(), model.cx.parse("m").unwrap());
+/// model.add_particle("p", m, [x, y]);
+/// let d = mech::derive(&mut model).unwrap();
+/// assert!(mech::hamiltonian_form_blocked(&model, &d).is_none());
+/// ```
 pub fn hamiltonian_form_blocked(model: &Model, d: &Derivation) -> Option<DeriveError> {
     if !d.constraints.is_empty() {
         let names: Vec<&str> = d.constraints.iter().map(|c| c.name.as_str()).collect();
@@ -149,6 +158,15 @@ pub(crate) fn depends_on_time(model: &mut Model, e: Id) -> bool {
 }
 
 /// The momenta as p = M q̇ + b: M and b, each entry simplified.
+///
+/// ```
+/// let mut model = mech::Model::new("m");
+/// model.coordinate("x");
+/// let p = model.cx.parse("m*x_dot + a*t").unwrap();
+/// let (mass, b) = mech::momentum_form(&mut model, &[p]).unwrap();
+/// let (m, at) = (model.cx.parse("m").unwrap(), model.cx.parse("a*t").unwrap());
+/// assert!(model.cx.equivalent(mass[0][0], m) && model.cx.equivalent(b[0], at));
+/// ```
 pub fn momentum_form(
     model: &mut Model,
     momenta: &[Id],

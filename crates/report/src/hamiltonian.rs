@@ -9,7 +9,13 @@ use crate::document::{Document, Inline, Item, Label, Section};
 use mech::{Conserved, Energy, Hamiltonian, Model, NotConserved, NotCyclic, Reason, Routhian};
 use sym::{latex_name, unicode_name, Id, SymId};
 
-/// What Hamilton's side adds to a derivation's document.
+/// What Hamilton's side adds to a derivation's document (see
+/// [`crate::hamilton_document`]).
+///
+/// ```
+/// let side = report::HamiltonSide::default();
+/// assert!(side.hamiltonian.is_none() && side.routhian.is_none());
+/// ```
 #[derive(Clone, Copy, Debug, Default)]
 pub struct HamiltonSide<'a> {
     /// The momenta, H and Hamilton's equations (`--hamiltonian`).

@@ -212,6 +212,16 @@ impl System {
     /// Makes the runs write the generalized momenta p = ∂L/∂q̇ as the last
     /// columns, `p_<q>` (SI); false, and nothing changed, without Hamilton's
     /// form (constraints or friction).
+    ///
+    /// ```
+    /// let mut f = model::read_model("p.lag", "coordinate x = 1 rate 2\nparticle p mass 3 at (x, 0)").unwrap();
+    /// let d = mech::derive(&mut f.model).unwrap();
+    /// let mut sys = sim::System::compile(&mut f.model, &d, &Default::default()).unwrap();
+    /// assert!(sys.write_momenta());
+    /// let mut p = [0.0];
+    /// assert!(sys.momenta(0.0, &[1.0, 2.0], &mut p));
+    /// assert_eq!(p, [6.0]); // m ẋ
+    /// ```
     pub fn write_momenta(&mut self) -> bool {
         self.work.momentum_columns = self.has_canonical();
         self.work.momentum_columns

@@ -317,6 +317,21 @@ impl Stepper {
     /// Makes a fixed-step method step by `h` (shorter only where a step limit
     /// asks, at the end of the run or before an event; after a stage iteration
     /// that did not settle, halved for that step). Nothing for the others.
+    ///
+    /// ```
+    /// struct Decay;
+    /// impl sim::OdeRhs for Decay {
+    ///     fn eval(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), sim::SimError> {
+    ///         dy[0] = -y[0];
+    ///         Ok(())
+    ///     }
+    /// }
+    /// let mut s = sim::Stepper::new(sim::Method::GAUSS4, 1, 1e-6, 1e-6, 1e-14);
+    /// s.fix_step(0.25);
+    /// s.start(&mut Decay, 0.0, &[1.0], 1.0).unwrap();
+    /// assert_eq!(s.step(&mut Decay, 0.0, &[1.0], 1.0).unwrap(), 0.25);
+    /// assert!((s.y_new()[0] - (-0.25f64).exp()).abs() < 1e-5);
+    /// ```
     pub fn fix_step(&mut self, h: f64) {
         if self.scheme.fixed() {
             self.fixed = Some(h);
