@@ -1,9 +1,9 @@
 //! The energy error of a conservative model over long runs: the double pendulum
 //! (`examples/double_pendulum.lag`, slow mode's period 2.11 s) at a fixed step
-//! with the symmetric Gauss–Legendre methods stays bounded — its largest value
-//! over the last tenth of the run no larger than over the first — where DOPRI5,
-//! given about the same number of right-hand-side evaluations, drifts: its
-//! error grows secularly, many times over from the first tenth to the last.
+//! with Gauss–Legendre of order 4 (symplectic in (q, p)) stays bounded — its
+//! largest value over the run's second half no larger than over its first —
+//! where DOPRI5, given about the same number of right-hand-side evaluations,
+//! drifts: its error grows from each tenth of the run to the next.
 //!
 //! `PERIODS=100000 cargo test -p lagrange-sim --release --test long_time_energy
 //! -- --ignored --nocapture` runs the 10⁵ periods (a few minutes) and prints the
@@ -89,18 +89,18 @@ fn compare(periods: f64) {
     println!("  {:?}", gauss.map(|x| format!("{x:.2e}")));
     println!("dopri5, rtol = {rtol:.1e}: {dopri_evaluations} evaluations");
     println!("  {:?}", dopri.map(|x| format!("{x:.2e}")));
-    // bounded: no larger at the end than at the start, within the scatter
+    // bounded: the largest error of the run's second half no larger than of its
+    // first, within the scatter of a chaotic motion's visits
+    let half = |w: &[f64; 10], k: usize| w[5 * k..5 * k + 5].iter().fold(0.0f64, |m, &x| m.max(x));
     assert!(
-        gauss[9] <= 2.0 * gauss[0],
-        "gauss4's energy error grew from {:e} to {:e}",
-        gauss[0],
-        gauss[9]
+        half(&gauss, 1) <= 1.5 * half(&gauss, 0),
+        "gauss4's energy error grew: {gauss:?}"
     );
-    // a secular drift: growing through the run, several times over
+    // a secular drift: growing from each tenth to the next, and by half or more
+    // from the first half of the run to the second
     assert!(
-        dopri[9] >= 3.0 * dopri[0] && dopri[9] > dopri[5] && dopri[5] > dopri[0],
-        "dopri5's energy error did not drift: {:?}",
-        dopri
+        dopri.windows(2).all(|w| w[1] >= w[0]) && half(&dopri, 1) >= 1.5 * half(&dopri, 0),
+        "dopri5's energy error did not drift: {dopri:?}"
     );
 }
 
