@@ -214,37 +214,95 @@ fn read<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<'py, PyD
     Ok(out)
 }
 
-/// `derive(text, file, independent)`: the derivation in every format (the
-/// CLI's JSON as a string, text, LaTeX, Markdown, HTML); with `independent` (a list
-/// of coordinate names, empty for lagrange's choice) the minimal equations of a
-/// constrained model too, as `derive --eliminate` / `--independent` give them.
+/// The index of each coordinate named, or a `ValueError`.
+fn coordinate_indices(model: &mech::Model, names: &[String]) -> Result<Vec<usize>, Failure> {
+    names
+        .iter()
+        .map(|name| {
+            model
+                .coordinates
+                .iter()
+                .position(|c| model.cx.symbol(c.symbol).name == *name)
+                .ok_or_else(|| Failure::Value(format!("`{name}` is not a coordinate")))
+        })
+        .collect()
+}
+
+/// What `derive` adds to the derivation beside the conserved quantities:
+/// Hamilton's side, Routh's reduction.
+struct HamiltonRequest {
+    hamiltonian: bool,
+    routh: Option<Vec<String>>,
+}
+
+/// The derivation's document with Hamilton's side as `request` asks
+/// (`derive --hamiltonian`, `--routh`).
+fn hamilton_document(
+    f: &mut model::ModelFile,
+    d: &mech::Derivation,
+    request: HamiltonRequest,
+) -> Result<report::Document, Failure> {
+    let failed = |f: &model::ModelFile, error| {
+        Failure::Pipeline(pipeline::Error::Derive {
+            file: f.file.clone(),
+            error,
+        })
+    };
+    let h = if request.hamiltonian {
+        Some(mech::hamiltonian(&mut f.model, d).map_err(|e| failed(f, e))?)
+    } else {
+        None
+    };
+    let r = match &request.routh {
+        Some(names) => {
+            let cyclic = coordinate_indices(&f.model, names)?;
+            Some(mech::routhian(&mut f.model, d, &cyclic).map_err(|e| failed(f, e))?)
+        }
+        None => None,
+    };
+    let c = mech::conserved(&mut f.model, d);
+    let side = report::HamiltonSide {
+        hamiltonian: h.as_ref(),
+        conserved: Some(&c),
+        routhian: r.as_ref(),
+    };
+    Ok(report::hamilton_document(&mut f.model, d, side))
+}
+
+/// `derive(text, file, independent, hamiltonian, routh, conserved)`: the
+/// derivation in every format (the CLI's JSON as a string, text, LaTeX,
+/// Markdown, HTML); with `independent` (a list of coordinate names, empty for
+/// lagrange's choice) the minimal equations of a constrained model too, as
+/// `derive --eliminate` / `--independent` give them; with `hamiltonian` or
+/// `routh` (cyclic coordinates' names) Hamilton's side as `derive
+/// --hamiltonian` / `--routh` give it, and with `conserved` the conserved
+/// quantities alone.
 #[pyfunction]
-#[pyo3(signature = (text, file, independent=None))]
+#[pyo3(signature = (text, file, independent=None, hamiltonian=false, routh=None, conserved=false))]
 fn derive(
     py: Python<'_>,
     text: &str,
     file: &str,
     independent: Option<Vec<String>>,
+    hamiltonian: bool,
+    routh: Option<Vec<String>>,
+    conserved: bool,
 ) -> PyResult<BTreeMap<String, String>> {
     let (text, file) = (text.to_string(), file.to_string());
     off_gil(py, move |flag| {
         let (mut f, mut d) = derived(&text, &file, &flag)?;
         if let Some(names) = independent {
-            let mut chosen = Vec::new();
-            for name in &names {
-                let i = f
-                    .model
-                    .coordinates
-                    .iter()
-                    .position(|c| f.model.cx.symbol(c.symbol).name == *name)
-                    .ok_or_else(|| Failure::Value(format!("`{name}` is not a coordinate")))?;
-                chosen.push(i);
-            }
+            let chosen = coordinate_indices(&f.model, &names)?;
             let chosen = (!chosen.is_empty()).then_some(chosen);
             mech::constraints::eliminate_dependent(&mut f.model, &mut d, chosen.as_deref())
                 .map_err(other)?;
         }
-        let doc = report::document(&mut f.model, &d);
+        let doc = if hamiltonian || conserved || routh.is_some() {
+            let request = HamiltonRequest { hamiltonian, routh };
+            hamilton_document(&mut f, &d, request)?
+        } else {
+            report::document(&mut f.model, &d)
+        };
         Ok(formats(&mut f.model.cx, &doc))
     })
 }

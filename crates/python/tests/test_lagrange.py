@@ -613,3 +613,22 @@ def test_set_init_and_grids_take_constant_expressions_as_the_cli_does():
     with pytest.raises(ValueError) as info:
         lagrange.sweep(m, {"alpha": ["pi/t"]}, t_end=0.5)
     assert "`t` is not a constant (at column 4" in str(info.value), str(info.value)
+
+
+def test_hamiltons_side_is_the_clis_and_finds_the_heavy_tops_integrals():
+    import json
+
+    m = lagrange.Model.from_file(example("heavy_top"))
+    d = m.derive(hamiltonian=True, routh=["phi", "psi"])
+    theirs = json.loads(
+        cli("derive", example("heavy_top"), "--hamiltonian", "--routh", "phi,psi", "--format", "json").stdout
+    )
+    assert d.json == theirs
+    assert [q["name"] for q in d.conserved()] == ["p_phi", "p_psi", "h"]
+    assert [q["kind"] for q in m.conserved()] == ["cyclic", "cyclic", "jacobi"]
+    assert d.hamiltonian["momenta"][1]["symbol"] == "p_theta"
+    assert lagrange.Model.from_file(example("cart_pendulum")).derive().conserved() is None
+    with pytest.raises(lagrange.DerivationError):
+        m.derive(routh=["theta"])
+    with pytest.raises(ValueError):
+        m.derive(routh=["nope"])

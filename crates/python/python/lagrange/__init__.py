@@ -83,14 +83,34 @@ class Model:
     def __repr__(self) -> str:
         return f"Model({self.name!r}: states {self.states})"
 
-    def derive(self, eliminate: bool = False, independent: Sequence[str] | None = None) -> "Derivation":
+    def derive(
+        self,
+        eliminate: bool = False,
+        independent: Sequence[str] | None = None,
+        hamiltonian: bool = False,
+        routh: Sequence[str] | None = None,
+    ) -> "Derivation":
         """The equations of motion, every step (raises :class:`DerivationError`).
 
         For a constrained model, ``eliminate=True`` adds the minimal equations in
         independent coordinates (lagrange's choice, or ``independent``), as
-        ``lagrange derive --eliminate`` / ``--independent`` do."""
+        ``lagrange derive --eliminate`` / ``--independent`` do. ``hamiltonian=True``
+        adds Hamilton's side (the momenta, H, Hamilton's equations and the
+        conserved quantities with their reasons), ``routh=["phi", ...]`` Routh's
+        reduction for those cyclic coordinates, as ``--hamiltonian`` and
+        ``--routh`` do."""
         chosen = list(independent) if independent is not None else ([] if eliminate else None)
-        return Derivation(_lagrange.derive(self.text, self.file, chosen))
+        cyclic = list(routh) if routh is not None else None
+        return Derivation(_lagrange.derive(self.text, self.file, chosen, bool(hamiltonian), cyclic))
+
+    def conserved(self) -> list[dict[str, Any]]:
+        """The conserved quantities found, each a dict with its ``name`` (``p_<q>``
+        or ``h``), ``expression`` (in q, q̇, t; the model file's syntax), ``kind``
+        (``cyclic`` or ``jacobi``), ``coordinate`` and the ``reason`` in words.
+        The whole finding, with the coordinates that are not cyclic and whether
+        h = T + V, is ``derive(hamiltonian=True).json["conserved"]``."""
+        raw = _lagrange.derive(self.text, self.file, None, False, None, True)
+        return json.loads(raw["json"])["conserved"]["quantities"]
 
     def check(self, given: str | os.PathLike[str] | None = None, samples: int = 32) -> "CheckResult":
         """Derives the equations a second way (Newton–Euler) and compares; samples
@@ -246,6 +266,18 @@ class Derivation:
     @property
     def coordinates(self) -> list[str]:
         return [c["name"] for c in self.json["coordinates"]]
+
+    @property
+    def hamiltonian(self) -> dict[str, Any] | None:
+        """Hamilton's side (``derive(hamiltonian=True)``): the momenta, H and
+        Hamilton's equations as the JSON's ``hamiltonian`` has them, else None."""
+        return self.json.get("hamiltonian")
+
+    def conserved(self) -> list[dict[str, Any]] | None:
+        """The conserved quantities with their reasons (after
+        ``derive(hamiltonian=True)`` or ``routh=...``), else None."""
+        found = self.json.get("conserved")
+        return None if found is None else found["quantities"]
 
     @property
     def mass_matrix(self) -> list[list[str]]:
