@@ -5,7 +5,7 @@
 
 use crate::error::SimError;
 use crate::events::{chattering, locate, Event, Hybrid};
-use crate::integrate::{Method, OdeRhs, Stats, Stepper, StopReason};
+use crate::integrate::{CanonicalRhs, Method, OdeRhs, Stats, Stepper, StopReason};
 use crate::system::System;
 use std::time::{Duration, Instant};
 
@@ -125,6 +125,31 @@ impl OdeRhs for Rhs<'_> {
     fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError> {
         self.sys.rhs(t, y, dy)
     }
+
+    fn canonical(&mut self) -> Option<&mut dyn CanonicalRhs> {
+        if self.sys.has_canonical() {
+            Some(self)
+        } else {
+            None
+        }
+    }
+}
+
+impl CanonicalRhs for Rhs<'_> {
+    fn momenta(&mut self, t: f64, y: &[f64], p: &mut [f64]) {
+        self.sys.momenta(t, y, p);
+    }
+
+    fn rates(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        qd: &mut [f64],
+        pdot: &mut [f64],
+    ) -> Result<f64, SimError> {
+        self.sys.canonical_rates(t, q, p, qd, pdot)
+    }
 }
 
 /// The column names of the output.
@@ -148,6 +173,9 @@ pub fn columns(sys: &System) -> Vec<String> {
         c.push(format!("N_{f}"));
         c.push(format!("tau_{f}"));
     }
+    if sys.writes_momenta() {
+        c.extend(sys.coordinates().iter().map(|q| format!("p_{q}")));
+    }
     c
 }
 
@@ -157,6 +185,7 @@ struct Run<'a> {
     summary: Summary,
     row: Vec<f64>,
     reactions: Vec<f64>,
+    momenta: Vec<f64>,
 }
 
 impl Run<'_> {
@@ -183,6 +212,10 @@ impl Run<'_> {
             self.row.push(self.sys.normal_force(j));
             self.row.push(self.sys.holding_effort(j));
         }
+        if self.sys.writes_momenta() {
+            self.sys.momenta(t, y, &mut self.momenta);
+            self.row.extend_from_slice(&self.momenta);
+        }
         let balance = (tk + v - self.summary.initial_energy - w).abs();
         let worst = &mut self.summary.max_energy_balance_error;
         // a NaN stays: `max` would hide it
@@ -206,12 +239,14 @@ pub fn simulate(
     let mut y = sys.initial().to_vec();
     y.push(0.0);
     let reactions = vec![0.0; sys.reaction_components() * sys.joints().len()];
+    let momenta = vec![0.0; sys.n()];
     let mut run = Run {
         sys,
         sink,
         summary: Summary::default(),
         row: Vec::new(),
         reactions,
+        momenta,
     };
     let result = drive(&mut run, opts, &mut y);
     run.summary.wall = started.elapsed();
@@ -239,6 +274,8 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
     }
     let dim = 2 * n + 1;
     let mut stepper = Stepper::new(opts.method, dim, opts.rtol, opts.atol, opts.h_min);
+    // a fixed-step method steps by the sample spacing
+    stepper.fix_step(opts.dt_out);
     let span = opts.t_end - t;
     stepper.start(&mut Rhs { sys: run.sys }, t, y, span)?;
     let mut k_out = 1u64;

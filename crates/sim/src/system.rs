@@ -203,6 +203,53 @@ impl System {
         self.work.rhs(&self.compiled, t, y, dy)
     }
 
+    /// Has the system Hamilton's form, for the methods symplectic in (q, p)
+    /// (no constraints, no friction, dense equations)?
+    pub fn has_canonical(&self) -> bool {
+        self.work.has_canonical()
+    }
+
+    /// Makes the runs write the generalized momenta p = ∂L/∂q̇ as the last
+    /// columns, `p_<q>` (SI); false, and nothing changed, without Hamilton's
+    /// form (constraints or friction).
+    ///
+    /// ```
+    /// let mut f = model::read_model("p.lag", "coordinate x = 1 rate 2\nparticle p mass 3 at (x, 0)").unwrap();
+    /// let d = mech::derive(&mut f.model).unwrap();
+    /// let mut sys = sim::System::compile(&mut f.model, &d, &Default::default()).unwrap();
+    /// assert!(sys.write_momenta());
+    /// let mut p = [0.0];
+    /// assert!(sys.momenta(0.0, &[1.0, 2.0], &mut p));
+    /// assert_eq!(p, [6.0]); // m ẋ
+    /// ```
+    pub fn write_momenta(&mut self) -> bool {
+        self.work.momentum_columns = self.has_canonical();
+        self.work.momentum_columns
+    }
+
+    /// Does a run write the momenta?
+    pub fn writes_momenta(&self) -> bool {
+        self.work.momentum_columns
+    }
+
+    /// p = ∂L/∂q̇ at (t, y = (q, q̇, …)); false without Hamilton's form.
+    pub fn momenta(&mut self, t: f64, y: &[f64], p: &mut [f64]) -> bool {
+        self.work.momenta(&self.compiled, t, y, p)
+    }
+
+    /// Hamilton's equations at (t, q, p): q̇ = M⁻¹ (p − b) and ṗ = ∂L/∂q + Q
+    /// written into `qd` and `pdot`; the nonconservative power returned.
+    pub fn canonical_rates(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        qd: &mut [f64],
+        pdot: &mut [f64],
+    ) -> Result<f64, SimError> {
+        self.work.canonical_rates(&self.compiled, t, q, p, qd, pdot)
+    }
+
     /// T and V at (t, y).
     pub fn energies(&mut self, t: f64, y: &[f64]) -> (f64, f64) {
         self.work.energies(&self.compiled, t, y)
