@@ -46,36 +46,60 @@ impl Drop for Browser {
 
 impl Browser {
     fn start(program: &str) -> Browser {
-        let profile = tempfile::tempdir().unwrap();
-        let mut child = Command::new(program)
-            .args([
-                "--headless=new",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--no-first-run",
-                "--remote-debugging-port=0",
-                "--window-size=1200,900",
-            ])
-            .arg(format!("--user-data-dir={}", profile.path().display()))
-            .arg("about:blank")
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("chromium starts");
-        let stderr = child.stderr.take().unwrap();
-        let mut lines = BufReader::new(stderr).lines();
-        let url = loop {
-            let line = lines
-                .next()
-                .expect("chromium prints its DevTools address")
-                .unwrap();
-            if let Some(at) = line.find("ws://") {
-                break line[at..].trim().to_string();
-            }
-        };
+        // a browser that dies at start-up (seen under heavy load) is started
+        // again, twice at most, before the test fails with what it printed
+        let mut printed = Vec::new();
+        for _attempt in 0..3 {
+            let profile = tempfile::tempdir().unwrap();
+            let mut child = Command::new(program)
+                .args([
+                    "--headless=new",
+                    "--no-sandbox",
+                    "--disable-gpu",
+                    "--disable-dev-shm-usage",
+                    "--disable-background-networking",
+                    "--disable-component-update",
+                    "--disable-sync",
+                    "--no-first-run",
+                    "--remote-debugging-port=0",
+                    "--window-size=1200,900",
+                ])
+                .arg(format!("--user-data-dir={}", profile.path().display()))
+                .arg("about:blank")
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .expect("chromium starts");
+            let stderr = child.stderr.take().unwrap();
+            let mut lines = BufReader::new(stderr).lines();
+            let url = loop {
+                match lines.next() {
+                    Some(Ok(line)) => match line.find("ws://") {
+                        Some(at) => break Some(line[at..].trim().to_string()),
+                        None => printed.push(line),
+                    },
+                    _ => break None,
+                }
+            };
+            let Some(url) = url else {
+                let _ = child.kill();
+                let _ = child.wait();
+                continue;
+            };
+            return Browser::connect(child, lines, &url, profile);
+        }
+        panic!("chromium did not print its DevTools address: {printed:?}");
+    }
+
+    fn connect(
+        child: Child,
+        lines: std::io::Lines<BufReader<std::process::ChildStderr>>,
+        url: &str,
+        profile: tempfile::TempDir,
+    ) -> Browser {
         // keep draining stderr so the browser never blocks on it
         std::thread::spawn(move || for _ in lines {});
-        let (socket, _) = tungstenite::connect(url.as_str()).expect("DevTools connection");
+        let (socket, _) = tungstenite::connect(url).expect("DevTools connection");
         if let MaybeTlsStream::Plain(s) = socket.get_ref() {
             s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
         }
