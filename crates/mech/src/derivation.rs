@@ -4,7 +4,7 @@
 use crate::element::Load;
 use crate::geometry::{vector, Vec3};
 use crate::motion::BodyKinematics;
-use crate::parts::{ConstraintForce, ConstraintKind, Origin};
+use crate::parts::{ConstraintForce, ConstraintKind, ContactPoint, Origin};
 use sym::{Id, SymId};
 
 /// The three Lagrange terms of one coordinate.
@@ -104,6 +104,9 @@ pub struct Derivation {
     /// The equations in independent coordinates, the multipliers eliminated,
     /// when asked for ([`crate::constraints::eliminate_dependent`]).
     pub minimal: Option<MinimalForm>,
+    /// The unilateral contacts with their velocity and acceleration forms and
+    /// their impact law; in resting contact the equations are M q̈ = f + Jᵀ λ.
+    pub contacts: Vec<ContactForm>,
     /// The normal force of each rolling contact whose wheel carries no other
     /// contact and hangs from no joint, by Newton's law on the wheel's subtree.
     pub normals: Vec<RollingNormal>,
@@ -199,4 +202,78 @@ pub struct MinimalForm {
     pub mass_matrix: Vec<Vec<Id>>,
     /// f_u.
     pub forcing: Vec<Id>,
+}
+
+/// A unilateral contact g(q, t) ≥ 0 in the forms the impact law, the resting
+/// contact and the simulator use: its normal velocity ġ = J q̇ + b, its normal
+/// acceleration g̈ = J q̈ + c. Its force on the coordinates is Jᵀ λ (λ ≥ 0), its
+/// impulse Jᵀ Λ (Λ ≥ 0).
+#[derive(Clone, Debug)]
+pub struct ContactForm {
+    /// The contact's name.
+    pub name: String,
+    /// g(q, t) ≥ 0.
+    pub gap: Id,
+    /// J = ∂ġ/∂q̇, in coordinate order.
+    pub jacobian: Vec<Id>,
+    /// ġ = J q̇ + b, the normal velocity.
+    pub velocity: Id,
+    /// b.
+    pub velocity_rest: Id,
+    /// c in g̈ = J q̈ + c.
+    pub acceleration_rest: Id,
+    /// Newton's coefficient of restitution e.
+    pub restitution: Id,
+    /// Coulomb's coefficient μ, with friction.
+    pub friction: Option<Id>,
+    /// With friction, the tangential velocity's forms.
+    pub tangent: Option<TangentForm>,
+    /// λ, the normal force in resting contact.
+    pub multiplier: SymId,
+    /// Λ, the normal impulse.
+    pub impulse: SymId,
+    /// Where its force acts (a point against a surface), if it acts at a point.
+    pub point: Option<ContactPoint>,
+    /// The impact of this contact alone, solved, for systems small enough to
+    /// solve symbolically.
+    pub impact: Option<ImpactLaw>,
+    /// The statement it came from.
+    pub origin: Option<Origin>,
+}
+
+/// The tangential velocity of a contact with friction, v_t = J_t q̇ + b_t (the
+/// relative velocity of the contact point along the tangent), and its rate
+/// v̇_t = J_t q̈ + c_t.
+#[derive(Clone, Debug)]
+pub struct TangentForm {
+    /// J_t.
+    pub jacobian: Vec<Id>,
+    /// v_t.
+    pub velocity: Id,
+    /// b_t.
+    pub velocity_rest: Id,
+    /// c_t.
+    pub acceleration_rest: Id,
+    /// λ_t, the tangential (friction) force.
+    pub multiplier: SymId,
+    /// Λ_t, the tangential impulse.
+    pub impulse: SymId,
+}
+
+/// The impact of one contact alone (no friction), from Lagrange's equations
+/// integrated over the impact, M(q) (q̇⁺ − q̇⁻) = Jᵀ Λ, with Newton's law
+/// v⁺ = −e v⁻: every expression in the rates just before the impact (q̇ = q̇⁻).
+#[derive(Clone, Debug)]
+pub struct ImpactLaw {
+    /// M⁻¹ Jᵀ: the jump of the rates per unit impulse.
+    pub rate_jump: Vec<Id>,
+    /// W = J M⁻¹ Jᵀ, the inverse of the mass the contact point has along its normal.
+    pub inverse_mass: Id,
+    /// Λ = −(1 + e) v⁻ / W.
+    pub impulse: Id,
+    /// q̇⁺ = q̇⁻ + M⁻¹ Jᵀ Λ.
+    pub rates_after: Vec<Id>,
+    /// T⁻ − T⁺ = (1 + e) v⁻ ((1 − e) v⁻ − 2 b) / (2 W): (1 − e²) v⁻²/(2 W) for a
+    /// surface at rest.
+    pub energy_lost: Id,
 }

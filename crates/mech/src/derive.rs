@@ -3,6 +3,7 @@
 //! friction in its sliding modes, the equations and their mass-matrix form.
 
 use crate::constraints::{closure_reactions, constraint_forms};
+use crate::contacts::{contact_forms, contact_loads, impact_laws};
 use crate::derivation::{Derivation, Reaction};
 use crate::error::{settled, DeriveError};
 use crate::friction::{friction_modes, with_holding};
@@ -57,10 +58,12 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
     // the constraints' forces where they act at points (rolling contacts, joints
     // closing loops) enter the reactions with their multipliers as unknowns
     let constraints = constraint_forms(model, &kin)?;
-    let located: Vec<_> = constraints
+    let mut located: Vec<_> = constraints
         .iter()
         .flat_map(|c| c.loads(&mut model.cx))
         .collect();
+    // so do the contacts' forces, their multipliers unknown (zero while open)
+    located.extend(contact_loads(&mut model.cx, &model.contacts));
     // the reactions take every element's forces, the generalized forces only the
     // loads of elements whose energy is not already in V
     let all: Vec<_> = loads.iter().flatten().chain(&located).copied().collect();
@@ -126,6 +129,8 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
         .map(|(i, j)| (mass_matrix[i][j], mass_matrix[j][i]))
         .collect();
     let symmetric = pairs.into_iter().all(|(a, b)| model.cx.equivalent(a, b));
+    let mut contacts = contact_forms(model, &kin)?;
+    impact_laws(model, &mut contacts, &mass_matrix)?;
 
     let reactions = reaction_forces
         .iter()
@@ -161,6 +166,7 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
         constraints,
         minimal: None,
         normals,
+        contacts,
     })
 }
 
@@ -169,8 +175,8 @@ pub fn derive(model: &mut Model) -> Result<Derivation, DeriveError> {
 /// Kept apart from [`derive`] because it is for display: the simulator uses the
 /// numeric q̈.
 pub fn eliminate_accelerations(model: &mut Model, d: &mut Derivation) {
-    // with constraints q̈ also depends on λ: M q̈ = f alone does not give it
-    if !d.constraints.is_empty() {
+    // with constraints (or contacts) q̈ also depends on λ: M q̈ = f alone does not give it
+    if !d.constraints.is_empty() || !d.contacts.is_empty() {
         return;
     }
     let Some(qdd) = linsolve::solve(&mut model.cx, &d.mass_matrix, &d.forcing) else {
@@ -265,5 +271,6 @@ pub fn derive_energies(model: &mut Model) -> Result<Derivation, DeriveError> {
         constraints: Vec::new(),
         minimal: None,
         normals: Vec::new(),
+        contacts: Vec::new(),
     })
 }

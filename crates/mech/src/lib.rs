@@ -37,7 +37,8 @@
 //! 6. `model` (the lists and builders);
 //! 7. `error`, `derivation` (what a derivation produces: data only);
 //! 8. the algorithms: `kinematics`, `validate`, `constraints`, `lagrange`,
-//!    `reactions`, `mass_matrix`, `friction`, `newton_euler` (with its options),
+//!    `reactions`, `mass_matrix`, `friction`, `contacts` (unilateral contacts and
+//!    the impact law), `newton_euler` (with its options, and its impulsive form),
 //!    `dimensions`;
 //! 9. `tree` (the tree the joints make, for the recursive right-hand side);
 //! 10. the pipelines: `derive`, `check`, `verify`;
@@ -48,6 +49,7 @@
 mod check;
 mod conserved;
 pub mod constraints;
+pub mod contacts;
 mod derivation;
 mod derive;
 pub mod dimensions;
@@ -73,14 +75,17 @@ mod tree;
 mod validate;
 pub mod verify;
 
-pub use check::{check, CheckOptions, CheckReport, EquationCheck, Perturbation};
+pub use check::{check, rate_jumps, CheckOptions, CheckReport, EquationCheck, Perturbation};
 pub use conserved::{
     conserved, Conserved, ConservedQuantity, Energy, Jacobi, NotConserved, NotCyclic, Reason,
 };
 pub use constraints::{
     Constraint, ConstraintForce, ConstraintForm, ConstraintKind, MinimalForm, Rolling,
 };
-pub use derivation::{Derivation, FrictionMode, Holding, LagrangeTerms, Reaction, RollingNormal};
+pub use derivation::{
+    ContactForm, Derivation, FrictionMode, Holding, ImpactLaw, LagrangeTerms, Reaction,
+    RollingNormal, TangentForm,
+};
 pub use derive::{derive, derive_energies, eliminate_accelerations};
 pub use element::{Anchor, Element, Load};
 pub use error::DeriveError;
@@ -92,10 +97,10 @@ pub use hamilton::{
 pub use kinematics::{body_kinematics, BodyKinematics};
 pub use model::Model;
 pub use motion::Scene;
-pub use newton_euler::newton_euler_equations;
+pub use newton_euler::{impulsive_equations, newton_euler_equations};
 pub use parts::{
-    Attachment, Body, Closure, Coordinate, Definition, Friction, Inertia, Input, Joint, JointKind,
-    JointMotion, NormalForce, Origin, Parameter, Placement, Point,
+    Attachment, Body, Closure, Contact, ContactPoint, Coordinate, Definition, Friction, Inertia,
+    Input, Joint, JointKind, JointMotion, NormalForce, Origin, Parameter, Placement, Point,
 };
 pub use routh::{routhian, Routhian};
 pub use rules::{Bound, BrokenRule, ValueRule};

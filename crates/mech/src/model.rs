@@ -9,7 +9,7 @@
 
 use crate::element::Element;
 use crate::geometry::{vector, Rotation};
-use crate::parts::{Attachment, Constraint, Rolling};
+use crate::parts::{Attachment, Constraint, Contact, Rolling};
 use crate::parts::{
     Body, Coordinate, Definition, Friction, Inertia, Input, Joint, Parameter, Point,
 };
@@ -62,6 +62,8 @@ pub struct Model {
     pub constraints: Vec<Constraint>,
     /// Wheels rolling without slipping (each generates constraints).
     pub rolling: Vec<Rolling>,
+    /// Unilateral contacts: gaps that must stay ≥ 0 (impacts, resting contact).
+    pub contacts: Vec<Contact>,
     /// What the parameter values must satisfy (masses positive, stiffnesses not
     /// negative, …), checked wherever values are given.
     pub value_rules: Vec<ValueRule>,
@@ -88,6 +90,7 @@ impl Model {
             frictions: Vec::new(),
             constraints: Vec::new(),
             rolling: Vec::new(),
+            contacts: Vec::new(),
             value_rules: Vec::new(),
             poses_checked: Default::default(),
         }

@@ -227,3 +227,117 @@ pub fn newton_euler_equations(
     }
     out
 }
+
+/// The impact law by Newton–Euler in impulsive form, the independent side of
+/// `check`'s impact comparison: over an impact each body's momentum m Δv_G and
+/// angular momentum I Δω (body axes) jump by the impulses on it, Δv_G and Δω
+/// being ∂v_G/∂q̇ and ∂ω/∂q̇ times the rates' jumps `jumps` (one symbol per
+/// coordinate); projected on the partial velocities, the joints' impulses do no
+/// virtual work and drop out. For every coordinate qᵢ:
+///
+/// Σ_b m Δv_G·∂v_G/∂q̇ᵢ + (I Δω)·∂ω/∂q̇ᵢ − Σ_k Λ_k (n·∂v_C/∂q̇ᵢ − n·∂v_S/∂q̇ᵢ) = 0,
+///
+/// each contact's impulse Λ n (and Λ_t t with friction) applied at its point C
+/// on the point's body and opposite on the surface's (a gap written as an
+/// expression: Λ on its measure), the constraints' impulses as their forces with
+/// the multipliers standing for impulses.
+pub fn impulsive_equations(model: &mut Model, derivation: &Derivation, jumps: &[Id]) -> Vec<Id> {
+    let kin = body_kinematics(model);
+    let mut loads: Vec<Load> = Vec::new();
+    for c in &derivation.constraints {
+        if c.forces.is_empty() {
+            let lambda = model.cx.sym(c.multiplier);
+            loads.push(Load::Effort {
+                measure: None,
+                rate: c.velocity,
+                value: model.cx.neg(lambda),
+            });
+        } else {
+            loads.extend(c.loads(&mut model.cx));
+        }
+    }
+    for c in &derivation.contacts {
+        let impulse = model.cx.sym(c.impulse);
+        let Some(p) = c.point else {
+            loads.push(Load::Effort {
+                measure: Some(c.gap),
+                rate: c.velocity,
+                value: impulse,
+            });
+            continue;
+        };
+        let cx = &mut model.cx;
+        let mut force = vector::scale(cx, impulse, p.normal);
+        if let Some(t) = &c.tangent {
+            let lt = cx.sym(t.impulse);
+            let along = vector::scale(cx, lt, p.tangent);
+            force = vector::add(cx, force, along);
+        }
+        let opposite = vector::neg(cx, force);
+        for (body, force) in [(p.body, force), (p.surface, opposite)] {
+            loads.push(Load::Force {
+                body: Some(body),
+                point: p.point,
+                force,
+            });
+        }
+    }
+    let cx = &mut model.cx;
+    let rates: Vec<sym::SymId> = model.coordinates.iter().map(|c| c.velocity).collect();
+    // Δv_G and Δω (body axes) of every body, linear in the jumps
+    let jump_of = |cx: &mut Context, v: vector::Vec3| -> vector::Vec3 {
+        let mut out = vector::zero(cx);
+        for (&qd, &d) in rates.iter().zip(jumps) {
+            let dv = vector::partial(cx, v, qd);
+            let dv = vector::scale(cx, d, dv);
+            out = vector::add(cx, out, dv);
+        }
+        out
+    };
+    let momenta: Vec<(vector::Vec3, vector::Vec3)> = kin
+        .iter()
+        .zip(&model.bodies)
+        .map(|(k, b)| {
+            let dv = jump_of(cx, k.velocity);
+            let dw = jump_of(cx, k.angular_velocity_body);
+            (vector::scale(cx, b.mass, dv), b.inertia.apply(cx, dw))
+        })
+        .collect();
+    let load_rates: Vec<vector::Vec3> = loads
+        .iter()
+        .map(|l| match *l {
+            Load::Force {
+                body: Some(b),
+                point,
+                ..
+            } => material_velocity(cx, &kin, b, point),
+            Load::Force {
+                body: None, point, ..
+            } => vector::rate(cx, point),
+            Load::Moment { body, .. } => angular_velocity(cx, &kin, body),
+            Load::Effort { rate, .. } => [rate, cx.zero(), cx.zero()],
+        })
+        .collect();
+    let mut out = Vec::with_capacity(rates.len());
+    for &qd in &rates {
+        let mut terms: Vec<Id> = Vec::new();
+        for (k, (p, h)) in kin.iter().zip(&momenta) {
+            let dv = vector::partial(cx, k.velocity, qd);
+            terms.push(vector::dot(cx, *p, dv));
+            let dw = vector::partial(cx, k.angular_velocity_body, qd);
+            terms.push(vector::dot(cx, *h, dw));
+        }
+        for (l, &rate) in loads.iter().zip(&load_rates) {
+            let partial = vector::partial(cx, rate, qd);
+            let work = match *l {
+                Load::Force { force, .. } => vector::dot(cx, force, partial),
+                Load::Moment { moment, .. } => vector::dot(cx, moment, partial),
+                Load::Effort { value, .. } => cx.mul2(value, partial[0]),
+            };
+            terms.push(cx.neg(work));
+        }
+        let e = cx.add(&terms);
+        out.push(cx.simplify(e));
+    }
+    out
+}

@@ -380,3 +380,54 @@ pub struct Rolling {
     /// Its declaration.
     pub origin: Option<Origin>,
 }
+
+/// A unilateral contact: a gap g(q, t) that must stay ≥ 0 (a point above a floor,
+/// a pendulum on the near side of a wall, a joint within its limits). While the
+/// gap is open nothing acts; in resting contact a force λ ≥ 0 along the gap's
+/// gradient holds it at zero (and lets go where it would pull); at an impact an
+/// impulse Λ ≥ 0 changes the rates at once, by Newton's restitution law with
+/// coefficient e, and with friction by Coulomb's law on the tangential impulse.
+#[derive(Clone, Debug)]
+pub struct Contact {
+    /// Its name (the CSV columns are `gap_NAME`, `impulse_NAME`, `lambda_NAME`,
+    /// `mode_NAME`).
+    pub name: String,
+    /// g(q, t), which must stay ≥ 0.
+    pub gap: Id,
+    /// Newton's coefficient of restitution e, 0 ≤ e ≤ 1: the normal velocity
+    /// after an impact is −e times the one before.
+    pub restitution: Id,
+    /// Coulomb's friction coefficient μ at the contact, when it has friction
+    /// (contacts at a point of a planar model only).
+    pub friction: Option<Id>,
+    /// Where its force acts, for a point against a surface; `None` for a gap
+    /// written as an expression (its force acts through the coordinates only).
+    pub point: Option<ContactPoint>,
+    /// λ: the normal force while in resting contact.
+    pub multiplier: SymId,
+    /// Λ: the normal impulse of an impact.
+    pub impulse: SymId,
+    /// With friction: the tangential force and impulse (λ_t, Λ_t).
+    pub tangential: Option<(SymId, SymId)>,
+    /// Its declaration.
+    pub origin: Option<Origin>,
+}
+
+/// The point of a contact and the surface it must stay on the outer side of:
+/// the contact force on `body` at `point` is λ n (+ λ_t t with friction), and
+/// its opposite acts on `surface` at the same place.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactPoint {
+    /// The body of the point.
+    pub body: Attachment,
+    /// Where the contact is, in the ground frame (for a point with a radius, the
+    /// point of its rim nearest the surface).
+    pub point: Vec3,
+    /// The body the surface is fixed in (or the ground).
+    pub surface: Attachment,
+    /// The surface's unit normal, pointing to the side the point stays on.
+    pub normal: Vec3,
+    /// The unit tangent of a planar contact, (n_y, −n_x, 0): the direction of
+    /// the tangential force λ_t and of the sliding velocity.
+    pub tangent: Vec3,
+}

@@ -1,6 +1,7 @@
 //! What the values of a model must satisfy to make sense: a mass is positive, a
 //! stiffness, a damping coefficient, a friction coefficient, a radius and a
-//! moment of inertia are not negative. The reader records one [`ValueRule`] per
+//! moment of inertia are not negative, a coefficient of restitution lies between
+//! 0 and 1. The reader records one [`ValueRule`] per
 //! quantity it checks against the values written in the file, so that every
 //! other way a value gets in — `--set`, a sweep's grid, Python's `set=`, an
 //! FMU's `fmi2SetReal` — can be held to the same rules.
@@ -15,6 +16,8 @@ pub enum Bound {
     Positive,
     /// ≥ 0 (a stiffness, a coefficient, a radius).
     NonNegative,
+    /// Between 0 and 1, both included (a coefficient of restitution).
+    UnitInterval,
 }
 
 impl Bound {
@@ -23,14 +26,23 @@ impl Bound {
         match self {
             Bound::Positive => v > 0.0,
             Bound::NonNegative => v >= 0.0,
+            Bound::UnitInterval => (0.0..=1.0).contains(&v),
         }
     }
 
-    /// `must be positive`, `must be zero or positive`.
+    /// `must be positive`, `must be zero or positive`, `must be between 0 and 1`.
+    ///
+    /// ```
+    /// use mech::Bound;
+    /// assert!(Bound::UnitInterval.holds(1.0) && !Bound::UnitInterval.holds(1.5));
+    /// assert!(!Bound::UnitInterval.holds(f64::NAN));
+    /// assert_eq!(Bound::UnitInterval.requirement(), "must be between 0 and 1");
+    /// ```
     pub fn requirement(self) -> &'static str {
         match self {
             Bound::Positive => "must be positive",
             Bound::NonNegative => "must be zero or positive",
+            Bound::UnitInterval => "must be between 0 and 1",
         }
     }
 }
