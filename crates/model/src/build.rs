@@ -115,7 +115,7 @@ impl Builder<'_> {
             })
     }
 
-    fn point_ref(&self, n: &NameRef) -> R<usize> {
+    pub(crate) fn point_ref(&self, n: &NameRef) -> R<usize> {
         self.tables.points.get(&n.name).copied().ok_or_else(|| {
             let hint = suggest(&n.name, self.tables.points.keys().map(String::as_str))
                 .map(|s| format!("did you mean `{s}`?"))
@@ -160,7 +160,7 @@ impl Builder<'_> {
 
     /// The value of a constant expression with the model's parameter values, when
     /// every parameter in it has one.
-    fn numeric(&mut self, e: Id) -> Option<f64> {
+    pub(crate) fn numeric(&mut self, e: Id) -> Option<f64> {
         let e = self.model.expand_definitions(e);
         let v = self.model.cx.eval(e, &|s| self.values.get(&s).copied());
         v.is_finite().then_some(v)
@@ -168,7 +168,7 @@ impl Builder<'_> {
 
     /// Records that quantity `v`, written at `span`, must keep `bound` whatever
     /// values are given later.
-    fn rule(&mut self, v: Id, bound: mech::Bound, what: String, span: Range<usize>) {
+    pub(crate) fn rule(&mut self, v: Id, bound: mech::Bound, what: String, span: Range<usize>) {
         self.model.value_rules.push(mech::ValueRule {
             quantity: v,
             bound,
@@ -179,7 +179,7 @@ impl Builder<'_> {
     }
 
     /// A quantity that cannot be negative (a stiffness, a coefficient).
-    fn not_negative(&mut self, e: &Expr, role: &Role, what: &str) -> R<Id> {
+    pub(crate) fn not_negative(&mut self, e: &Expr, role: &Role, what: &str) -> R<Id> {
         let v = self.expr_of(e, role)?;
         self.rule(
             v,
@@ -265,6 +265,11 @@ impl Builder<'_> {
                 on,
                 reaction,
             } => self.moment(value, on, reaction.as_ref(), origin),
+            Kind::Contact {
+                spec,
+                restitution,
+                friction,
+            } => self.contact(name, spec, restitution, friction.as_ref(), origin),
             Kind::Friction {
                 joint,
                 coefficient,
@@ -372,7 +377,7 @@ impl Builder<'_> {
 
     /// The point of `body` at `offset` (in its frame, from its mass centre; for
     /// the ground, ground coordinates), in the ground frame.
-    fn attached_point(&mut self, body: Attachment, offset: Vec3) -> Vec3 {
+    pub(crate) fn attached_point(&mut self, body: Attachment, offset: Vec3) -> Vec3 {
         match body {
             Attachment::Ground => offset,
             Attachment::Body(b) => {
@@ -1005,7 +1010,7 @@ impl Builder<'_> {
         }
     }
 
-    fn nonzero_direction(&mut self, u: Vec3, span: Range<usize>) -> R<()> {
+    pub(crate) fn nonzero_direction(&mut self, u: Vec3, span: Range<usize>) -> R<()> {
         if vector::is_zero(&mut self.model.cx, u) {
             return Err(self.src.err(
                 span,

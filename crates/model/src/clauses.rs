@@ -27,6 +27,8 @@ pub const STATEMENTS: &[&str] = &[
     "torsion",
     "constraint",
     "rolling",
+    "contact",
+    "limit",
 ];
 
 /// Words that start clauses inside statements. A clause word is read as a clause
@@ -60,6 +62,11 @@ pub const CLAUSES: &[&str] = &[
     "static",
     "offset",
     "guess",
+    "restitution",
+    "friction",
+    "plane",
+    "line",
+    "through",
 ];
 
 /// Byte range from the first to the last token.

@@ -638,6 +638,17 @@ pub(crate) fn check_model(decls: &[Decl], scope: &Scope, model: &Model) -> Dimen
                 }
                 MomentValue::Vector(v) => dims.expect_vector(v, energy, "a moment"),
             },
+            Kind::Contact {
+                spec,
+                restitution,
+                friction,
+            } => {
+                dims.expect(restitution, Dimension::NONE, "a coefficient of restitution");
+                if let Some(f) = friction {
+                    dims.expect(f, Dimension::NONE, "a friction coefficient");
+                }
+                contact(&mut dims, spec, length);
+            }
             Kind::Friction {
                 coefficient,
                 static_coefficient,
@@ -663,6 +674,44 @@ pub(crate) fn check_model(decls: &[Decl], scope: &Scope, model: &Model) -> Dimen
         report.problems.clear();
     }
     report
+}
+
+/// The sides of a contact's comparisons share a dimension (a number side is in
+/// the other's); a point's plane is placed by lengths.
+fn contact(dims: &mut Dims, spec: &crate::statements::ContactSpec, length: Dimension) {
+    match spec {
+        crate::statements::ContactSpec::Gap { parts, .. } => {
+            let mut first = None;
+            for p in parts {
+                if dims.numeric(&p.ast) {
+                    continue;
+                }
+                let d = dims.expr(p, first);
+                match (first, d) {
+                    (None, _) => first = d,
+                    (Some(f), Some(d)) if f != d => dims.problem(
+                        p.span.clone(),
+                        format!(
+                            "the sides of this comparison disagree: {} against {}",
+                            show(f),
+                            show(d)
+                        ),
+                        format!("{} against {}", show(d), show(f)),
+                    ),
+                    _ => {}
+                }
+            }
+        }
+        crate::statements::ContactSpec::Point(p) => {
+            dims.any_vector(&p.vector);
+            if let Some(t) = &p.through {
+                dims.expect_vector(t, length, "a position");
+            }
+            if let Some(r) = &p.radius {
+                dims.expect(r, length, "a radius");
+            }
+        }
+    }
 }
 
 fn rotation(dims: &mut Dims, r: &RotationSpec) {

@@ -27,6 +27,7 @@
 
 mod build;
 mod clauses;
+mod contact;
 mod dimensions;
 mod error;
 pub mod generate;

@@ -56,6 +56,23 @@ impl ModelFile {
         ))
     }
 
+    /// A contact that cannot start as the run asks (`message`: it starts
+    /// penetrated), shown at its statement.
+    pub fn contact_error(&self, origin: Origin, message: String) -> Option<ModelError> {
+        let span = self.span_of(origin)?;
+        Some(ModelError::new(
+            &self.file,
+            &self.text,
+            span,
+            message,
+            "this contact",
+            Some(
+                "start with every gap ≥ 0: on the allowed side of its surface or within its limits"
+                    .into(),
+            ),
+        ))
+    }
+
     /// A value rule that the values given at run time break (`how`: which values,
     /// e.g. `--set m=-1`), shown at the quantity it concerns.
     ///
@@ -414,6 +431,34 @@ fn declare(src: &Source, stmts: &[Statement]) -> R<Declared> {
                 format!("the multiplier of constraint `{name}`"),
                 span.clone(),
             )),
+            "contact" | "limit" => {
+                let sides: &[&str] = if kw == "limit" {
+                    &["", "_lower", "_upper"]
+                } else {
+                    &[""]
+                };
+                for side in sides {
+                    for (prefix, suffix, what) in [
+                        ("lambda_", "", "a contact force"),
+                        ("Lambda_", "", "a contact impulse"),
+                        ("lambda_", "_t", "a contact's friction force"),
+                        ("Lambda_", "_t", "a contact's friction impulse"),
+                    ] {
+                        derived.push((
+                            format!("{prefix}{name}{side}{suffix}"),
+                            format!("{what} of `{name}`"),
+                            span.clone(),
+                        ));
+                    }
+                    if !side.is_empty() {
+                        derived.push((
+                            format!("{name}{side}"),
+                            format!("a side of the limit `{name}`"),
+                            span.clone(),
+                        ));
+                    }
+                }
+            }
             "rolling" => {
                 for i in 1..=2 {
                     derived.push((
@@ -754,6 +799,7 @@ fn whole_model_checks(src: &Source, mut f: ModelFile, decls: &[Decl]) -> R<Model
         };
         return Err(src.err(at(model.joints[j].origin), message, "here", Some(hint)));
     }
+    contact_checks(src, model, decls)?;
     if let Some(k) = mech::friction_without_motion(model, None) {
         let j = model.frictions[k].joint;
         return Err(src.err(
@@ -767,4 +813,63 @@ fn whole_model_checks(src: &Source, mut f: ModelFile, decls: &[Decl]) -> R<Model
         ));
     }
     Ok(f)
+}
+
+/// The contacts' checks that need the whole model: none starts penetrated (its
+/// gap negative at the initial state as written), and none in a model with
+/// joint friction (the two are not simulated together).
+fn contact_checks(src: &Source, model: &mut Model, decls: &[Decl]) -> R<()> {
+    let at = |origin: Option<Origin>| -> Range<usize> {
+        origin
+            .and_then(|o| decls.get(o.0 as usize))
+            .map_or(0..0, |d| match &d.kind {
+                Kind::Contact { spec, .. } => crate::contact::gap_span(spec),
+                _ => d.span.clone(),
+            })
+    };
+    if let (Some(c), false) = (model.contacts.first(), model.frictions.is_empty()) {
+        return Err(src.err(
+            at(c.origin),
+            format!("contact `{}` in a model with joint friction: the two are not simulated together yet", c.name),
+            "with joint friction",
+            Some("leave out the joints' `friction`, or the contacts".into()),
+        ));
+    }
+    if model.contacts.is_empty() {
+        return Ok(());
+    }
+    let values = model.initial_values();
+    // with constraints, coordinates without an initial value are solved for
+    // when the run starts: only those given are judged here
+    let solved: Vec<SymId> = if model.constraints.is_empty() && model.rolling.is_empty() {
+        Vec::new()
+    } else {
+        model
+            .coordinates
+            .iter()
+            .filter(|c| c.initial.is_none())
+            .map(|c| c.symbol)
+            .collect()
+    };
+    let scale = model
+        .coordinates
+        .iter()
+        .map(|c| values.get(&c.symbol).copied().unwrap_or(0.0).abs())
+        .fold(1.0, f64::max);
+    for c in model.contacts.clone() {
+        let g = model.expand_definitions(c.gap);
+        if model.cx.free_symbols(g).iter().any(|s| solved.contains(s)) {
+            continue;
+        }
+        let v = model.cx.eval(g, &|s| values.get(&s).copied());
+        if v < -mech::contacts::PENETRATION * scale {
+            return Err(src.err(
+                at(c.origin),
+                format!("contact `{}` starts penetrated: its gap is {v} at the initial state", c.name),
+                "negative gap",
+                Some("start the model with every gap ≥ 0: on the allowed side of its surface or within its limits".into()),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -159,6 +159,16 @@ pub(crate) const RATE_CONSTRAINT: Role = Role {
     allowed: CONST | TIME | COORD | RATE | INPUT,
     hint: "a constraint on rates is linear in them; accelerations follow from the equations",
 };
+pub(crate) const CONTACT_GAP: Role = Role {
+    what: "a contact's gap",
+    allowed: CONST | TIME | COORD | INPUT,
+    hint: "a gap is a distance of the configuration, g(q, t) ≥ 0: it may not depend on rates or accelerations",
+};
+pub(crate) const RESTITUTION: Role = Role {
+    what: "a coefficient of restitution",
+    allowed: CONST,
+    hint: CONSTANTS_ONLY,
+};
 pub(crate) const POINT_VALUE: Role = Role {
     what: "a value of the operating point",
     allowed: CONST,

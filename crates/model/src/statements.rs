@@ -142,6 +142,34 @@ pub(crate) struct UnitSpec {
     pub to_si: sym::Scale,
 }
 
+/// What a contact keeps apart.
+#[derive(Clone, Debug)]
+pub(crate) enum ContactSpec {
+    /// A chain of comparisons `a >= b` or `a <= b <= c`: `parts` and, between
+    /// each two, whether it is `>=`.
+    Gap {
+        parts: Vec<Expr>,
+        at_least: Vec<bool>,
+        span: Range<usize>,
+    },
+    /// `POINT on SURFACE plane NORMAL` or `… line DIRECTION`, optionally
+    /// `through (x, y, z)` and with a `radius`.
+    Point(Box<PointContact>),
+}
+
+/// A point against a plane or a line of a surface, as written.
+#[derive(Clone, Debug)]
+pub(crate) struct PointContact {
+    pub point: NameRef,
+    pub surface: NameRef,
+    /// `line`: the vector is the line's direction (planar models), the
+    /// allowed side to its left; `plane`: the vector is the normal.
+    pub line: bool,
+    pub vector: Vector,
+    pub through: Option<Vector>,
+    pub radius: Option<Expr>,
+}
+
 /// The content of a statement.
 #[derive(Clone, Debug)]
 pub(crate) enum Kind {
@@ -244,6 +272,13 @@ pub(crate) enum Kind {
         radius: Option<Expr>,
         normal: Option<Normal>,
     },
+    /// `contact NAME: …` and `limit NAME: …` (a limit is a contact of a chain
+    /// of comparisons, without friction).
+    Contact {
+        spec: ContactSpec,
+        restitution: Expr,
+        friction: Option<Expr>,
+    },
 }
 
 /// One statement, read.
@@ -270,6 +305,8 @@ pub(crate) const DECLARING: &[&str] = &[
     "joint",
     "constraint",
     "rolling",
+    "contact",
+    "limit",
 ];
 
 /// The statement's keyword, or an error naming the likely one.
@@ -354,6 +391,7 @@ pub(crate) fn read(r: &ClauseReader, st: &Statement) -> R<Decl> {
         "torsion" => s.torsion()?,
         "constraint" => s.constraint()?,
         "rolling" => s.rolling()?,
+        "contact" | "limit" => s.contact()?,
         _ => s.friction()?,
     };
     Ok(Decl {
@@ -935,6 +973,147 @@ impl<'s> Stmt<'_, 's> {
         let lhs = self.r.expr(&toks[..*e], toks[*e].span.clone())?;
         let rhs = self.r.expr(&toks[e + 1..], toks[*e].span.clone())?;
         Ok(Kind::Constraint { rate, lhs, rhs })
+    }
+
+    /// `contact NAME: GAP restitution E [friction MU]` with GAP a chain of
+    /// comparisons (`y >= 0`) or `POINT on SURFACE plane|line VECTOR [through
+    /// (x, y)] [radius R]`; `limit NAME: LOW <= EXPR <= HIGH restitution E`.
+    fn contact(&self) -> R<Kind> {
+        let limit = self.kw == "limit";
+        let name = self.st.toks[1].word().unwrap_or("NAME");
+        let example = if limit {
+            format!("write `limit {name}: -2 <= th <= 2 restitution 0.5`")
+        } else {
+            format!("write `contact {name}: y >= 0 restitution e`, or `contact {name}: tip on ground line (1, 0) restitution e`")
+        };
+        let toks = match self.rest.first() {
+            Some(t) if matches!(t.kind, TokKind::Colon) => &self.rest[1..],
+            _ => {
+                return Err(self.r.src.err(
+                    span_of(&self.st.toks[..2]),
+                    format!("expected `:` after the {}'s name", self.kw),
+                    "no `:`",
+                    Some(example),
+                ))
+            }
+        };
+        let allowed: &[&str] = if limit {
+            &["restitution"]
+        } else {
+            &[
+                "restitution",
+                "friction",
+                "on",
+                "plane",
+                "line",
+                "through",
+                "radius",
+            ]
+        };
+        let c = self.r.split(toks, self.kw, allowed)?;
+        let restitution = self.expr_of(&c, "restitution", "restitution 0.5")?;
+        let friction = self.optional_expr(&c, "friction")?;
+        let spec = if c.get("on").is_some() {
+            self.contact_point(&c, &example)?
+        } else {
+            for k in ["plane", "line", "through", "radius"] {
+                if let Some(sp) = c.keyword_span(k) {
+                    return Err(self.r.src.err(
+                        sp,
+                        format!("`{k}` belongs to a contact of a point: `POINT on SURFACE plane (nx, ny, nz)`"),
+                        "no point given",
+                        Some(example),
+                    ));
+                }
+            }
+            self.gap_chain(c.head, limit, &example)?
+        };
+        Ok(Kind::Contact {
+            spec,
+            restitution,
+            friction,
+        })
+    }
+
+    /// The comparisons of a contact's or a limit's gap.
+    fn gap_chain(&self, head: &'s [Tok], limit: bool, example: &str) -> R<ContactSpec> {
+        let cuts: Vec<usize> = head
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| matches!(t.kind, TokKind::AtLeast | TokKind::AtMost))
+            .map(|(i, _)| i)
+            .collect();
+        let most = if limit { 2 } else { 1 };
+        if cuts.is_empty() || cuts.len() > most {
+            let sp = if head.is_empty() {
+                self.st.span()
+            } else {
+                span_of(head)
+            };
+            let what = if cuts.is_empty() {
+                "expected a comparison `LHS >= RHS` (the gap LHS − RHS stays ≥ 0)"
+            } else if limit {
+                "a limit is one comparison or two, `LOW <= EXPR <= HIGH`"
+            } else {
+                "a contact keeps one gap ≥ 0: write one comparison (two bounds are a `limit`)"
+            };
+            return Err(self
+                .r
+                .src
+                .err(sp, what, "not a gap", Some(example.to_string())));
+        }
+        let at_least: Vec<bool> = cuts
+            .iter()
+            .map(|&i| matches!(head[i].kind, TokKind::AtLeast))
+            .collect();
+        if at_least.len() == 2 && at_least[0] != at_least[1] {
+            return Err(self.r.src.err(
+                span_of(head),
+                "the two comparisons of a limit point the same way: `LOW <= EXPR <= HIGH` or `HIGH >= EXPR >= LOW`",
+                "mixed comparisons",
+                Some(example.to_string()),
+            ));
+        }
+        let mut parts = Vec::with_capacity(cuts.len() + 1);
+        let mut from = 0;
+        for &cut in cuts.iter().chain(std::iter::once(&head.len())) {
+            let at = head
+                .get(cut.min(head.len() - 1))
+                .map_or(self.st.span(), |t| t.span.clone());
+            parts.push(self.r.expr(&head[from..cut], at)?);
+            from = cut + 1;
+        }
+        Ok(ContactSpec::Gap {
+            parts,
+            at_least,
+            span: span_of(head),
+        })
+    }
+
+    /// `POINT on SURFACE plane|line VECTOR [through (x, y)] [radius R]`.
+    fn contact_point(&self, c: &Clauses<'s>, example: &str) -> R<ContactSpec> {
+        let point = self.r.name(c.head, "point or body", self.st.span())?;
+        let surface = self
+            .r
+            .name(self.required(c, "on", "on ground")?, "body", self.st.span())?;
+        let (line, toks) = match (c.get("plane"), c.get("line")) {
+            (Some(t), None) => (false, t),
+            (None, Some(t)) => (true, t),
+            _ => return Err(self.r.src.err(
+                self.st.span(),
+                "a point's contact is with a `plane NORMAL` or a `line DIRECTION` of its surface",
+                "which surface?",
+                Some(example.to_string()),
+            )),
+        };
+        Ok(ContactSpec::Point(Box::new(PointContact {
+            point,
+            surface,
+            line,
+            vector: self.r.vector(toks, self.st.span())?,
+            through: self.optional_vector(c, "through")?,
+            radius: self.optional_expr(c, "radius")?,
+        })))
     }
 
     /// `rolling NAME BODY radius R [axis (ax, ay, az)] [normal (nx, ny, nz)]`.

@@ -27,6 +27,10 @@ pub enum TokKind {
     Colon,
     /// An arithmetic operator.
     Op(char),
+    /// `>=`, in a contact's gap or a limit.
+    AtLeast,
+    /// `<=`, in a contact's gap or a limit.
+    AtMost,
 }
 
 /// A token and where it is.
@@ -154,6 +158,26 @@ pub fn statements(text: &str) -> Result<Vec<Statement>, LexError> {
             b'=' => push(&mut cur, TokKind::Equals, i..i + 1),
             b':' => push(&mut cur, TokKind::Colon, i..i + 1),
             b'+' | b'-' | b'*' | b'/' | b'^' => push(&mut cur, TokKind::Op(c as char), i..i + 1),
+            b'<' | b'>' => {
+                if bytes.get(i + 1) != Some(&b'=') {
+                    return Err((
+                        i..i + 1,
+                        format!("`{}` alone is not a comparison of the format", c as char),
+                        Some(format!(
+                            "a contact's gap may close to zero: write `{}=` (e.g. `contact floor: y >= 0 restitution e`)",
+                            c as char
+                        )),
+                    ));
+                }
+                let kind = if c == b'>' {
+                    TokKind::AtLeast
+                } else {
+                    TokKind::AtMost
+                };
+                push(&mut cur, kind, i..i + 2);
+                i += 2;
+                continue;
+            }
             c if c.is_ascii_digit() || c == b'.' => {
                 i = sym::number_end(bytes, i);
                 push(&mut cur, TokKind::Number, start..i);
