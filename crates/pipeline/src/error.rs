@@ -75,6 +75,13 @@ impl Error {
                 Some(d) => Error::Model(Box::new(d)),
                 None => Error::Setup(e),
             },
+            sim::SetupError::Contact {
+                origin: Some(origin),
+                ..
+            } => match file.contact_error(*origin, e.to_string()) {
+                Some(d) => Error::Model(Box::new(d)),
+                None => Error::Setup(e),
+            },
             _ => Error::Setup(e),
         }
     }

@@ -142,6 +142,7 @@ impl Binder {
             coordinates: model.coordinates.len(),
             frictions: d.frictions.len(),
             multipliers: d.constraints.len(),
+            contacts: d.contacts.len(),
             parameters: free.len(),
         };
         let mut slots: HashMap<SymId, usize> = HashMap::new();
@@ -159,6 +160,12 @@ impl Binder {
         }
         for (k, c) in d.constraints.iter().enumerate() {
             slots.insert(c.multiplier, layout.multiplier(k));
+        }
+        for (k, c) in d.contacts.iter().enumerate() {
+            slots.insert(c.multiplier, layout.contact_force(k));
+            if let Some(t) = &c.tangent {
+                slots.insert(t.multiplier, layout.contact_friction(k));
+            }
         }
         for (p, &s) in free.iter().enumerate() {
             slots.insert(s, layout.parameter(p));

@@ -6,6 +6,7 @@
 use crate::bind::{Binder, Settings};
 use crate::canonical::Canonical;
 use crate::constraints::ConstraintSet;
+use crate::contacts::CompiledContacts;
 use crate::dynamics::dense::{Dense, MAX_UNROLLED_SOLVE};
 use crate::dynamics::{
     Choice, Dynamics, Recursive, RhsChoice, RhsKind, SWEEP_COST_PLANAR, SWEEP_COST_SPATIAL,
@@ -53,6 +54,7 @@ pub struct CompiledSystem {
     pub(crate) choice: Choice,
     pub(crate) friction: Option<JointFriction>,
     pub(crate) constraints: Option<ConstraintSet>,
+    pub(crate) contacts: Option<CompiledContacts>,
     pub(crate) outputs: Outputs,
     /// Hamilton's form, for the methods symplectic in (q, p).
     pub(crate) canonical: Option<Canonical>,
@@ -72,6 +74,11 @@ impl CompiledSystem {
         tree_only: bool,
     ) -> Result<CompiledSystem, SetupError> {
         COMPILATIONS.fetch_add(1, Ordering::Relaxed);
+        if tree_only && !model.contacts.is_empty() {
+            return Err(SetupError::NotATree {
+                reason: "the model has contacts".into(),
+            });
+        }
         let binder = Binder::new(model, d, settings)?;
         let slots = binder.layout;
         let (forcing, coupling) = split_multipliers(model, d);
@@ -84,6 +91,7 @@ impl CompiledSystem {
         let canonical = Canonical::compile(model, d, &binder, power, tree_only)?;
         let friction = JointFriction::compile(model, d, &binder)?;
         let constraints = compile_constraints(model, d, &binder, &coupling, &slots)?;
+        let contacts = CompiledContacts::compile(model, d, &binder)?;
         let (dynamics, choice) = choose(model, d, &binder, settings.rhs, tree_only, dense)?;
         let prologue = Prologue::compile(model, d, &binder, settings)?;
         let names = Names {
@@ -117,6 +125,7 @@ impl CompiledSystem {
             choice,
             friction,
             constraints,
+            contacts,
             outputs,
             canonical,
             prologue,
@@ -190,6 +199,7 @@ fn compile_dense(
     let unrolled = !tree_only
         && power_in_main
         && d.constraints.is_empty()
+        && d.contacts.is_empty()
         && d.symmetric
         && n <= MAX_UNROLLED_SOLVE;
     let solved = if unrolled {
@@ -290,6 +300,8 @@ fn choose(
         Some("the model has joint friction")
     } else if !d.constraints.is_empty() {
         Some("the model has constraints")
+    } else if !d.contacts.is_empty() {
+        Some("the model has contacts")
     } else {
         None
     };

@@ -45,6 +45,16 @@ pub enum SetupError {
         /// What is wrong.
         problem: String,
     },
+    /// A contact cannot start as given (its gap is negative: penetrated).
+    #[error("contact `{name}`: {problem}")]
+    Contact {
+        /// The contact.
+        name: String,
+        /// Its statement.
+        origin: Option<mech::Origin>,
+        /// What is wrong.
+        problem: String,
+    },
     /// The recursive right-hand side was asked for a model that is not a tree.
     #[error("the recursive right-hand side needs a tree of joints: {reason}; use `--rhs dense`")]
     NotATree {
@@ -159,8 +169,8 @@ pub enum SimError {
         /// Was the method already the stiff solver?
         stiff_solver: bool,
     },
-    /// A friction joint switches mode many times in a very short time.
-    #[error("friction at `{joint}` switched between sticking and sliding {events} times within Δt = {window:.3e} before t = {t}: the motion chatters; a smaller friction coefficient or a stiffer model of the contact avoids it")]
+    /// A friction joint (or a contact) switches mode many times in a very short time.
+    #[error("`{joint}` switched between its modes (sticking and sliding, or resting and open) {events} times within Δt = {window:.3e} before t = {t}: the motion chatters; a smaller friction coefficient or a stiffer model of the contact avoids it")]
     Chattering {
         /// The joint.
         joint: String,
@@ -180,7 +190,7 @@ pub enum SimError {
         limit: u64,
     },
     /// Too many mode switches in a short time (chattering).
-    #[error("more than {limit} friction events: stopped at t = {t} (chattering?)")]
+    #[error("more than {limit} events (friction, contacts): stopped at t = {t} (chattering?)")]
     TooManyEvents {
         /// Time.
         t: f64,
@@ -192,6 +202,27 @@ pub enum SimError {
     InconsistentFriction {
         /// The joint.
         joint: String,
+        /// Time.
+        t: f64,
+    },
+    /// More contacts touch at one instant than the mode search takes.
+    #[error("{count} contacts touch at t = {t} (at `{contact}`): more than {limit} at one instant are not solved")]
+    TooManyContacts {
+        /// One of them.
+        contact: String,
+        /// How many.
+        count: usize,
+        /// The most taken.
+        limit: usize,
+        /// Time.
+        t: f64,
+    },
+    /// No mode of the touching contacts is consistent (friction too large for
+    /// the configuration, as in Painlevé's paradox).
+    #[error("no consistent motion of the contacts touching at `{contact}` at t = {t}: none of their modes (open, resting, stuck, sliding) agrees with the signs it assumes")]
+    InconsistentContact {
+        /// The contact whose event it was.
+        contact: String,
         /// Time.
         t: f64,
     },

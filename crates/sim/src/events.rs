@@ -1,8 +1,8 @@
-//! Events owned by the problem: a hybrid part of a system (joint friction today;
-//! impacts and contacts use the same interface) gives guards — root functions,
-//! positive while its current mode holds — and what happens at a root. The run
-//! finds the first root inside each accepted step from the dense output and lets
-//! the part switch there.
+//! Events owned by the problem: a hybrid part of a system (joint friction,
+//! contacts) gives guards — root functions, positive while its current mode
+//! holds — and what happens at a root. The run finds the first root inside each
+//! accepted step from the dense output and lets the part switch there (and, at
+//! an impact, reset the state).
 
 use crate::error::SimError;
 
@@ -15,6 +15,18 @@ pub enum EventKind {
     Slip,
     /// Sliding stopped and immediately reversed.
     Reverse,
+    /// A contact struck: the rates jumped by its impulse (and those of every
+    /// contact touching at the same instant).
+    Impact,
+    /// A contact closed without striking and rests.
+    Rest,
+    /// A contact's impacts accumulated (Zeno: their bounces shrinking to
+    /// nothing, as a bouncing ball's) and it rests from there.
+    Zeno,
+    /// A resting contact's force would pull: it lets go.
+    LiftOff,
+    /// A gap closed to zero and opened again without an impulse (grazing).
+    Touch,
 }
 
 /// A located event.
@@ -47,6 +59,12 @@ pub trait Hybrid {
     /// estimate would not see (a stuck joint under a fast load: its state does not
     /// change, so nothing but its guard tells that a slip is near); ∞ for none.
     fn step_bound(&mut self, t: f64, y: &[f64]) -> Result<f64, SimError>;
+
+    /// Messages for the run's record since last asked (an accumulation of
+    /// impacts that ended).
+    fn take_notes(&mut self) -> Vec<String> {
+        Vec::new()
+    }
 }
 
 /// A guard as a function of (t, y).
@@ -103,17 +121,18 @@ pub(crate) const CHATTER_EVENTS: usize = 1000;
 /// Friction events within this fraction of the span chatter.
 pub(crate) const CHATTER_FRACTION: f64 = 1e-6;
 
-/// Fails when the last [`CHATTER_EVENTS`] events all fell within a millionth of
-/// the simulated span.
+/// Fails when the last [`CHATTER_EVENTS`] mode switches all fell within a
+/// millionth of the simulated span. Impacts do not count: a bouncing ball's
+/// accumulate geometrically by nature, and end in resting contact (Zeno).
 pub(crate) fn chattering(events: &[Event], t: f64, span: f64) -> Result<(), SimError> {
-    if events.len() < CHATTER_EVENTS {
+    let mut switches = events.iter().rev().filter(|e| e.kind != EventKind::Impact);
+    let Some(first) = switches.nth(CHATTER_EVENTS - 1) else {
         return Ok(());
-    }
-    let first = &events[events.len() - CHATTER_EVENTS];
+    };
     let window = t - first.t;
     if window < CHATTER_FRACTION * span {
         return Err(SimError::Chattering {
-            joint: events[events.len() - 1].joint.clone(),
+            joint: events.last().map_or_else(String::new, |e| e.joint.clone()),
             t,
             events: CHATTER_EVENTS,
             window,

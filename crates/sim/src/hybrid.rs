@@ -1,7 +1,8 @@
 //! The system's hybrid parts behind the one [`Hybrid`] interface the run drives:
-//! one guard per friction joint, and the friction modes' logic (which mode a
-//! joint at rest enters, whether it can hold, which way it slides), each of which
-//! solves the whole system.
+//! one guard per friction joint, then the contacts' (one each, and one more for a
+//! contact with friction, whose logic is in [`crate::contact_modes`]); and the
+//! friction modes' logic (which mode a joint at rest enters, whether it can hold,
+//! which way it slides), each of which solves the whole system.
 
 use crate::compiled::CompiledSystem;
 use crate::error::SimError;
@@ -10,13 +11,41 @@ use crate::friction::Mode;
 use crate::system::System;
 use crate::workspace::Workspace;
 
+/// Which part a guard belongs to.
+enum Part {
+    Friction(usize),
+    Contact(usize, bool),
+}
+
+impl System {
+    fn part(&self, j: usize) -> Part {
+        let kf = self.friction_joints().len();
+        if j < kf {
+            return Part::Friction(j);
+        }
+        let (k, tangential) = self
+            .compiled()
+            .contacts
+            .as_ref()
+            .map_or((0, false), |c| c.guards[j - kf]);
+        Part::Contact(k, tangential)
+    }
+}
+
 impl Hybrid for System {
     fn guard_count(&self) -> usize {
         self.friction_joints().len()
+            + self
+                .compiled()
+                .contacts
+                .as_ref()
+                .map_or(0, |c| c.guards.len())
     }
 
     fn start_modes(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
-        for j in 0..self.guard_count() {
+        let (c, w) = self.parts();
+        w.contact_start(c, t, y)?;
+        for j in 0..self.friction_joints().len() {
             let w = self.relative_rate(t, y, j);
             let mode = if w != 0.0 {
                 Mode::Slide(if w > 0.0 { 1 } else { -1 })
@@ -30,11 +59,24 @@ impl Hybrid for System {
     }
 
     fn guard(&mut self, t: f64, y: &[f64], j: usize) -> Result<f64, SimError> {
+        let part = self.part(j);
         let (c, w) = self.parts();
-        w.friction_guard(c, t, y, j)
+        match part {
+            Part::Friction(j) => w.friction_guard(c, t, y, j),
+            Part::Contact(k, tangential) => w.contact_guard(c, t, y, k, tangential),
+        }
     }
 
     fn switch(&mut self, t: f64, y: &mut [f64], j: usize) -> Result<Event, SimError> {
+        if let Part::Contact(k, tangential) = self.part(j) {
+            let (c, w) = self.parts();
+            let kind = w.contact_switch(c, t, y, k, tangential)?;
+            return Ok(Event {
+                t,
+                joint: self.contact_names()[k].clone(),
+                kind,
+            });
+        }
         let (c, w) = self.parts();
         let kind = match w.friction.modes[j] {
             Mode::Slide(s) => {
@@ -63,11 +105,28 @@ impl Hybrid for System {
         })
     }
 
+    /// The contacts' bound ([`Workspace::contact_step_bound`]) and the friction
+    /// joints'.
+    fn step_bound(&mut self, t: f64, y: &[f64]) -> Result<f64, SimError> {
+        let (c, w) = self.parts();
+        let contacts = w.contact_step_bound(c, t, y)?;
+        Ok(contacts.min(self.friction_step_bound(t, y)?))
+    }
+
+    fn take_notes(&mut self) -> Vec<String> {
+        self.work()
+            .contacts
+            .as_mut()
+            .map_or_else(Vec::new, |k| std::mem::take(&mut k.notes))
+    }
+}
+
+impl System {
     /// While a joint is stuck its guard μ_s e |N| − |τ| changes with the loads'
     /// time dependence alone (the stuck coordinates do not move, so the error
     /// estimate sees nothing): the step is bounded by the guard's own rate and
     /// curvature in time, so that a fast load cannot slip through between steps.
-    fn step_bound(&mut self, t: f64, y: &[f64]) -> Result<f64, SimError> {
+    fn friction_step_bound(&mut self, t: f64, y: &[f64]) -> Result<f64, SimError> {
         let time_dependent = self
             .compiled()
             .friction
@@ -78,7 +137,7 @@ impl Hybrid for System {
             return Ok(bound);
         }
         self.work().friction.save();
-        for j in 0..self.guard_count() {
+        for j in 0..self.friction_joints().len() {
             if self.mode(j) != Mode::Stick {
                 continue;
             }

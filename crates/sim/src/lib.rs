@@ -6,8 +6,9 @@
 //! reactions, positions): immutable, `Send + Sync`, shared by every thread of a
 //! sweep. A [`Workspace`] holds one thread's numbers; a [`System`] is the two
 //! together, what [`simulate`] integrates — with an adaptive method, locating
-//! the events of the hybrid parts (stick–slip of joint friction) — streaming
-//! samples to a [`Sink`].
+//! the events of the hybrid parts (stick–slip of joint friction; impacts,
+//! resting contact and lift-off of unilateral contacts) — streaming samples to
+//! a [`Sink`].
 //!
 //! ```
 //! let text = "parameter k = 4\ncoordinate x = 1\nparticle p mass 1 at (x, 0)\nspring stiffness k on x\n";
@@ -26,7 +27,10 @@ mod backend;
 mod bind;
 mod canonical;
 mod compiled;
+mod complementarity;
 mod constraints;
+mod contact_modes;
+mod contacts;
 mod definiteness;
 mod dynamics;
 mod error;
@@ -50,6 +54,7 @@ pub use backend::compiler::{run_compiler, CompilerRunError};
 pub use backend::jit::JitProgram;
 pub use bind::Settings;
 pub use compiled::{compilations, CompiledSystem};
+pub use contacts::ContactMode;
 pub use definiteness::{definiteness, Definiteness, Rng};
 pub use dynamics::dense::MAX_UNROLLED_SOLVE;
 pub use dynamics::recursive::SweepScratch;

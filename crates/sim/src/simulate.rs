@@ -1,10 +1,12 @@
 //! The integration driver: adaptive steps, evenly spaced samples from dense
-//! output, located friction events with exact mode switches, and the bookkeeping
-//! (W_nc, energy balance, statistics). Samples are handed to a [`Sink`] as they
-//! are computed, so a failed run keeps everything before the failure.
+//! output, located events (friction, contacts) with exact mode switches and
+//! state resets (an impact's velocity jump, written as a row before it and one
+//! after), and the bookkeeping (W_nc, energy balance, statistics). Samples are
+//! handed to a [`Sink`] as they are computed, so a failed run keeps everything
+//! before the failure.
 
 use crate::error::SimError;
-use crate::events::{chattering, locate, Event, Hybrid};
+use crate::events::{chattering, locate, Event, EventKind, Hybrid};
 use crate::integrate::{CanonicalRhs, Method, OdeRhs, Stats, Stepper, StopReason};
 use crate::system::System;
 use std::time::{Duration, Instant};
@@ -26,7 +28,7 @@ pub struct Options {
     pub method: Method,
     /// Smallest step size before giving up, relative to max(1, |t|).
     pub h_min: f64,
-    /// Most friction events before giving up.
+    /// Most events (friction, contacts) before giving up.
     pub max_events: usize,
     /// Most accepted steps before giving up (none: the stall watch alone).
     pub max_steps: Option<u64>,
@@ -94,8 +96,11 @@ impl VecSink {
 pub struct Summary {
     /// Steps, rejections, evaluations.
     pub stats: Stats,
-    /// Friction events, in time order.
+    /// Events (friction, contacts), in time order.
     pub events: Vec<Event>,
+    /// What the run has to say beyond its events (an accumulation of impacts
+    /// that ended in resting contact: Zeno).
+    pub notes: Vec<String>,
     /// Output rows written.
     pub rows: usize,
     /// max |E(t) − E(0) − W_nc(t)| over the samples.
@@ -173,6 +178,16 @@ pub fn columns(sys: &System) -> Vec<String> {
         c.push(format!("N_{f}"));
         c.push(format!("tau_{f}"));
     }
+    for (k, name) in sys.contact_names().iter().enumerate() {
+        c.push(format!("gap_{name}"));
+        c.push(format!("impulse_{name}"));
+        c.push(format!("lambda_{name}"));
+        c.push(format!("mode_{name}"));
+        if sys.contact_has_friction(k) {
+            c.push(format!("impulse_t_{name}"));
+            c.push(format!("lambda_t_{name}"));
+        }
+    }
     if sys.writes_momenta() {
         c.extend(sys.coordinates().iter().map(|q| format!("p_{q}")));
     }
@@ -191,6 +206,18 @@ struct Run<'a> {
 impl Run<'_> {
     /// Writes the sample at (t, y).
     fn sample(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
+        self.fill(t, y)?;
+        self.emit()
+    }
+
+    /// Writes the row made last.
+    fn emit(&mut self) -> Result<(), SimError> {
+        self.summary.rows += 1;
+        self.sink.row(&self.row).map_err(SimError::Output)
+    }
+
+    /// Makes the row of the sample at (t, y) (and holds its energy balance).
+    fn fill(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
         let n = self.sys.n();
         self.sys.accelerations(t, y)?;
         let (tk, v) = self.sys.energies(t, y);
@@ -212,6 +239,14 @@ impl Run<'_> {
             self.row.push(self.sys.normal_force(j));
             self.row.push(self.sys.holding_effort(j));
         }
+        for k in 0..self.sys.contact_names().len() {
+            let [gap, impulse, lambda, impulse_t, lambda_t] = self.sys.contact_values(t, y, k);
+            self.row
+                .extend_from_slice(&[gap, impulse, lambda, self.sys.contact_mode(k).value()]);
+            if self.sys.contact_has_friction(k) {
+                self.row.extend_from_slice(&[impulse_t, lambda_t]);
+            }
+        }
         if self.sys.writes_momenta() {
             self.sys.momenta(t, y, &mut self.momenta);
             self.row.extend_from_slice(&self.momenta);
@@ -224,8 +259,7 @@ impl Run<'_> {
         } else {
             worst.max(balance)
         };
-        self.summary.rows += 1;
-        self.sink.row(&self.row).map_err(SimError::Output)
+        Ok(())
     }
 }
 
@@ -334,7 +368,10 @@ fn drive(run: &mut Run, opts: &Options, y: &mut [f64]) -> Result<(), SimError> {
             }
             Some((te, j)) => {
                 stepper.interpolate(te, &mut ye);
-                switch_at(run, opts, span, te, &mut ye, j)?;
+                if switch_at(run, opts, span, te, &mut ye, j)? == EventKind::Impact {
+                    // impacts accumulating (Zeno) advance little by nature
+                    stall.restart(te);
+                }
                 t = te;
                 y.copy_from_slice(&ye);
                 stepper.reset();
@@ -407,7 +444,8 @@ fn first_event(
 }
 
 /// The event of guard `j` at `te` (state `ye`, which a switch may reset): the
-/// mode switched, the event recorded and sampled.
+/// mode switched, the event recorded and sampled — where the rates jumped (an
+/// impact), with a row just before the jump and one after it.
 fn switch_at(
     run: &mut Run,
     opts: &Options,
@@ -415,9 +453,19 @@ fn switch_at(
     te: f64,
     ye: &mut [f64],
     j: usize,
-) -> Result<(), SimError> {
+) -> Result<EventKind, SimError> {
+    let n = run.sys.n();
+    let before = ye[n..2 * n].to_vec();
+    run.fill(te, ye)?;
+    let pre = run.row.clone();
     let event: Event = run.sys.switch(te, ye, j)?;
+    let kind = event.kind;
+    if ye[n..2 * n] != before[..] {
+        run.row.clone_from(&pre);
+        run.emit()?;
+    }
     run.summary.events.push(event);
+    run.summary.notes.extend(run.sys.take_notes());
     if run.summary.events.len() > opts.max_events {
         return Err(SimError::TooManyEvents {
             t: te,
@@ -425,7 +473,9 @@ fn switch_at(
         });
     }
     chattering(&run.summary.events, te, span)?;
-    run.sample(te, ye)
+    run.sample(te, ye)?;
+    run.sys.clear_impulses();
+    Ok(kind)
 }
 
 /// Accepted steps per window of the stall watch.
@@ -469,6 +519,14 @@ impl StallWatch {
             previous: vec![0.0; switches],
             flips: vec![0; switches],
         }
+    }
+
+    /// Starts a new window at `t` (after an impact: accumulating impacts are
+    /// progress, however little time they take).
+    fn restart(&mut self, t: f64) {
+        self.window_t = t;
+        self.steps = 0;
+        self.armed = false;
     }
 
     /// Records an accepted step ending at (t, y).

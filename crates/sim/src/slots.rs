@@ -1,19 +1,21 @@
 //! Where each quantity sits in the input vector every compiled program reads:
-//! `[t | q | q̇ | q̈ | s | N | λ | p]` — time, the coordinates, their rates and
-//! accelerations, the sliding directions and normal-force magnitudes of the
-//! friction joints, the constraints' multipliers, and the parameters left free
-//! (given per run instead of folded into the programs).
+//! `[t | q | q̇ | q̈ | s | N | λ | λ_c | p]` — time, the coordinates, their rates
+//! and accelerations, the sliding directions and normal-force magnitudes of the
+//! friction joints, the constraints' multipliers, the contacts' normal and
+//! tangential forces, and the parameters left free (given per run instead of
+//! folded into the programs).
 
 use std::ops::Range;
 
 /// The layout of a system's program inputs.
 ///
 /// ```
-/// let s = sim::Slots { coordinates: 2, frictions: 1, multipliers: 1, parameters: 1 };
+/// let s = sim::Slots { coordinates: 2, frictions: 1, multipliers: 1, contacts: 1, parameters: 1 };
 /// assert_eq!(sim::Slots::TIME, 0);
 /// assert_eq!((s.q(0), s.qd(0), s.qdd(1)), (1, 3, 6));
-/// assert_eq!((s.direction(0), s.normal(0), s.multiplier(0), s.parameter(0)), (7, 8, 9, 10));
-/// assert_eq!(s.len(), 11);
+/// assert_eq!((s.direction(0), s.normal(0), s.multiplier(0)), (7, 8, 9));
+/// assert_eq!((s.contact_force(0), s.contact_friction(0), s.parameter(0)), (10, 11, 12));
+/// assert_eq!(s.len(), 13);
 /// assert_eq!(s.state(), 1..5);
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -24,6 +26,8 @@ pub struct Slots {
     pub frictions: usize,
     /// Number of constraint multipliers.
     pub multipliers: usize,
+    /// Number of contacts (two slots each: the normal and the tangential force).
+    pub contacts: usize,
     /// Number of free parameters.
     pub parameters: usize,
 }
@@ -82,9 +86,19 @@ impl Slots {
         self.multiplier(0)..self.multiplier(self.multipliers)
     }
 
+    /// The normal force λ of contact `k`.
+    pub fn contact_force(&self, k: usize) -> usize {
+        1 + 3 * self.coordinates + 2 * self.frictions + self.multipliers + 2 * k
+    }
+
+    /// The tangential (friction) force λ_t of contact `k`.
+    pub fn contact_friction(&self, k: usize) -> usize {
+        self.contact_force(k) + 1
+    }
+
     /// Free parameter `p`.
     pub fn parameter(&self, p: usize) -> usize {
-        1 + 3 * self.coordinates + 2 * self.frictions + self.multipliers + p
+        1 + 3 * self.coordinates + 2 * self.frictions + self.multipliers + 2 * self.contacts + p
     }
 
     /// The free parameters.

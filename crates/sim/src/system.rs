@@ -126,6 +126,52 @@ impl System {
             .map_or(&[], |f| f.joints.as_slice())
     }
 
+    /// The contacts' names, in the order of their CSV columns.
+    pub fn contact_names(&self) -> &[String] {
+        self.compiled
+            .contacts
+            .as_ref()
+            .map_or(&[], |c| c.names.as_slice())
+    }
+
+    /// Does contact `k` have friction (its tangential force and impulse have
+    /// columns too)?
+    pub fn contact_has_friction(&self, k: usize) -> bool {
+        self.compiled
+            .contacts
+            .as_ref()
+            .is_some_and(|c| c.frictional(k))
+    }
+
+    /// The mode of contact `k` now.
+    pub fn contact_mode(&self, k: usize) -> crate::contacts::ContactMode {
+        self.work
+            .contacts
+            .as_ref()
+            .map_or(crate::contacts::ContactMode::Open, |c| c.modes[k])
+    }
+
+    /// Contact `k`'s values for a row at (t, y) after an evaluation there: its
+    /// gap, the impulses of the impact just applied (zero elsewhere), its forces.
+    pub fn contact_values(&mut self, t: f64, y: &[f64], k: usize) -> [f64; 5] {
+        let (c, w) = (&self.compiled, &mut self.work);
+        w.load_state(c, t, y);
+        w.eval_contacts(c);
+        let Some(ks) = &w.contacts else {
+            return [0.0; 5];
+        };
+        let (i, it) = ks.impulse[k];
+        let (l, lt) = ks.force[k];
+        [ks.gap(k), i, l, it, lt]
+    }
+
+    /// Forgets the impulses of the last impact (its row is written).
+    pub fn clear_impulses(&mut self) {
+        if let Some(ks) = &mut self.work.contacts {
+            ks.impulse.iter_mut().for_each(|v| *v = (0.0, 0.0));
+        }
+    }
+
     /// The current mode of friction joint `j`.
     pub fn mode(&self, j: usize) -> Mode {
         self.work.friction.modes[j]

@@ -6,7 +6,8 @@
 use crate::canonical::CanonicalScratch;
 use crate::compiled::CompiledSystem;
 use crate::constraints::ConstraintScratch;
-use crate::dynamics::augmented::{self, AugmentedScratch, Locks};
+use crate::contacts::ContactState;
+use crate::dynamics::augmented::{self, AugmentedScratch, Extra, Locks};
 use crate::dynamics::dense::DenseScratch;
 use crate::dynamics::recursive::SweepScratch;
 use crate::dynamics::Dynamics;
@@ -25,6 +26,10 @@ pub struct Workspace {
     augmented: AugmentedScratch,
     pub(crate) constraints: Option<ConstraintScratch>,
     pub(crate) friction: FrictionState,
+    pub(crate) contacts: Option<ContactState>,
+    /// The closed contacts' forces as the augmented solve gives them.
+    contact_out: Vec<f64>,
+    pub(crate) mode_scratch: Option<crate::complementarity::Scratch>,
     outputs: OutputScratch,
     canonical: Option<CanonicalScratch>,
     /// Does a run write the momenta p_<q> (CSV columns on request)?
@@ -100,12 +105,18 @@ impl Workspace {
                 Dynamics::Recursive { sweeps, .. } => Some(sweeps.scratch()),
                 Dynamics::Dense(_) => None,
             },
-            augmented: AugmentedScratch::new(n, slots.multipliers, slots.frictions),
+            augmented: AugmentedScratch::new(n, slots.multipliers, slots.frictions, slots.contacts),
             constraints: c.constraints.as_ref().map(|s| s.scratch()),
             friction: c
                 .friction
                 .as_ref()
                 .map_or_else(FrictionState::none, |f| f.state(&start.capacities)),
+            contacts: c.contacts.as_ref().map(|k| k.state(slots.multipliers)),
+            contact_out: vec![0.0; 2 * slots.contacts],
+            mode_scratch: c
+                .contacts
+                .as_ref()
+                .map(|k| crate::complementarity::Scratch::new(n, slots.multipliers, k.len())),
             outputs: c.outputs.scratch(),
             canonical: c.canonical.as_ref().map(|k| k.scratch()),
             momentum_columns: false,
@@ -120,6 +131,7 @@ impl Workspace {
             }
         }
         w.initial = initial;
+        w.starts_clear(c)?;
         Ok(w)
     }
 
@@ -173,6 +185,54 @@ impl Workspace {
                 Ok(w)
             }
             _ => Err(singular(qd)),
+        }
+    }
+
+    /// Refuses a run whose initial state has a contact penetrated.
+    fn starts_clear(&mut self, c: &CompiledSystem) -> Result<(), SetupError> {
+        let (Some(cc), Some(cs)) = (&c.contacts, &mut self.contacts) else {
+            return Ok(());
+        };
+        let n = c.n();
+        self.inputs[Slots::TIME] = 0.0;
+        self.inputs[c.slots.state()].copy_from_slice(&self.initial[..2 * n]);
+        cc.eval(cs, &self.inputs);
+        let scale = self.initial[..n].iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        for k in 0..cc.len() {
+            let g = cs.gap(k);
+            if g.is_nan() || g < -mech::contacts::PENETRATION * scale {
+                return Err(SetupError::Contact {
+                    name: cc.names[k].clone(),
+                    origin: cc.origins[k],
+                    problem: format!(
+                        "it starts penetrated: its gap is {g} at the initial state ({})",
+                        describe_state(c, &self.initial)
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// M (n², rows first) and f at (t, y), as the dense program gives them (for
+    /// the contacts' mode problems; the system has dense equations whenever it
+    /// has contacts).
+    pub(crate) fn mass_and_forcing(&mut self, c: &CompiledSystem, t: f64, y: &[f64]) -> Vec<f64> {
+        let n = c.n();
+        self.load_state(c, t, y);
+        match (c.dynamics.dense(), &mut self.dense) {
+            (Some(dense), Some(ds)) => {
+                dense.evaluate(ds, &self.inputs);
+                ds.mf[..n * n + n].to_vec()
+            }
+            _ => vec![f64::NAN; n * n + n],
+        }
+    }
+
+    /// Evaluates the contacts at the state loaded in the program inputs.
+    pub(crate) fn eval_contacts(&mut self, c: &CompiledSystem) {
+        if let (Some(cc), Some(cs)) = (&c.contacts, &mut self.contacts) {
+            cc.eval(cs, &self.inputs);
         }
     }
 
@@ -252,7 +312,14 @@ impl Workspace {
             dense.evaluate(ds, &self.inputs);
         }
         let stuck = self.friction.modes.contains(&Mode::Stick);
-        if !stuck && self.constraints.is_none() {
+        let touching = self.contacts.as_ref().is_some_and(|k| k.any_closed());
+        if !stuck && self.constraints.is_none() && !touching {
+            if let Some(ks) = &mut self.contacts {
+                // every contact open: no contact force, for the reactions to read
+                ks.force.iter_mut().for_each(|f| *f = (0.0, 0.0));
+                let slots = c.slots.contact_force(0)..c.slots.contact_force(ks.len());
+                self.inputs[slots].iter_mut().for_each(|v| *v = 0.0);
+            }
             let ds = self.dense.as_mut().unwrap_or_else(|| unreachable!());
             return dense
                 .solve(ds, &mut self.qdd, k > 0)
@@ -266,6 +333,25 @@ impl Workspace {
             self.inputs[c.slots.state()].copy_from_slice(&y[..2 * n]);
             set.eval(cs, &self.inputs);
         }
+        let mut rows = 0;
+        if let (true, Some(cc), Some(ks)) = (touching, &c.contacts, &mut self.contacts) {
+            self.inputs[Slots::TIME] = t;
+            self.inputs[c.slots.state()].copy_from_slice(&y[..2 * n]);
+            cc.eval(ks, &self.inputs);
+            rows = ks.load_rows();
+        }
+        let empty: &[f64] = &[];
+        let (erows, ecols, erest) = match &self.contacts {
+            Some(ks) => (&ks.rows[..], &ks.cols[..], &ks.rest[..]),
+            None => (empty, empty, empty),
+        };
+        let extra = Extra {
+            rows: erows,
+            cols: ecols,
+            rest: erest,
+            count: rows,
+            out: &mut self.contact_out,
+        };
         let ds = self.dense.as_ref().unwrap_or_else(|| unreachable!());
         let locks = Locks {
             lock_out: &self.friction.lock_out,
@@ -277,6 +363,7 @@ impl Workspace {
             &ds.mf,
             self.constraints.as_mut(),
             &locks,
+            extra,
             &mut self.qdd,
             &mut self.friction.holding,
         );
@@ -284,6 +371,13 @@ impl Workspace {
         if let Some(cs) = &self.constraints {
             // the normal forces, reactions and power that involve them read λ here
             self.inputs[c.slots.multipliers()].copy_from_slice(&cs.lambda);
+        }
+        if let Some(ks) = &mut self.contacts {
+            ks.take_forces(&self.contact_out, rows);
+            for (k, &(ln, lt)) in ks.force.iter().enumerate() {
+                self.inputs[c.slots.contact_force(k)] = ln;
+                self.inputs[c.slots.contact_friction(k)] = lt;
+            }
         }
         Ok(())
     }
@@ -327,6 +421,9 @@ impl Workspace {
         dy[2 * n] = self.power(c);
         if let Some(cs) = &self.constraints {
             dy[2 * n] += cs.power(&y[n..2 * n]);
+        }
+        if let Some(ks) = &self.contacts {
+            dy[2 * n] += ks.power(&y[n..2 * n]);
         }
         if let Some(bad) = dy.iter().position(|v| !v.is_finite()) {
             let what = if bad < n {
@@ -459,6 +556,9 @@ impl Workspace {
     /// Projects (t, y) back onto the constraints when it has drifted; returns
     /// whether it moved the state.
     pub fn project(&mut self, c: &CompiledSystem, t: f64, y: &mut [f64]) -> bool {
+        if self.contacts.as_ref().is_some_and(|k| k.any_closed()) {
+            return self.project_contacts(c, t, y);
+        }
         match (&c.constraints, &mut self.constraints) {
             (Some(set), Some(cs)) => crate::constraints::project(set, cs, &mut self.inputs, t, y),
             _ => false,

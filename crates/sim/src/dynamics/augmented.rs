@@ -8,7 +8,9 @@
 //! ```
 //!
 //! with A q̈ + c = 0 the constraints at the acceleration level, L the coupling of
-//! friction to constraint forces, and J q̈ + c_lock = 0 a stuck joint's lock.
+//! friction to constraint forces, and J q̈ + c_lock = 0 a stuck joint's lock;
+//! closed contacts add rows G q̈ + c_G = 0 with force columns −Hᵀ (H = G, or
+//! G − μ s G_t for a contact sliding against friction), unknowns their forces.
 
 use crate::constraints::ConstraintScratch;
 use crate::linalg::{lu_solve, Singular};
@@ -21,9 +23,15 @@ pub(crate) struct AugmentedScratch {
 }
 
 impl AugmentedScratch {
-    /// For n coordinates, `constraints` multipliers and `frictions` lockable joints.
-    pub fn new(n: usize, constraints: usize, frictions: usize) -> AugmentedScratch {
-        let m = n + constraints + frictions;
+    /// For n coordinates, `constraints` multipliers, `frictions` lockable joints
+    /// and `contacts` contacts (two rows each at most).
+    pub fn new(
+        n: usize,
+        constraints: usize,
+        frictions: usize,
+        contacts: usize,
+    ) -> AugmentedScratch {
+        let m = n + constraints + frictions + 2 * contacts;
         AugmentedScratch {
             matrix: vec![0.0; m * m],
             rhs: vec![0.0; m],
@@ -50,21 +58,33 @@ impl Locks<'_> {
     }
 }
 
+/// Closed contacts' rows: `count` rows G (n each, rows first), force columns H
+/// and rests c_G; their forces come back in `out`.
+pub(crate) struct Extra<'a> {
+    pub rows: &'a [f64],
+    pub cols: &'a [f64],
+    pub rest: &'a [f64],
+    pub count: usize,
+    pub out: &'a mut [f64],
+}
+
 /// Solves the augmented system built from `mf` (M row by row, then f); q̈ into
 /// `qdd`, λ into the constraints' scratch, the stuck joints' efforts into
-/// `holding` (by joint).
+/// `holding` (by joint), the closed contacts' forces into `extra.out`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
     s: &mut AugmentedScratch,
     n: usize,
     mf: &[f64],
     constraints: Option<&mut ConstraintScratch>,
     locks: &Locks,
+    extra: Extra,
     qdd: &mut [f64],
     holding: &mut [f64],
 ) -> Result<(), Singular> {
     let mc = constraints.as_ref().map_or(0, |c| c.len());
     let stuck = locks.stuck().count();
-    let m = n + mc + stuck;
+    let m = n + mc + stuck + extra.count;
     let (a, rhs) = (&mut s.matrix[..m * m], &mut s.rhs[..m]);
     a.iter_mut().for_each(|v| *v = 0.0);
     for i in 0..n {
@@ -91,6 +111,14 @@ pub(crate) fn solve(
         }
         rhs[row] = -locks.lock_out[base + n];
     }
+    for r in 0..extra.count {
+        let row = n + mc + stuck + r;
+        for i in 0..n {
+            a[i * m + row] = -extra.cols[r * n + i];
+            a[row * m + i] = extra.rows[r * n + i];
+        }
+        rhs[row] = -extra.rest[r];
+    }
     lu_solve(a, m, rhs, &mut s.perm[..m])?;
     qdd.copy_from_slice(&rhs[..n]);
     if let Some(cs) = constraints {
@@ -99,5 +127,7 @@ pub(crate) fn solve(
     for (row, j) in (n + mc..).zip(locks.stuck()) {
         holding[j] = rhs[row];
     }
+    let from = n + mc + stuck;
+    extra.out[..extra.count].copy_from_slice(&rhs[from..from + extra.count]);
     Ok(())
 }
