@@ -153,3 +153,71 @@ fn a_valid_model_reads() {
     assert_eq!(f.model.bodies.len(), 1);
     assert_eq!(f.model.coordinates.len(), 1);
 }
+
+const BALL: &str =
+    "parameter m = 1\nparameter g = 9.81\ncoordinate y = 1\nparticle ball mass m at (0, y)\n";
+
+#[test]
+fn contact_whose_gap_does_not_depend_on_the_coordinates() {
+    let e = error(&format!("{BALL}contact floor: m >= 0 restitution 0.5\n"));
+    assert_eq!(
+        e.message,
+        "the gap of `floor` does not depend on the coordinates: nothing can close it"
+    );
+    assert_eq!((e.line, e.column), (5, 16));
+    assert_eq!(e.snippet, "m >= 0");
+    assert_eq!(e.label, "constant gap");
+    assert!(e.hint.is_some_and(|h| h.contains("`y >= 0`")));
+}
+
+#[test]
+fn restitution_outside_the_unit_interval() {
+    for (value, column) in [("1.5", 35), ("-0.1", 35)] {
+        let e = error(&format!(
+            "{BALL}contact floor: y >= 0 restitution {value}\n"
+        ));
+        assert_eq!(
+            e.message,
+            format!("the coefficient of restitution is {value}: it must be between 0 and 1")
+        );
+        assert_eq!((e.line, e.column), (5, column));
+        assert_eq!(e.snippet, value);
+        assert_eq!(e.label, "outside [0, 1]");
+    }
+    // a limit's too
+    let e = error(&format!("{BALL}limit stop: 0 <= y <= 2 restitution 2\n"));
+    assert_eq!(
+        e.message,
+        "the coefficient of restitution is 2: it must be between 0 and 1"
+    );
+}
+
+#[test]
+fn contact_that_starts_penetrated() {
+    let e = error(&format!("{BALL}contact floor: y >= 2 restitution 0.5\n"));
+    assert_eq!(
+        e.message,
+        "contact `floor` starts penetrated: its gap is -1 at the initial state"
+    );
+    assert_eq!((e.line, e.column), (5, 16));
+    assert_eq!(e.snippet, "y >= 2");
+    assert_eq!(e.label, "negative gap");
+    // a limit names the bound broken
+    let e = error(&format!(
+        "{BALL}limit stop: -2 <= y <= 0.5 restitution 0.5\n"
+    ));
+    assert_eq!(
+        e.message,
+        "contact `stop_upper` starts penetrated: its gap is -0.5 at the initial state"
+    );
+    assert_eq!(e.snippet, "-2 <= y <= 0.5");
+    // a point below a line through (0, 3)
+    let e = error(&format!(
+        "{BALL}point p on ball at (0, y)\ncontact floor: p on ground line (1, 0) through (0, 3) restitution 0.5\n"
+    ));
+    assert_eq!(
+        e.message,
+        "contact `floor` starts penetrated: its gap is -2 at the initial state"
+    );
+    assert_eq!((e.line, e.column), (6, 16));
+}

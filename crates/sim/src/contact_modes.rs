@@ -22,7 +22,7 @@ use crate::linalg::lu_solve;
 use crate::workspace::Workspace;
 
 /// The shortest bounce resolved, relative to max(1, |t|).
-pub(crate) const ZENO: f64 = 1e-10;
+pub(crate) const ZENO: f64 = 1e-11;
 
 /// Contacts whose gaps close within this fraction of max(1, |t|) of each other
 /// are hit together (a rod falling flat onto two supports).

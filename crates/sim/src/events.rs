@@ -86,7 +86,10 @@ pub(crate) fn locate(
         if (b - a).abs() <= 1e-13 * b.abs().max(1.0) {
             break;
         }
-        let mut c = if fa != fb {
+        // from a guard clamped to zero at the start (a gap left at −round-off
+        // by the impact just made), the secant would land on the start itself
+        // and find the root there: bisect instead
+        let mut c = if fa != fb && fa != 0.0 {
             (a * fb - b * fa) / (fb - fa)
         } else {
             0.5 * (a + b)
