@@ -295,3 +295,38 @@ fn a_block_lifts_off_when_its_normal_force_would_pull() {
         }
     }
 }
+
+#[test]
+fn a_rimless_wheel_settles_on_the_limit_cycle_of_its_return_map() {
+    // examples/rimless_wheel.lag: m = 1, I = 0.1, l = 1, g = 9.81, γ = 0.08,
+    // 2α = π/4, started at 1.3 rad/s where the cycle has 1.54
+    let (m, i, l, g, gamma) = (1.0, 0.1, 1.0, 9.81, 0.08f64);
+    let alpha = std::f64::consts::PI / 8.0;
+    let (s, summary) = simulate(&example("rimless_wheel"), 25.0, 0.05);
+    assert!(summary.max_energy_balance_error <= 1e-8, "{summary:?}");
+    // at an impact the new foot takes the whole impulse, so the angular momentum
+    // about it is kept: (I + m l² cos 2α) ω⁻ = (I + m l²) ω⁺, the spokes 2α apart
+    let j = i + m * l * l;
+    let eta = (i + m * l * l * (2.0 * alpha).cos()) / j;
+    // pivoting on a foot from γ − α to γ + α off the vertical the hub drops
+    // l (cos(γ − α) − cos(γ + α)) = 2 l sin α sin γ: ½ J ω⁻² = ½ J ω⁺² + m g 2 l sin α sin γ
+    let gain = 4.0 * m * g * l * alpha.sin() * gamma.sin() / j;
+    // the return map ω⁻ₙ₊₁² = η² ω⁻ₙ² + gain has its fixed point at gain/(1 − η²)
+    let cycle = (gain / (1.0 - eta * eta)).sqrt();
+    let impacts = times(&summary, EventKind::Impact);
+    assert!(impacts.len() >= 25, "{:?}", summary.events);
+    let thd = col(&s, "th_dot");
+    let mut previous: Option<f64> = None;
+    for &t in &impacts {
+        let (before, after) = jump_rows(&s, t);
+        close(thd[after] / thd[before], eta, 1e-9, "ω⁺/ω⁻");
+        let w = thd[before].abs();
+        if let Some(p) = previous {
+            close(w * w, eta * eta * p * p + gain, 1e-8, "the return map");
+        }
+        previous = Some(w);
+    }
+    // from 1.3 rad/s the distance to the cycle shrinks by η² per step
+    let last = previous.expect("impacts");
+    close(last, cycle, 1e-6, "the limit cycle's rate before impact");
+}
