@@ -185,3 +185,55 @@ fn the_page_of_a_long_chain_shows_its_energies_and_says_why_no_equations() {
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
 }
+
+#[test]
+fn the_impact_examples_pages_show_the_impact_law_and_mark_the_impacts() {
+    let dir = tempfile::tempdir().unwrap();
+    for (example, t_end, contact, zeno) in [
+        ("bouncing_ball", "5", "floor", true),
+        ("pendulum_wall", "3", "wall", false),
+        ("rimless_wheel", "4", "ground1", false),
+    ] {
+        let page = dir.path().join(format!("{example}.html"));
+        let out = lagrange(&[
+            "report",
+            &format!("examples/{example}.lag"),
+            "--t-end",
+            t_end,
+            "-o",
+            page.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{example}: {}", stderr(&out));
+        let html = std::fs::read_to_string(&page).unwrap();
+        // the derivation's impact law, step by step
+        assert!(html.contains("<h3>Contacts and impacts</h3>"), "{example}");
+        for step in [
+            "The momentum jump",
+            "Newton's restitution law",
+            "The kinetic energy lost",
+        ] {
+            assert!(html.contains(step), "{example}: no `{step}`");
+        }
+        // the run's contacts plotted, each impact marked as an event
+        for plot in ["Contact gaps", "Impulses at impacts", "Contact modes"] {
+            assert!(html.contains(plot), "{example}: no plot `{plot}`");
+        }
+        assert!(
+            !html.contains("Friction modes"),
+            "{example}: contact modes as friction's"
+        );
+        assert!(
+            html.contains("class=\"event\""),
+            "{example}: no event markers"
+        );
+        assert!(
+            html.contains(&format!("Impact at {contact}")),
+            "{example}: no impact marked"
+        );
+        assert_eq!(
+            html.contains(&format!("Zeno at {contact}")),
+            zeno,
+            "{example}"
+        );
+    }
+}

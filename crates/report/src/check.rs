@@ -190,6 +190,35 @@ fn comparison(c: &Checked) -> Vec<Item> {
             ));
         }
     }
+    // with contacts: the impact law against Newton–Euler in impulsive form
+    for eq in &c.report.impacts {
+        let name = Inline::Name(eq.coordinate.clone()).aligned(8);
+        let what = words("impact law of ");
+        if eq.agrees {
+            items.push(fact(
+                0,
+                vec![
+                    what,
+                    name,
+                    words(" agrees (M Δq̇ = Jᵀ Λ against each body's momentum jump)"),
+                ],
+            ));
+        } else {
+            items.push(fact(
+                0,
+                vec![
+                    what,
+                    name,
+                    words(" DIFFERS by "),
+                    Inline::Math(eq.difference),
+                ],
+            ));
+            items.push(fact(
+                1,
+                vec![words("as text: "), Inline::Plain(eq.difference)],
+            ));
+        }
+    }
     items.push(fact(
         0,
         vec![words(match c.report.symmetric {
@@ -553,7 +582,19 @@ fn data(c: &Checked, passed: bool) -> Data {
             ("unknown_dimensions", h.dimensions.unknown.clone().into()),
         ])
     });
-    Data::map([
+    let impacts: Vec<Data> = c
+        .report
+        .impacts
+        .iter()
+        .map(|e| {
+            Data::map([
+                ("coordinate", e.coordinate.clone().into()),
+                ("agrees", e.agrees.into()),
+                ("difference", Data::Expr(e.difference)),
+            ])
+        })
+        .collect();
+    let mut out = Data::map([
         ("model", file.model.name.clone().into()),
         ("passed", passed.into()),
         ("equations", Data::List(equations)),
@@ -596,5 +637,10 @@ fn data(c: &Checked, passed: bool) -> Data {
         ),
         ("unknown_dimensions", file.dimensions.unknown.clone().into()),
         ("given", given.into()),
-    ])
+    ]);
+    // only with contacts: the documents of models without them stay as they were
+    if !impacts.is_empty() {
+        out.push("impacts", Data::List(impacts));
+    }
+    out
 }

@@ -1,35 +1,12 @@
 //! The derivation's document: sections of equations in the lecture's order
 //! (positions, velocities, T, V, L, the Lagrange terms, Q, the equations, the
-//! mass-matrix form, constraints, reactions, friction), and its data.
+//! mass-matrix form, constraints, contacts and impacts, reactions, friction),
+//! and its data.
 
 use crate::document::{Document, Item, Label, Section};
+use crate::labels::{body_label, show, sym_latex, sym_text};
 use mech::{Attachment, Derivation, Model, NormalForce};
-use sym::{latex_name, unicode_name, Id, SymId};
-
-fn body_label(prefix_text: &str, prefix_latex: &str, body: &str) -> Label {
-    Label::new(
-        format!("{prefix_text}_{body}"),
-        format!(
-            "{prefix_latex}_{{\\mathrm{{{}}}}}",
-            body.replace('_', "\\_")
-        ),
-    )
-}
-
-fn sym_latex(model: &Model, s: SymId) -> String {
-    let sym = model.cx.symbol(s);
-    sym.latex.clone().unwrap_or_else(|| latex_name(&sym.name))
-}
-
-fn sym_text(model: &Model, s: SymId) -> String {
-    unicode_name(&model.cx.symbol(s).name)
-}
-
-/// Puts `e` in display form, like terms collected.
-fn show(model: &mut Model, e: Id) -> Id {
-    let d = model.cx.display_form(e);
-    model.cx.collect_like(d)
-}
+use sym::Id;
 
 /// The components shown: (x, y) in a planar model, (x, y, z) otherwise.
 fn shown(model: &mut Model, v: [Id; 3]) -> Vec<Id> {
@@ -87,6 +64,7 @@ pub fn build(model: &mut Model, d: &Derivation) -> Document {
     if let Some(minimal) = &d.minimal {
         sections.push(minimal_section(model, minimal));
     }
+    sections.extend(crate::contacts::section(model, d));
     if let Some(s) = reactions(model, d) {
         sections.push(s);
     }

@@ -349,5 +349,9 @@ pub fn build(model: &mut Model, d: &Derivation) -> Data {
     if let Some(m) = &d.minimal {
         out.push("minimal", minimal(model, m));
     }
+    // only with contacts: the documents of models without them stay as they were
+    if !d.contacts.is_empty() {
+        out.push("contacts", crate::contacts::data(model, d));
+    }
     out
 }

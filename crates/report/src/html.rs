@@ -409,13 +409,36 @@ fn plots(sim: &Simulation, coordinates: &[String]) -> String {
             .cloned()
             .collect()
     };
+    // a contact has a gap column; its multiplier and mode are its own plots
+    let contacts: Vec<String> = by_prefix("gap_")
+        .iter()
+        .map(|c| c["gap_".len()..].to_string())
+        .collect();
+    let of_contact = |c: &String, p: &str| {
+        contacts
+            .iter()
+            .any(|k| *c == format!("{p}{k}") || *c == format!("{p}t_{k}"))
+    };
+    let split = |p: &str| -> (Vec<String>, Vec<String>) {
+        by_prefix(p).into_iter().partition(|c| !of_contact(c, p))
+    };
+    let (multipliers, normal_forces) = split("lambda_");
+    let (friction_modes, contact_modes) = split("mode_");
     group("Reactions at the joints", "force", by_prefix("R_"));
-    group("Constraint multipliers", "λ", by_prefix("lambda_"));
+    group("Constraint multipliers", "λ", multipliers);
     group("Constraint residuals", "g", by_prefix("g_"));
+    group("Contact gaps", "gap", by_prefix("gap_"));
+    group("Contact forces while resting", "λ", normal_forces);
+    group("Impulses at impacts", "Λ", by_prefix("impulse_"));
+    group(
+        "Contact modes (0 open, 1 resting or stuck, ±2 sliding)",
+        "mode",
+        contact_modes,
+    );
     group(
         "Friction modes (+1, −1 sliding; 0 stuck)",
         "mode",
-        by_prefix("mode_"),
+        friction_modes,
     );
     group("Friction: normal forces", "N", by_prefix("N_"));
     group(

@@ -171,6 +171,7 @@ pub(crate) fn latex_prose(s: &str) -> String {
             'Ṙ' => ('R', 1),
             'ẋ' => ('x', 1),
             'ẏ' => ('y', 1),
+            'ġ' => ('g', 1),
             c => (c, 0),
         };
         let mut tilde = false;
@@ -184,6 +185,8 @@ pub(crate) fn latex_prose(s: &str) -> String {
                 'ᵀ' => transposed = true,
                 '₀'..='₉' => sub.push(char::from(b'0' + (m as u32 - '₀' as u32) as u8)),
                 'ᵢ' => sub.push('i'),
+                'ₖ' => sub.push('k'),
+                'ₜ' => sub.push('t'),
                 _ => break,
             }
             i += 1;
@@ -194,6 +197,9 @@ pub(crate) fn latex_prose(s: &str) -> String {
             '½' => Some("\\frac12".into()),
             '²' => Some("^2".into()),
             '≤' => Some("\\le".into()),
+            '≥' => Some("\\ge".into()),
+            '∓' => Some("\\mp".into()),
+            '⁺' => Some("^{+}".into()),
             '·' => Some("\\cdot".into()),
             '|' => Some("|".into()),
             '×' => Some("\\times".into()),

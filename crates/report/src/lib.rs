@@ -26,8 +26,10 @@
 mod data;
 mod document;
 mod inline;
+mod labels;
 mod render;
 
+mod contacts;
 mod derivation;
 mod derivation_data;
 mod drawing;
