@@ -638,17 +638,7 @@ pub(crate) fn check_model(decls: &[Decl], scope: &Scope, model: &Model) -> Dimen
                 }
                 MomentValue::Vector(v) => dims.expect_vector(v, energy, "a moment"),
             },
-            Kind::Contact {
-                spec,
-                restitution,
-                friction,
-            } => {
-                dims.expect(restitution, Dimension::NONE, "a coefficient of restitution");
-                if let Some(f) = friction {
-                    dims.expect(f, Dimension::NONE, "a friction coefficient");
-                }
-                contact(&mut dims, spec, length);
-            }
+            Kind::Contact { .. } => contact(&mut dims, &d.kind, length),
             Kind::Friction {
                 coefficient,
                 static_coefficient,
@@ -676,9 +666,22 @@ pub(crate) fn check_model(decls: &[Decl], scope: &Scope, model: &Model) -> Dimen
     report
 }
 
-/// The sides of a contact's comparisons share a dimension (a number side is in
-/// the other's); a point's plane is placed by lengths.
-fn contact(dims: &mut Dims, spec: &crate::statements::ContactSpec, length: Dimension) {
+/// A contact's coefficients are numbers; the sides of its comparisons share a
+/// dimension (a number side is in the other's); a point's plane is placed by
+/// lengths.
+fn contact(dims: &mut Dims, kind: &Kind, length: Dimension) {
+    let Kind::Contact {
+        spec,
+        restitution,
+        friction,
+    } = kind
+    else {
+        return;
+    };
+    dims.expect(restitution, Dimension::NONE, "a coefficient of restitution");
+    if let Some(f) = friction {
+        dims.expect(f, Dimension::NONE, "a friction coefficient");
+    }
     match spec {
         crate::statements::ContactSpec::Gap { parts, .. } => {
             let mut first = None;
