@@ -109,12 +109,28 @@ fn coil(a: (i32, i32), b: (i32, i32)) -> Vec<(i32, i32)> {
     pts
 }
 
+/// What happened since the last frame, for a caption: the latest event in
+/// (from, to] (`Impact at floor`), with how many there were when more than one.
+fn caption(events: &[(f64, String)], from: f64, to: f64) -> Option<String> {
+    let inside: Vec<&String> = events
+        .iter()
+        .filter(|(t, _)| *t > from && *t <= to)
+        .map(|(_, what)| what)
+        .collect();
+    let last = inside.last()?;
+    Some(match inside.len() {
+        1 => (*last).clone(),
+        n => format!("{last} (and {} more events)", n - 1),
+    })
+}
+
 fn draw_frame<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     view: &View,
     drawing: &report::Drawing,
     at: &[[f64; 3]],
     t: f64,
+    event: Option<&str>,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -198,6 +214,15 @@ where
         ("sans-serif", 14).into_font().color(&ink),
     ))
     .map_err(e)?;
+    // an impact (or a friction event) since the last frame, said in its colour
+    if let Some(what) = event {
+        area.draw(&Text::new(
+            what.to_string(),
+            (8, 28),
+            ("sans-serif", 14).into_font().color(&orange),
+        ))
+        .map_err(e)?;
+    }
     area.present().map_err(e)
 }
 
@@ -261,11 +286,47 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
         while k + 1 < sim.rows.len() && sim.rows[k + 1][0] <= t + 1e-12 {
             k += 1;
         }
-        draw_frame(&area, &view, &m.drawing, &sim.frames[k], sim.rows[k][0])
-            .map_err(|e| Failure::Io(format!("cannot write `{}`: {e}", args.out)))?;
+        let event = caption(&sim.events, t - step, t);
+        draw_frame(
+            &area,
+            &view,
+            &m.drawing,
+            &sim.frames[k],
+            sim.rows[k][0],
+            event.as_deref(),
+        )
+        .map_err(|e| Failure::Io(format!("cannot write `{}`: {e}", args.out)))?;
     }
     drop(area);
     staged.commit()?;
     eprintln!("wrote `{}`: {wanted} frames, {delay} ms apart", args.out);
     Ok(crate::html_report::stopped_early(sim))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::caption;
+
+    #[test]
+    fn a_frame_says_the_events_since_the_frame_before() {
+        let events = vec![
+            (0.45, "Impact at floor".to_string()),
+            (1.17, "Impact at floor".to_string()),
+            (1.19, "Zeno at floor".to_string()),
+        ];
+        assert_eq!(
+            caption(&events, 0.4, 0.5).as_deref(),
+            Some("Impact at floor")
+        );
+        // the frame at 0.45 itself has it; the next does not again
+        assert_eq!(
+            caption(&events, 0.35, 0.45).as_deref(),
+            Some("Impact at floor")
+        );
+        assert_eq!(caption(&events, 0.45, 0.55), None);
+        assert_eq!(
+            caption(&events, 1.0, 1.2).as_deref(),
+            Some("Zeno at floor (and 1 more events)")
+        );
+    }
 }
