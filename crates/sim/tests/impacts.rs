@@ -330,3 +330,62 @@ fn a_rimless_wheel_settles_on_the_limit_cycle_of_its_return_map() {
     let last = previous.expect("impacts");
     close(last, cycle, 1e-6, "the limit cycle's rate before impact");
 }
+
+#[test]
+fn derive_s_impact_law_of_the_corner_is_the_hand_one_and_check_catches_a_wrong_one() {
+    let points = "point corner on rod at (x - L/2*cos(th), y - L/2*sin(th))\n\
+                  contact floor: corner on ground line (1, 0) restitution e\n";
+    let mut f = model::read_model("m.lag", &rod(0.0, 0.9, 0.5, points)).expect("reads");
+    let d = mech::derive(&mut f.model).expect("derives");
+    let law = d.contacts[0].impact.clone().expect("solved symbolically");
+    // the state before: turning at 0.3 rad/s, moving at (0.2, −2.5), at θ = 0.5
+    let (m, l, e, th, xd, yd, thd) = (2.0, 1.5, 0.6, 0.5f64, 0.2, -2.5, 0.3);
+    let at = [
+        ("m", m),
+        ("L", l),
+        ("e", e),
+        ("g", 9.81),
+        ("th", th),
+        ("x_dot", xd),
+        ("y_dot", yd),
+        ("th_dot", thd),
+        ("x", 0.0),
+        ("y", 0.9),
+    ];
+    let value = |x| f.model.cx.eval_named(x, &at);
+    // by hand (the test above, with θ̇⁻ ≠ 0): v⁻ = ẏ⁻ + θ̇⁻ r_x, r_x = −(L/2) cos θ,
+    // W = 1/m + r_x²/I, Λ = −(1 + e) v⁻/W, Δẏ = Λ/m, Δθ̇ = r_x Λ/I
+    let i = m * l * l / 12.0;
+    let rx = -0.5 * l * th.cos();
+    let v = yd + thd * rx;
+    let w = 1.0 / m + rx * rx / i;
+    let impulse = -(1.0 + e) * v / w;
+    close(value(law.inverse_mass), w, 1e-12, "W");
+    close(value(law.impulse), impulse, 1e-12, "Λ");
+    let after = [xd, yd + impulse / m, thd + rx * impulse / i];
+    for (k, want) in after.iter().enumerate() {
+        close(value(law.rates_after[k]), *want, 1e-12, "q̇⁺");
+    }
+    let kinetic = |r: [f64; 3]| 0.5 * m * (r[0] * r[0] + r[1] * r[1]) + 0.5 * i * r[2] * r[2];
+    close(
+        value(law.energy_lost),
+        kinetic([xd, yd, thd]) - kinetic(after),
+        1e-12,
+        "T⁻ − T⁺",
+    );
+    // check compares M Δq̇ = Jᵀ Λ with each body's momentum jump: a wrong row fails
+    let r = mech::check(&mut f.model, &d, &Default::default());
+    assert!(r.impacts.iter().all(|c| c.agrees), "{:?}", r.impacts);
+    let mut wrong = d.clone();
+    let two = f.model.cx.int(2);
+    wrong.contacts[0].jacobian[2] = f.model.cx.mul2(two, wrong.contacts[0].jacobian[2]);
+    let r = mech::check(&mut f.model, &wrong, &Default::default());
+    assert!(!r.passed());
+    let disagree: Vec<&str> = r
+        .impacts
+        .iter()
+        .filter(|c| !c.agrees)
+        .map(|c| c.coordinate.as_str())
+        .collect();
+    assert_eq!(disagree, ["th"], "{:?}", r.impacts);
+}
