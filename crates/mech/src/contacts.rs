@@ -162,6 +162,35 @@ pub fn contact_forms(
 /// Solves the impact of each contact alone (without friction) with the mass
 /// matrix `mass`, for systems of at most [`linsolve::MAX_SYMBOLIC_SOLVE`]
 /// coordinates; larger systems are solved numerically at each impact.
+///
+/// ```
+/// let mut model = mech::Model::new("ball");
+/// model.coordinate("y");
+/// let [y, m, g, e] = ["y", "m", "g", "e"].map(|s| model.cx.parse(s).unwrap());
+/// let zero = model.cx.zero();
+/// model.add_particle("ball", m, [zero, y]);
+/// model.set_gravity(g);
+/// let mut symbol = |name: &str| {
+///     let p = model.cx.parameter(name);
+///     model.cx.as_symbol(p).unwrap()
+/// };
+/// let (multiplier, impulse) = (symbol("lambda_floor"), symbol("Lambda_floor"));
+/// model.contacts.push(mech::Contact {
+///     name: "floor".into(),
+///     gap: y,
+///     restitution: e,
+///     friction: None,
+///     point: None,
+///     multiplier,
+///     impulse,
+///     tangential: None,
+///     origin: None,
+/// });
+/// let d = mech::derive(&mut model).unwrap(); // derive calls impact_laws
+/// let law = d.contacts[0].impact.as_ref().unwrap();
+/// assert_eq!(model.cx.to_plain(law.rates_after[0]), "-e*y_dot");
+/// assert_eq!(model.cx.to_plain(law.inverse_mass), "1/m");
+/// ```
 pub fn impact_laws(
     model: &mut Model,
     forms: &mut [ContactForm],

@@ -29,6 +29,11 @@ pub enum ContactMode {
 
 impl ContactMode {
     /// 0 open, 1 closed (stuck), ±2 sliding (the CSV's `mode_<contact>`).
+    ///
+    /// ```
+    /// assert_eq!(sim::ContactMode::Closed.value(), 1.0);
+    /// assert_eq!(sim::ContactMode::Slide(-1).value(), -2.0);
+    /// ```
     pub fn value(self) -> f64 {
         match self {
             ContactMode::Open => 0.0,
