@@ -60,6 +60,11 @@ pub(crate) struct Touching<'a> {
     pub rt: f64,
     /// μ.
     pub mu: f64,
+    /// Already sliding (resting contact with a tangential velocity): its
+    /// direction is that velocity's, whatever its acceleration; a sliding
+    /// choice is tested only when the contact starts to slide (at an impact,
+    /// or from rest).
+    pub moving: bool,
 }
 
 /// A contact's candidate choices, in the order they are tried.
@@ -251,13 +256,19 @@ fn attempt(p: &Problem, choices: &[Choice], s: &mut Scratch) -> Option<Solution>
     let z_scale = force
         .iter()
         .fold(0.0f64, |m, &(a, b)| m.max(a.abs()).max(b.abs()));
-    let w_scale = p.touching.iter().fold(0.0f64, |m, t| {
-        let tangential = t.tangent.map_or(0.0, |jt| dot(jt).abs().max(t.rt.abs()));
-        m.max(t.rn.abs()).max(dot(t.normal).abs()).max(tangential)
+    // the normal and the tangential velocities each on their own scale: a
+    // ball's last bounces, 1e-10 m/s, must not pass for zero beside its sliding
+    let normal_scale = p
+        .touching
+        .iter()
+        .fold(0.0f64, |m, t| m.max(t.rn.abs()).max(dot(t.normal).abs()));
+    let tangent_scale = p.touching.iter().fold(0.0f64, |m, t| {
+        m.max(t.tangent.map_or(0.0, |jt| dot(jt).abs().max(t.rt.abs())))
     });
-    let (tol_z, tol_w) = (
-        TOLERANCE * z_scale.max(f64::MIN_POSITIVE),
-        TOLERANCE * w_scale.max(f64::MIN_POSITIVE),
+    let tol_z = TOLERANCE * z_scale.max(f64::MIN_POSITIVE);
+    let (tol_w, tol_t) = (
+        TOLERANCE * normal_scale.max(f64::MIN_POSITIVE),
+        TOLERANCE * tangent_scale.max(f64::MIN_POSITIVE),
     );
     for (k, t) in p.touching.iter().enumerate() {
         let (zn, zt) = force[k];
@@ -266,8 +277,9 @@ fn attempt(p: &Problem, choices: &[Choice], s: &mut Scratch) -> Option<Solution>
             Choice::Closed => zn >= -tol_z && (!stuck(k) || zt.abs() <= t.mu * zn + tol_z),
             Choice::Slide(s) => {
                 zn >= -tol_z
-                    && t.tangent
-                        .is_none_or(|jt| f64::from(s) * (dot(jt) - t.rt) >= -tol_w)
+                    && (t.moving
+                        || t.tangent
+                            .is_none_or(|jt| f64::from(s) * (dot(jt) - t.rt) >= -tol_t))
             }
         };
         if !consistent {
@@ -301,6 +313,7 @@ mod tests {
                 rn: 1.5,
                 rt: 0.0,
                 mu: 0.0,
+                moving: false,
             },
             Touching {
                 normal: &jy,
@@ -308,6 +321,7 @@ mod tests {
                 rn: 3.0,
                 rt: 0.0,
                 mu: 0.0,
+                moving: false,
             },
         ];
         let p = Problem {
@@ -341,6 +355,7 @@ mod tests {
                 rn: 2.0,
                 rt: 0.0,
                 mu: 0.0,
+                moving: false,
             },
             Touching {
                 normal: &j2,
@@ -348,6 +363,7 @@ mod tests {
                 rn: 0.0,
                 rt: 0.0,
                 mu: 0.0,
+                moving: false,
             },
         ];
         let mut s = Scratch::new(2, 0, 2);
@@ -402,6 +418,7 @@ mod tests {
                 rn: 1.0,
                 rt: -2.0,
                 mu,
+                moving: false,
             }];
             let p = Problem {
                 n: 2,
@@ -419,6 +436,45 @@ mod tests {
                 // sliding on (+1): Λ_t = −μ Λ = −0.5, v_t⁺ = 2 − 0.5 = 1.5 > 0
                 assert_eq!(sol.choices[0], Choice::Slide(1));
                 assert!((sol.x[0] + 0.5).abs() < 1e-15);
+            }
+        }
+    }
+
+    /// A unit mass resting on y = 0 under g, sliding along +x with μ = 0.2:
+    /// friction decelerates it, ẍ = −μ g, ÿ = 0, λ = g. Already moving, that is
+    /// its motion; starting to slide from rest it is not (friction would have
+    /// to drive it the way it slides).
+    #[test]
+    fn a_block_already_sliding_decelerates_by_its_friction() {
+        let (mass, rhs) = ([1.0, 0.0, 0.0, 1.0], [0.0, -9.81]);
+        let (jn, jt) = ([0.0, 1.0], [1.0, 0.0]);
+        for moving in [true, false] {
+            let touching = [Touching {
+                normal: &jn,
+                tangent: Some(&jt),
+                rn: 0.0,
+                rt: 0.0,
+                mu: 0.2,
+                moving,
+            }];
+            let p = Problem {
+                n: 2,
+                mass: &mass,
+                rhs: &rhs,
+                constraints: (&[], &[]),
+                touching: &touching,
+            };
+            let mut s = Scratch::new(2, 0, 1);
+            let sliding = Allowed(vec![Choice::Open, Choice::Slide(1)]);
+            let sol = solve(&p, &[sliding], &mut s);
+            if moving {
+                let sol = sol.expect("a consistent mode");
+                assert_eq!(sol.choices, vec![Choice::Slide(1)]);
+                assert!((sol.x[0] + 0.2 * 9.81).abs() < 1e-14 && sol.x[1].abs() < 1e-14);
+                assert!((sol.force[0].0 - 9.81).abs() < 1e-14);
+                assert!((sol.force[0].1 + 0.2 * 9.81).abs() < 1e-14);
+            } else {
+                assert_eq!(sol.err(), Some(NoMode::Inconsistent));
             }
         }
     }

@@ -62,6 +62,7 @@ struct Row {
     rn: f64,
     rt: f64,
     mu: f64,
+    moving: bool,
 }
 
 impl Workspace {
@@ -186,6 +187,7 @@ impl Workspace {
                     rn,
                     rt,
                     mu: ks.friction(j),
+                    moving: level == Level::Acceleration && sliding_now(ks, j, y, n).is_some(),
                 }
             })
             .collect();
@@ -197,6 +199,7 @@ impl Workspace {
                 rn: r.rn,
                 rt: r.rt,
                 mu: r.mu,
+                moving: r.moving,
             })
             .collect();
         let zeros = vec![0.0; n];
@@ -233,18 +236,8 @@ impl Workspace {
     /// direction.
     fn allowed_at_rest(&self, c: &CompiledSystem, j: usize, y: &[f64]) -> Allowed {
         let frictional = c.contacts.as_ref().is_some_and(|cc| cc.frictional(j));
-        let ks = self.ks();
         if frictional {
-            let vt = ks.tangential_velocity(j);
-            let n = c.n();
-            let size: f64 = ks.tangent(j).map_or(0.0, |jt| {
-                jt.iter()
-                    .zip(&y[n..2 * n])
-                    .map(|(a, b)| (a * b).abs())
-                    .sum()
-            });
-            if vt.abs() > 1e-9 * size.max(f64::MIN_POSITIVE) {
-                let s = if vt > 0.0 { 1 } else { -1 };
+            if let Some(s) = sliding_now(self.ks(), j, y, c.n()) {
                 return Allowed(vec![Choice::Open, Choice::Slide(s)]);
             }
         }
@@ -803,6 +796,20 @@ fn gap_step(g: f64, v: f64, a: f64) -> f64 {
     } else {
         f64::INFINITY
     }
+}
+
+/// The direction contact `j` slides in at (…, q̇) = `y` (n coordinates), if
+/// its tangential velocity is more than round-off of its terms; `None` at rest
+/// or without friction.
+fn sliding_now(ks: &crate::contacts::ContactState, j: usize, y: &[f64], n: usize) -> Option<i8> {
+    let jt = ks.tangent(j)?;
+    let vt = ks.tangential_velocity(j);
+    let size: f64 = jt
+        .iter()
+        .zip(&y[n..2 * n])
+        .map(|(a, b)| (a * b).abs())
+        .sum();
+    (vt.abs() > 1e-9 * size.max(f64::MIN_POSITIVE)).then_some(if vt > 0.0 { 1 } else { -1 })
 }
 
 /// The clearance of contact `j` at (q, …) = `y`: [`CLEARANCE`] times the size of

@@ -389,3 +389,91 @@ fn derive_s_impact_law_of_the_corner_is_the_hand_one_and_check_catches_a_wrong_o
         .collect();
     assert_eq!(disagree, ["th"], "{:?}", r.impacts);
 }
+
+#[test]
+fn a_block_sliding_on_a_rough_floor_stops_where_coulomb_says() {
+    // m = 0.5 resting on the floor, sliding at v₀ = 3 with μ = 0.2: the floor
+    // pushes λ = m g, friction −μ m g decelerates it, so it sticks at
+    // t* = v₀/(μ g) after v₀²/(2 μ g) and stays
+    let (m, g, mu, v0) = (0.5, 9.81, 0.2, 3.0);
+    let text = "parameter m = 0.5\nparameter g = 9.81\nparameter e = 0.5\nparameter mu = 0.2\n\
+                coordinate x = 0 rate 3\ncoordinate y = 0 rate 0\n\
+                particle ball mass m at (x, y)\npoint c on ball at (x, y)\n\
+                contact floor: c on ground line (1, 0) restitution e friction mu\ngravity g\n";
+    let (s, summary) = simulate(text, 3.0, 0.05);
+    assert!(summary.max_energy_balance_error <= 1e-8, "{summary:?}");
+    let stick = times(&summary, EventKind::Stick);
+    assert_eq!(stick.len(), 1, "{:?}", summary.events);
+    let t_star = v0 / (mu * g);
+    close(stick[0], t_star, 1e-9, "the time it sticks");
+    let (ts, x, mode) = (col(&s, "t"), col(&s, "x"), col(&s, "mode_floor"));
+    let (lambda, lambda_t) = (col(&s, "lambda_floor"), col(&s, "lambda_t_floor"));
+    for i in 0..ts.len() {
+        let t = ts[i].min(t_star);
+        close(x[i], v0 * t - 0.5 * mu * g * t * t, 1e-9, "x");
+        close(lambda[i], m * g, 1e-12, "λ");
+        let (want_t, want_mode) = if ts[i] < t_star - 1e-9 {
+            (-mu * m * g, 2.0)
+        } else {
+            (0.0, 1.0)
+        };
+        if (ts[i] - t_star).abs() > 1e-9 {
+            close(lambda_t[i], want_t, 1e-12, "λ_t");
+            assert_eq!(mode[i], want_mode, "at t = {}", ts[i]);
+        }
+    }
+}
+
+#[test]
+fn a_ball_bouncing_on_a_rough_floor_slides_out_its_bounces_then_sticks() {
+    // the ball above, dropped from h = 1 moving at v₀ = 3, e = 1/2: each impact
+    // takes μ Λ/m = μ (1 + e) |ẏ⁻| off ẋ while it slides through it (Coulomb's
+    // law on the tangential impulse); |ẏ⁻| = eⁿ v₁ sum to v₁/(1 − e), so it
+    // arrives at t∞ = t₁ (1 + e)/(1 − e) with ẋ∞ = v₀ − μ (1 + e) v₁/(1 − e) > 0,
+    // then slides to a stop μ g later
+    let (g, e, mu, v0): (f64, f64, f64, f64) = (9.81, 0.5, 0.2, 3.0);
+    let text = "parameter m = 0.5\nparameter g = 9.81\nparameter e = 0.5\nparameter mu = 0.2\n\
+                coordinate x = 0 rate 3\ncoordinate y = 1 rate 0\n\
+                particle ball mass m at (x, y)\npoint c on ball at (x, y)\n\
+                contact floor: c on ground line (1, 0) restitution e friction mu\ngravity g\n";
+    let (s, summary) = simulate(text, 3.0, 0.05);
+    assert!(summary.max_energy_balance_error <= 1e-8, "{summary:?}");
+    let t1 = (2.0 / g).sqrt();
+    let v1 = g * t1;
+    let impacts = times(&summary, EventKind::Impact);
+    let xd = col(&s, "x_dot");
+    let mut before = v0;
+    for (n, &t) in impacts.iter().enumerate().take(10) {
+        let (_, after) = jump_rows(&s, t);
+        let lost = mu * (1.0 + e) * e.powi(n as i32) * v1;
+        close(
+            xd[after],
+            before - lost,
+            1e-9,
+            &format!("ẋ after impact {}", n + 1),
+        );
+        before -= lost;
+    }
+    let t_inf = t1 * (1.0 + e) / (1.0 - e);
+    let x_inf_rate = v0 - mu * (1.0 + e) * v1 / (1.0 - e);
+    // x∞ = v₀ t₁ + Σₙ 2 eⁿ t₁ ẋₙ with ẋₙ = v₀ − μ (1 + e) v₁ (1 − eⁿ)/(1 − e)
+    let x_inf = v0 * t1
+        + 2.0
+            * t1
+            * (v0 * e / (1.0 - e)
+                - mu * (1.0 + e) * v1 / (1.0 - e) * (e / (1.0 - e) - e * e / (1.0 - e * e)));
+    let zeno = times(&summary, EventKind::Zeno);
+    assert_eq!(zeno.len(), 1, "{:?}", summary.events.last());
+    close(zeno[0], t_inf, 1e-9, "t∞");
+    let stick = times(&summary, EventKind::Stick);
+    assert_eq!(stick.len(), 1, "{:?}", summary.events.last());
+    close(
+        stick[0],
+        t_inf + x_inf_rate / (mu * g),
+        1e-8,
+        "the time it sticks",
+    );
+    let x = col(&s, "x");
+    let rest = x_inf + x_inf_rate * x_inf_rate / (2.0 * mu * g);
+    close(*x.last().expect("rows"), rest, 1e-8, "where it stops");
+}
