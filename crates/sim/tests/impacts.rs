@@ -477,3 +477,49 @@ fn a_ball_bouncing_on_a_rough_floor_slides_out_its_bounces_then_sticks() {
     let rest = x_inf + x_inf_rate * x_inf_rate / (2.0 * mu * g);
     close(*x.last().expect("rows"), rest, 1e-8, "where it stops");
 }
+
+#[test]
+fn a_pendulum_between_two_stops_rebounds_off_each_limit() {
+    // θ within ±0.3 (`limit`: the contacts stops_lower and stops_upper), started
+    // at 0.2 with θ̇ = 3 (m = l = 1, g = 9.81): by energy it reaches a stop at
+    // |θ̇| = √(9 + 2 g (cos 0.3 − cos 0.2)); each stop sends it back at e times
+    // that, and the other stop, at the same height, sees the same speed
+    let (g, e) = (9.81, 0.6f64);
+    let text = "parameter g = 9.81\ncoordinate th = 0.2 rate 3\n\
+                particle bob mass 1 at (sin(th), -cos(th))\n\
+                limit stops: -0.3 <= th <= 0.3 restitution 0.6\ngravity g\n";
+    let (s, summary) = simulate(text, 2.0, 0.01);
+    assert!(summary.max_energy_balance_error <= 1e-8, "{summary:?}");
+    let (th, thd) = (col(&s, "th"), col(&s, "th_dot"));
+    let names: Vec<&str> = summary
+        .events
+        .iter()
+        .filter(|ev| ev.kind == EventKind::Impact)
+        .map(|ev| ev.joint.as_str())
+        .collect();
+    assert!(names.len() >= 4, "{:?}", summary.events);
+    let mut speed = (9.0 + 2.0 * g * (0.3f64.cos() - 0.2f64.cos())).sqrt();
+    for (k, ev) in summary
+        .events
+        .iter()
+        .filter(|ev| ev.kind == EventKind::Impact)
+        .take(4)
+        .enumerate()
+    {
+        // upper first, then lower, upper, …
+        let (stop, side) = if k % 2 == 0 {
+            ("stops_upper", 1.0)
+        } else {
+            ("stops_lower", -1.0)
+        };
+        assert_eq!(ev.joint, stop);
+        let (before, after) = jump_rows(&s, ev.t);
+        close(th[before], 0.3 * side, 1e-12, "at the stop");
+        close(thd[before], speed * side, 1e-8, "arriving");
+        close(thd[after], -e * thd[before], 1e-12, "rebound");
+        speed *= e;
+    }
+    for c in ["gap_stops_lower", "gap_stops_upper"] {
+        assert!(col(&s, c).iter().all(|&gap| gap >= -1e-12), "{c}");
+    }
+}
