@@ -454,6 +454,10 @@ pub fn run(args: Args) -> Result<ExitCode, Failure> {
     if summary.events.len() > 20 {
         eprintln!("  … {} more events", summary.events.len() - 20);
     }
+    // what the run says beyond its events: an accumulation of impacts ended
+    for n in &summary.notes {
+        eprintln!("note: {n}");
+    }
     match failure {
         None => Ok(ExitCode::SUCCESS),
         Some(e) => {

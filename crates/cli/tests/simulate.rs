@@ -400,3 +400,51 @@ fn csv_numbers_read_back_as_the_very_values_computed() {
         }
     }
 }
+
+#[test]
+fn a_bouncing_ball_s_csv_has_its_contact_columns_and_the_run_says_it_came_to_rest() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("ball.csv");
+    let out = lagrange(&[
+        "simulate",
+        "examples/bouncing_ball.lag",
+        "--t-end",
+        "5",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(err.contains("Impact at floor"), "{err}");
+    // t∞ = t₁ (1 + e)/(1 − e) = 9 √(2/9.81) = 4.0637127688…
+    assert!(
+        err.contains("note: contact `floor`:")
+            && err.contains("at t = 4.0637127")
+            && err.contains("(Zeno), ended in resting contact"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert_eq!(
+        header[header.len() - 4..],
+        ["gap_floor", "impulse_floor", "lambda_floor", "mode_floor"]
+    );
+    // the first impact, at t₁ = √(2/g): a row before the jump and one after it,
+    // the impulse m (1 + e) g t₁ = 0.1·1.8·√(2·9.81) on the second
+    let t1 = (2.0f64 / 9.81).sqrt();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .filter(|r: &Vec<f64>| (r[0] - t1).abs() < 1e-9)
+        .collect();
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    let impulse = header.iter().position(|&c| c == "impulse_floor").unwrap();
+    assert_eq!(rows[0][impulse], 0.0);
+    let want = 0.1 * 1.8 * (2.0f64 * 9.81).sqrt();
+    assert!(
+        (rows[1][impulse] - want).abs() < 1e-9,
+        "{}",
+        rows[1][impulse]
+    );
+}
