@@ -86,6 +86,7 @@ pub fn motion(run: &Run, out: &str) -> Result<Motion, Failure> {
         events,
         frames,
         failure,
+        notes: summary.notes.clone(),
         time_dependent: crate::columns::moved_by_time(&file.model),
     };
     Ok(Motion {

@@ -235,5 +235,11 @@ fn the_impact_examples_pages_show_the_impact_law_and_mark_the_impacts() {
             zeno,
             "{example}"
         );
+        // and the run's note that the accumulation ended in resting contact
+        assert_eq!(
+            html.contains("(Zeno), ended in resting contact"),
+            zeno,
+            "{example}"
+        );
     }
 }

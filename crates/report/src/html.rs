@@ -25,6 +25,9 @@ pub struct Simulation {
     pub frames: Vec<Vec<[f64; 3]>>,
     /// Why the run stopped early, if it did.
     pub failure: Option<String>,
+    /// What the run said beyond its events (an accumulation of impacts ended
+    /// in resting contact).
+    pub notes: Vec<String>,
     /// Whether constraints or supports move with time (then E − E(0) − W_nc is not
     /// a conservation check).
     pub time_dependent: bool,
@@ -493,6 +496,11 @@ pub fn html(
             )
         })
         .unwrap_or_default();
+    let notes: String = sim
+        .notes
+        .iter()
+        .map(|n| format!("<p class=\"note\">{}</p>\n", escape(n)))
+        .collect();
     let view_note = if drawing.planar {
         "The mechanism in its plane."
     } else {
@@ -514,7 +522,7 @@ pub fn html(
 <nav><a href="#motion">Motion</a> · <a href="#plots">Plots</a> · <a href="#derivation">Derivation</a></nav></header>
 <main>
 <section id="motion"><h2>Motion</h2>
-{failure}<p class="note">{view_note}</p>
+{failure}{notes}<p class="note">{view_note}</p>
 <svg id="stage" viewBox="0 0 640 420" role="img" aria-label="animation of the mechanism"></svg>
 <div class="controls">
 <button id="play" type="button">Play</button>
