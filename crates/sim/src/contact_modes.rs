@@ -423,8 +423,11 @@ impl Workspace {
         let ks = self.ks();
         Ok((0..set.len())
             .filter(|&p| {
-                let v = ks.velocity(set[p]);
-                e[p] > 0.0 && v > 0.0 && free[p] < 0.0 && 2.0 * v / -free[p] < shortest
+                let (j, v, a) = (set[p], ks.velocity(set[p]), free[p]);
+                e[p] > 0.0
+                    && v > 0.0
+                    && a < 0.0
+                    && (2.0 * v / -a < shortest || v * v < -2.0 * a * resolution(ks, j, after))
             })
             .collect())
     }
@@ -493,6 +496,7 @@ impl Workspace {
                     .map(|(a, b)| (a * b).abs())
                     .sum();
                 v <= 1e-9 * size + 0.5 * (-a).max(0.0) * shortest
+                    || (a < 0.0 && v * v < -2.0 * a * resolution(ks, j, y))
             })
             .map(|(&j, _)| j)
             .collect())
@@ -810,6 +814,20 @@ fn sliding_now(ks: &crate::contacts::ContactState, j: usize, y: &[f64], n: usize
         .map(|(a, b)| (a * b).abs())
         .sum();
     (vt.abs() > 1e-9 * size.max(f64::MIN_POSITIVE)).then_some(if vt > 0.0 { 1 } else { -1 })
+}
+
+/// How finely contact `j`'s gap is resolved at (q, …) = `y`: a few units of
+/// round-off of its terms (16 ε Σ |J_i q_i|). A bounce that would rise less
+/// than this cannot be told from the surface (its gap's sign is noise), so the
+/// contact rests: a double pendulum's tip coming to rest on the floor.
+fn resolution(ks: &crate::contacts::ContactState, j: usize, y: &[f64]) -> f64 {
+    let size: f64 = ks
+        .jacobian(j)
+        .iter()
+        .zip(y)
+        .map(|(a, b)| (a * b).abs())
+        .sum();
+    16.0 * f64::EPSILON * size
 }
 
 /// The clearance of contact `j` at (q, …) = `y`: [`CLEARANCE`] times the size of

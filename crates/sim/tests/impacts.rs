@@ -523,3 +523,31 @@ fn a_pendulum_between_two_stops_rebounds_off_each_limit() {
         assert!(col(&s, c).iter().all(|&gap| gap >= -1e-12), "{c}");
     }
 }
+
+#[test]
+fn a_double_pendulum_s_tip_comes_to_rest_on_the_floor_without_chattering() {
+    // the tip bounces (e = 1/2) with bounces that end, as a ball's, below what
+    // its gap resolves (1 − cos θ₁ − cos θ₂ terms of size 1): it must rest there,
+    // not graze the floor at round-off ever after; with and without friction
+    for friction in ["", " friction 0.4"] {
+        let text = format!(
+            "parameter g = 9.81\ncoordinate th1 = 1.2 rate 0\ncoordinate th2 = 1.8 rate 0\n\
+             particle a mass 1 at (sin(th1), -cos(th1))\n\
+             particle b mass 1 at (sin(th1) + sin(th2), -cos(th1) - cos(th2))\n\
+             point tip on b at (sin(th1) + sin(th2), -cos(th1) - cos(th2))\n\
+             contact floor: tip on ground line (1, 0) through (0, -1.5) restitution 0.5{friction}\n\
+             gravity g\n"
+        );
+        let (s, summary) = simulate(&text, 5.0, 0.01);
+        assert!(summary.max_energy_balance_error <= 1e-8, "{summary:?}");
+        assert!(
+            times(&summary, EventKind::Touch).is_empty(),
+            "grazing: {:?}",
+            &summary.events[summary.events.len().saturating_sub(5)..]
+        );
+        assert!(!times(&summary, EventKind::Zeno).is_empty(), "{friction}");
+        for (gap, lambda) in col(&s, "gap_floor").iter().zip(col(&s, "lambda_floor")) {
+            assert!(*gap >= -1e-10 && lambda >= -1e-9, "gap {gap}, λ {lambda}");
+        }
+    }
+}
