@@ -705,18 +705,12 @@ impl Workspace {
                 continue;
             }
             let res = if rates { ks.velocity(j) } else { ks.gap(j) };
-            let jac = ks.jacobian(j).to_vec();
-            ks.proj_rows[r * n..(r + 1) * n].copy_from_slice(&jac);
-            ks.proj_res[r] = res;
+            ks.set_projection_row(r, j, false, res);
             r += 1;
-            if rates && ks.modes[j] == ContactMode::Closed {
-                if let Some(jt) = ks.tangent(j) {
-                    let jt = jt.to_vec();
-                    let vt = ks.tangential_velocity(j);
-                    ks.proj_rows[r * n..(r + 1) * n].copy_from_slice(&jt);
-                    ks.proj_res[r] = vt;
-                    r += 1;
-                }
+            if rates && ks.modes[j] == ContactMode::Closed && ks.tangent(j).is_some() {
+                let vt = ks.tangential_velocity(j);
+                ks.set_projection_row(r, j, true, vt);
+                r += 1;
             }
         }
         r
@@ -758,7 +752,7 @@ impl Workspace {
             }
         }
         if cc.time_dependent {
-            for (j, tangential) in cc.guards.clone() {
+            for &(j, tangential) in &cc.guards {
                 if self.ks().modes[j] == ContactMode::Open {
                     continue;
                 }

@@ -260,6 +260,15 @@ impl ContactState {
         })
     }
 
+    /// Puts contact `k`'s row J (with `tangent`, its J_t) in row `r` of the
+    /// projection, with its residual (no allocation: it runs after every step).
+    pub(crate) fn set_projection_row(&mut self, r: usize, k: usize, tangent: bool, residual: f64) {
+        let (l, n) = (self.layout[k], self.n);
+        let b = if tangent { l.base + 7 + n } else { l.base + 5 };
+        self.proj_rows[r * n..(r + 1) * n].copy_from_slice(&self.out[b..b + n]);
+        self.proj_res[r] = residual;
+    }
+
     /// Lays out the closed contacts' rows for the augmented solve: for each, J
     /// with its rest c and its force column (J, or J − μ s J_t sliding), and for
     /// a stuck one J_t with c_t; returns how many rows.
