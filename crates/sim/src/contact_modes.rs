@@ -8,8 +8,8 @@
 //! after every step; and the end of an accumulation of impacts (Zeno).
 //!
 //! An impact's bounce that would last less than [`ZENO`] of the time (relative
-//! to max(1, |t|)) cannot be resolved: the impact is made plastic there and the
-//! contact rests. A ball bouncing with restitution e < 1 has flights shrinking
+//! to max(1, |t|)), or rise less than the gap's round-off, cannot be resolved:
+//! the impact is made plastic there and the contact rests. A ball bouncing with restitution e < 1 has flights shrinking
 //! by e each impact and accumulating at t∞; it comes to rest within
 //! 2 ZENO·max(1, |t∞|)/(1 − e) of it, after about ln(ZENO)/ln e impacts.
 
