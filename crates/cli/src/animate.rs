@@ -190,6 +190,12 @@ where
                     .map_err(e)?;
                 }
             }
+            Shape::Surface(a, b) => area
+                .draw(&PathElement::new(
+                    vec![px[a], px[b]],
+                    RGBColor(0x99, 0x99, 0x99).stroke_width(2),
+                ))
+                .map_err(e)?,
             Shape::Wheel(a, r) => {
                 let r = (r * view.scale).round().max(1.0) as i32;
                 area.draw(&Circle::new(px[a], r, green.stroke_width(2)))

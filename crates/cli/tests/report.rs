@@ -235,6 +235,13 @@ fn the_impact_examples_pages_show_the_impact_law_and_mark_the_impacts() {
             zeno,
             "{example}"
         );
+        // the surface each point strikes is drawn (the ball's floor is a gap,
+        // y >= 0, with no point to draw it under)
+        assert_eq!(
+            html.contains("\"kind\":\"surface\""),
+            example != "bouncing_ball",
+            "{example}: the surfaces drawn"
+        );
         // and the run's note that the accumulation ended in resting contact
         assert_eq!(
             html.contains("(Zeno), ended in resting contact"),

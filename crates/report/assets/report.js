@@ -96,7 +96,7 @@
   }
   // shapes first, markers on top
   const shapeEls = drawing.shapes.map(function (s) {
-    const tag = { link: "line", spring: "polyline", damper: "path", pin: "circle", slider: "rect", ground: "path", wheel: "g" }[s.kind];
+    const tag = { link: "line", surface: "line", spring: "polyline", damper: "path", pin: "circle", slider: "rect", ground: "path", wheel: "g" }[s.kind];
     const e = el(tag, s.kind);
     if (s.kind === "wheel") {
       e.appendChild(document.createElementNS(SVG, "circle"));
@@ -164,7 +164,8 @@
     drawing.shapes.forEach(function (s, k) {
       const e = shapeEls[k], a = at[s.a];
       switch (s.kind) {
-        case "link": {
+        case "link":
+        case "surface": {
           const b = at[s.b];
           e.setAttribute("x1", a[0]); e.setAttribute("y1", a[1]);
           e.setAttribute("x2", b[0]); e.setAttribute("y2", b[1]);

@@ -2,6 +2,7 @@
 //! joints, the ends of springs and dampers) and the shapes between them, with
 //! the places evaluated at any time and configuration.
 
+use mech::geometry::vector;
 use mech::{Attachment, JointKind, Model};
 use serde_json::{json, Value};
 use std::collections::HashMap;
@@ -50,6 +51,8 @@ pub enum Shape {
     Ground(usize),
     /// A wheel of the given radius about a body's centre.
     Wheel(usize, f64),
+    /// A stretch of a contact's surface, under its point, between two places.
+    Surface(usize, usize),
 }
 
 /// What to draw of a model, and how to place it.
@@ -158,6 +161,11 @@ impl Drawing {
         for &g in &on_ground {
             shapes.push(Shape::Ground(g));
         }
+        surfaces(model, &values, &place, &mut |name, at| {
+            push(&mut markers, name, MarkerKind::Anchor, at)
+        })
+        .into_iter()
+        .for_each(|(a, b)| shapes.push(Shape::Surface(a, b)));
         for r in model.rolling.clone() {
             let radius = model.expand_definitions(r.radius);
             let radius = model.cx.eval(radius, &|s| values.get(&s).copied());
@@ -220,8 +228,136 @@ impl Drawing {
                 Shape::Slider(a) => json!({"kind": "slider", "a": a}),
                 Shape::Ground(a) => json!({"kind": "ground", "a": a}),
                 Shape::Wheel(a, r) => json!({"kind": "wheel", "a": a, "radius": r}),
+                Shape::Surface(a, b) => json!({"kind": "surface", "a": a, "b": b}),
             })
             .collect();
         json!({"planar": self.planar, "markers": markers, "shapes": shapes})
+    }
+}
+
+/// The stretch of each point contact's surface to draw in a planar model: from
+/// the foot of the contact point on it, F = C − g n, half a length either way
+/// along its tangent, so that it stays under the point as the point moves; the
+/// length is the size of the mechanism at its start. `add` places a marker and
+/// returns its index.
+fn surfaces(
+    model: &mut Model,
+    values: &HashMap<SymId, f64>,
+    place: &dyn Fn(&mut Model, [Id; 3]) -> [Id; 3],
+    add: &mut dyn FnMut(&str, [Id; 3]) -> usize,
+) -> Vec<(usize, usize)> {
+    if !model.is_planar() || model.contacts.iter().all(|c| c.point.is_none()) {
+        return Vec::new();
+    }
+    // the initial configuration, where it is given
+    let mut start = values.clone();
+    for c in model.coordinates.clone() {
+        let q = match c.initial {
+            Some(e) => {
+                let e = model.expand_definitions(e);
+                model.cx.eval(e, &|s| values.get(&s).copied())
+            }
+            None => 0.0,
+        };
+        start.insert(c.symbol, if q.is_finite() { q } else { 0.0 });
+    }
+    let mut spread = [
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for b in model.bodies.clone() {
+        let [x, y] = [b.position[0], b.position[1]].map(|e| {
+            let e = model.expand_definitions(e);
+            model.cx.eval(e, &|s| start.get(&s).copied())
+        });
+        if x.is_finite() && y.is_finite() {
+            spread = [
+                spread[0].min(x),
+                spread[1].max(x),
+                spread[2].min(y),
+                spread[3].max(y),
+            ];
+        }
+    }
+    let size = (spread[1] - spread[0]).max(spread[3] - spread[2]);
+    let half = if size.is_finite() && size > 0.0 {
+        size
+    } else {
+        1.0
+    };
+    let mut out = Vec::new();
+    for c in model.contacts.clone() {
+        let Some(p) = c.point else { continue };
+        let cx = &mut model.cx;
+        let away = vector::scale(cx, c.gap, p.normal);
+        let foot = vector::sub(cx, p.point, away);
+        let h = match sym::Rational::from_f64(half) {
+            Some(r) => cx.num(r),
+            None => cx.one(),
+        };
+        let along = vector::scale(cx, h, p.tangent);
+        let ends = [vector::sub(cx, foot, along), vector::add(cx, foot, along)];
+        let [a, b] = ends.map(|e| {
+            let at = place(model, e);
+            add(&c.name, at)
+        });
+        out.push((a, b));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Drawing, MarkerKind, Shape};
+
+    /// A ball over the floor y = 0 and a pendulum's bob by a wall x = 0: each
+    /// surface is drawn under its point, the ball's at the foot (x, 0) ± 1 along
+    /// the floor (the mechanism's size is 0: one body), the wall's at (0, y_bob)
+    /// ± its size along the wall's tangent (n = (1, 0), t = (0, −1)).
+    #[test]
+    fn a_contact_s_surface_is_drawn_under_its_point() {
+        let ball = "coordinate x = 0.3\ncoordinate y = 1\nparticle ball mass 1 at (x, y)\n\
+                    point c on ball at (x, y)\ncontact floor: c on ground line (1, 0) restitution 0.5\n";
+        let mut f = model::read_model("b.lag", ball).unwrap();
+        let d = Drawing::new(&mut f.model, &[], &[]);
+        let at = d.positions(&f.model.cx, 0.0, &[0.3, 0.7]);
+        let ends: Vec<[f64; 3]> = d
+            .shapes
+            .iter()
+            .filter_map(|s| match *s {
+                Shape::Surface(a, b) => Some([a, b]),
+                _ => None,
+            })
+            .flatten()
+            .map(|i| {
+                assert_eq!(d.markers[i].kind, MarkerKind::Anchor);
+                assert_eq!(d.markers[i].name, "floor");
+                at[i]
+            })
+            .collect();
+        assert_eq!(ends, [[-0.7, 0.0, 0.0], [1.3, 0.0, 0.0]]);
+        let wall = "coordinate th = 0.5\nparticle bob mass 1 at (sin(th), -cos(th))\n\
+                    contact wall: bob on ground plane (1, 0, 0) restitution 0.5\n";
+        let mut f = model::read_model("w.lag", wall).unwrap();
+        let d = Drawing::new(&mut f.model, &[], &[]);
+        let at = d.positions(&f.model.cx, 0.0, &[0.2]);
+        let s = d
+            .shapes
+            .iter()
+            .find(|s| matches!(s, Shape::Surface(..)))
+            .unwrap();
+        let Shape::Surface(a, b) = *s else {
+            unreachable!()
+        };
+        let y = -(0.2f64).cos();
+        // one body: size 0, half a length of 1
+        for (p, dy) in [(at[a], 1.0), (at[b], -1.0)] {
+            assert!(
+                p[0].abs() < 1e-15 && (p[1] - (y + dy)).abs() < 1e-15,
+                "{p:?}"
+            );
+        }
     }
 }
