@@ -7,7 +7,7 @@
 // read like the published formulas.
 #![allow(clippy::needless_range_loop)]
 
-use super::{Attempt, OdeRhs, Registration, Scheme, Stats};
+use super::{cached_derivative, Attempt, OdeRhs, Registration, Scheme, Stats};
 use crate::error::SimError;
 use tableau::*;
 
@@ -317,12 +317,7 @@ impl Scheme for Dop853 {
             self.fsal_pending = false;
             self.dense_pending = false;
         }
-        if !self.fsal_valid {
-            stats.evaluations += 1;
-            f.eval(t, y, &mut self.k[0])?;
-            self.fsal_valid = true;
-        }
-        Ok(&self.k[0])
+        cached_derivative(f, t, y, &mut self.k[0], &mut self.fsal_valid, stats)
     }
 
     fn attempt(

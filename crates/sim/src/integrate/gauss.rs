@@ -15,7 +15,7 @@
 // read like the published formulas.
 #![allow(clippy::needless_range_loop)]
 
-use super::{Attempt, CanonicalRhs, OdeRhs, Registration, Scheme, Stats};
+use super::{cached_derivative, Attempt, CanonicalRhs, OdeRhs, Registration, Scheme, Stats};
 use crate::error::SimError;
 
 pub(crate) const GAUSS2: Registration = Registration {
@@ -267,12 +267,7 @@ impl Scheme for Gauss {
         y: &[f64],
         stats: &mut Stats,
     ) -> Result<&[f64], SimError> {
-        if !self.f0_valid {
-            stats.evaluations += 1;
-            f.eval(t, y, &mut self.f0)?;
-            self.f0_valid = true;
-        }
-        Ok(&self.f0)
+        cached_derivative(f, t, y, &mut self.f0, &mut self.f0_valid, stats)
     }
 
     fn attempt(

@@ -484,6 +484,24 @@ impl Stepper {
 
 /// The cubic Hermite interpolant at `t` of a step [t0, t0 + h] from its ends
 /// `dense[0]`, `dense[1]` and their slopes times h, `dense[2]`, `dense[3]`.
+/// f(t, y) into `out` unless `valid` says it already holds it (the first
+/// stage a previous step left, first-same-as-last), counting the evaluation.
+pub(crate) fn cached_derivative<'a>(
+    f: &mut dyn OdeRhs,
+    t: f64,
+    y: &[f64],
+    out: &'a mut [f64],
+    valid: &mut bool,
+    stats: &mut Stats,
+) -> Result<&'a [f64], SimError> {
+    if !*valid {
+        stats.evaluations += 1;
+        f.eval(t, y, out)?;
+        *valid = true;
+    }
+    Ok(out)
+}
+
 pub(crate) fn hermite(dense: &[Vec<f64>], t0: f64, h: f64, t: f64, out: &mut [f64]) {
     let th = if h == 0.0 { 1.0 } else { (t - t0) / h };
     let th1 = 1.0 - th;

@@ -13,7 +13,7 @@
 #![allow(clippy::needless_range_loop)]
 #![allow(clippy::excessive_precision)]
 
-use super::{Attempt, OdeRhs, Registration, Scheme, Stats};
+use super::{cached_derivative, Attempt, OdeRhs, Registration, Scheme, Stats};
 use crate::error::SimError;
 use crate::linalg::{lu_apply, lu_apply_complex, lu_factor, lu_factor_complex};
 
@@ -403,12 +403,7 @@ impl Scheme for Radau5 {
         y: &[f64],
         stats: &mut Stats,
     ) -> Result<&[f64], SimError> {
-        if !self.y0_valid {
-            stats.evaluations += 1;
-            f.eval(t, y, &mut self.y0)?;
-            self.y0_valid = true;
-        }
-        Ok(&self.y0)
+        cached_derivative(f, t, y, &mut self.y0, &mut self.y0_valid, stats)
     }
 
     fn attempt(

@@ -6,7 +6,7 @@
 // read like the published formulas.
 #![allow(clippy::needless_range_loop)]
 
-use super::{scaled_norm, Attempt, OdeRhs, Registration, Scheme, Stats};
+use super::{cached_derivative, scaled_norm, Attempt, OdeRhs, Registration, Scheme, Stats};
 use crate::error::SimError;
 use crate::linalg::lu_solve;
 
@@ -126,12 +126,7 @@ impl Scheme for Ros2 {
         y: &[f64],
         stats: &mut Stats,
     ) -> Result<&[f64], SimError> {
-        if !self.fsal_valid {
-            stats.evaluations += 1;
-            f.eval(t, y, &mut self.k[0])?;
-            self.fsal_valid = true;
-        }
-        Ok(&self.k[0])
+        cached_derivative(f, t, y, &mut self.k[0], &mut self.fsal_valid, stats)
     }
 
     fn attempt(

@@ -11,7 +11,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use super::{Attempt, OdeRhs, Registration, Scheme, Stats};
+use super::{cached_derivative, Attempt, OdeRhs, Registration, Scheme, Stats};
 use crate::error::SimError;
 
 pub(crate) const REGISTRATION: Registration = Registration {
@@ -77,12 +77,7 @@ impl Scheme for Verlet {
         y: &[f64],
         stats: &mut Stats,
     ) -> Result<&[f64], SimError> {
-        if !self.f0_valid {
-            stats.evaluations += 1;
-            f.eval(t, y, &mut self.f0)?;
-            self.f0_valid = true;
-        }
-        Ok(&self.f0)
+        cached_derivative(f, t, y, &mut self.f0, &mut self.f0_valid, stats)
     }
 
     fn attempt(
